@@ -253,6 +253,7 @@ mod tests {
             length,
             elements,
             section: Section::default(),
+            material: None,
         }
     }
 

@@ -89,6 +89,21 @@ pub struct SegmentSpec {
     pub elements: usize,
     /// Section constants (EA, EI, ρA, …).
     pub section: Section,
+    /// The material constants the scene gave, as written (`None` for a
+    /// segment built in code from its section): what the plausibility
+    /// warnings read.
+    pub material: Option<Material>,
+}
+
+/// A segment's material constants as a scene gives them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// Young's modulus E, Pa.
+    pub young: f64,
+    /// The shear modulus G, Pa, when given.
+    pub shear: Option<f64>,
+    /// The density ρ, kg/m³.
+    pub rho: f64,
 }
 
 impl SegmentSpec {

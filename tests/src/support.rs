@@ -61,6 +61,7 @@ pub fn cantilever_model(
             length: MotionProfile::constant(length),
             elements,
             section: kane_section(),
+            material: None,
         }],
         motion: ReferenceMotionSpec::default(),
         damping: DampingSpec::default(),

@@ -101,9 +101,9 @@ pub fn plan(model: &ModelSpec) -> serde_json::Value {
 pub struct RunOptions<'a> {
     /// Called after each record with the simulated time and the end time, s.
     pub progress: &'a mut dyn FnMut(f64, f64),
-    /// Asked after every step attempt: a yes stops the run there
-    /// ([`Outcome::Interrupted`]), and its results so far are written as
-    /// for any other end.
+    /// Asked after every step attempt and every row written: a yes stops
+    /// the run there ([`Outcome::Interrupted`]), and its results so far are
+    /// written as for any other end.
     pub interrupted: &'a dyn Fn() -> bool,
     /// The command line the summary records (`provenance.command_line`).
     pub command_line: Vec<String>,
@@ -169,11 +169,18 @@ pub fn run_scene_with(
     let mut writer = TimeSeriesWriter::create(out_dir, &Record::columns(hub))?;
     let t_end = model.solver.t_end;
     let mut write_error = None;
-    let result = simulate_until(
+    // Asked after every row too: one step can pass many output times (an
+    // `output.every` far below the step), and an interrupt stops there.
+    let mut interrupted_at_row = false;
+    let mut result = simulate_until(
         &model,
         &mut |r: &Record| match writer.write_row(&r.values()) {
             Ok(()) => {
                 progress(r.t, t_end);
+                if interrupted() {
+                    interrupted_at_row = true;
+                    return ControlFlow::Break(());
+                }
                 ControlFlow::Continue(())
             }
             Err(e) => {
@@ -185,6 +192,9 @@ pub fn run_scene_with(
     )?;
     if let Some(e) = write_error {
         return Err(e.into());
+    }
+    if let (true, Outcome::Stopped { time }) = (interrupted_at_row, &result.outcome) {
+        result.outcome = Outcome::Interrupted { time: *time };
     }
     let csv = writer.path().to_path_buf();
     writer.finish()?;

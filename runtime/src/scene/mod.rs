@@ -31,6 +31,7 @@
 
 mod document;
 mod error;
+mod plausibility;
 mod schema;
 #[cfg(test)]
 mod tests;
@@ -41,7 +42,7 @@ pub use document::{apply_overrides, split_override};
 pub(crate) use error::closest;
 pub use error::{Location, SceneError};
 pub use schema::SCHEMA;
-pub use validate::ELEMENT_RATIO_LIMIT;
+pub use validate::{ELEMENT_RATIO_LIMIT, MAX_ELEMENTS};
 pub use warnings::warnings;
 
 use crate::model::ModelSpec;
@@ -109,10 +110,12 @@ impl Scene {
         path: &Path,
         overrides: &[(&str, &str)],
     ) -> Result<Self, SceneError> {
-        let text = std::fs::read_to_string(path).map_err(|error| SceneError::Read {
+        let bytes = std::fs::read(path).map_err(|error| SceneError::Read {
             path: path.to_owned(),
             error,
         })?;
+        let text =
+            String::from_utf8(bytes).map_err(|e| not_utf8(path, e.as_bytes(), e.utf8_error()))?;
         let base_dir = match path.parent() {
             Some(dir) if !dir.as_os_str().is_empty() => dir,
             _ => Path::new("."),
@@ -149,6 +152,24 @@ impl Scene {
     /// The directory that profile table files are relative to.
     pub fn base_dir(&self) -> &Path {
         &self.base_dir
+    }
+}
+
+/// A scene file that is not UTF-8 text: located at its first bad byte.
+fn not_utf8(path: &Path, bytes: &[u8], error: std::str::Utf8Error) -> SceneError {
+    let valid = String::from_utf8_lossy(&bytes[..error.valid_up_to()]);
+    let line_start = valid.rfind('\n').map_or(0, |i| i + 1);
+    let to_u32 = |n: usize| u32::try_from(n).unwrap_or(u32::MAX);
+    SceneError::Syntax {
+        location: Location {
+            source: path.display().to_string(),
+            line: Some(to_u32(valid.matches('\n').count() + 1)),
+            column: Some(to_u32(valid[line_start..].chars().count() + 1)),
+        },
+        message: format!(
+            "the byte 0x{:02x} is not UTF-8 text; a scene file is UTF-8 (save it as UTF-8)",
+            bytes[error.valid_up_to()]
+        ),
     }
 }
 

@@ -36,7 +36,7 @@ pub const SCHEMA: &[(&str, &str)] = &[
         "segment[k].length",
         "a finite number > 0 (m) or a profile table that stays > 0",
     ),
-    ("segment[k].elements", "an integer ≥ 1"),
+    ("segment[k].elements", "an integer from 1 to 100000"),
     ("segment[k].E", "a number > 0 (Pa)"),
     ("segment[k].G", "a number > 0 (Pa)"),
     ("segment[k].rho", "a number > 0 (kg/m³)"),

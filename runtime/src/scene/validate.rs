@@ -9,8 +9,8 @@ use super::document::backticked;
 use super::error::{SceneError, closest, number};
 use super::schema::{PROFILE_PARAMETERS, RawRotation, RawSegment, allowed};
 use crate::model::{
-    DampingSpec, HubControl, HubSpec, IntegratorKind, LoadPlace, LoadSpec, ModelSpec, OutputSpec,
-    ReferenceMotionSpec, RotationSpec, SegmentSpec, SolverSpec, TipLoad, UnknownName,
+    DampingSpec, HubControl, HubSpec, IntegratorKind, LoadPlace, LoadSpec, Material, ModelSpec,
+    OutputSpec, ReferenceMotionSpec, RotationSpec, SegmentSpec, SolverSpec, TipLoad, UnknownName,
 };
 use crate::motion::{Interpolation, MotionProfile, Profile, ProfileError};
 use flexbeam_generated::{
@@ -33,6 +33,12 @@ const SAMPLES: usize = 20_000;
 /// the step: a segment that retracts into its neighbour is refused before
 /// its elements become that small (docs/telescopic.md, guards).
 pub const ELEMENT_RATIO_LIMIT: f64 = 20.0;
+
+/// The most elements a segment may have. A beam of 1024 elements runs
+/// (docs/benchmarks.md); far beyond, the unknowns' memory, not the scene,
+/// decides whether a run starts (an element count near 2⁶⁴ overflowed the
+/// mesh's allocation).
+pub const MAX_ELEMENTS: usize = 100_000;
 
 /// `2, 3 or 4`.
 fn listed_orders(orders: &[u8]) -> String {
@@ -831,7 +837,10 @@ impl Scene {
                 "the number of equal elements the segment is divided into (an integer ≥ 1)",
             )
         })?;
-        let elements = self.at_least_one(&key("elements"), elements)?;
+        let elements = usize::try_from(elements)
+            .ok()
+            .filter(|n| (1..=MAX_ELEMENTS).contains(n))
+            .ok_or_else(|| self.invalid_by_schema(&key("elements")))?;
         let young = required(
             raw.young,
             "E",
@@ -908,6 +917,7 @@ impl Scene {
                 rho_iy: if rotary_inertia { rho * iy } else { 0.0 },
                 rho_iz: if rotary_inertia { rho * iz } else { 0.0 },
             },
+            material: Some(Material { young, shear, rho }),
         })
     }
 

@@ -1,6 +1,10 @@
 //! What runs but costs accuracy: profiles that are not twice continuously
-//! differentiable inside the simulated time. A warning never stops a run;
-//! `flexbeam check` prints them and `summary.json` lists them.
+//! differentiable inside the simulated time; and what runs but is likely a
+//! mistake (`plausibility`: material constants outside the range of metals
+//! and composites, a huge time series, a spin above the linear model's
+//! buckling spin). A warning never stops a run; `flexbeam check` prints
+//! them, `flexbeam run` prints them in its summary and `summary.json`
+//! lists them.
 
 use super::error::number;
 use crate::model::ModelSpec;
@@ -12,8 +16,15 @@ use crate::motion::{Derivative, MotionProfile};
 /// (0, `solver.t_end`) (a `table` whose ends are not flat: its rate jumps
 /// where the table starts or ends). Such a scene runs, but a jump of a rate
 /// is an impulsive load and a jump of an acceleration a jump of the load,
-/// across which the integrator's accuracy drops. Empty when every profile
-/// is smooth. `flexbeam check` prints them and `summary.json` lists them.
+/// across which the integrator's accuracy drops. Then the plausibility warnings: a `segment[k].E`, `G` or
+/// `rho` outside the range of metals and composites (with the unit it was
+/// likely typed in: GPa, MPa, g/cm³, …), a time series of more than 2e7
+/// values (rows × columns, with its estimated size), and a spin of the
+/// linear model (`model.order` = 2) above the spin at which it buckles in
+/// the plane of the spin (its lowest non-rotating in-plane frequency: it
+/// has no geometric stiffening). Empty when every profile is smooth and
+/// the scene plausible. `flexbeam check` prints them and
+/// `summary.json` lists them.
 pub fn warnings(model: &ModelSpec) -> Vec<String> {
     let t_end = model.solver.t_end;
     let mut out = Vec::new();
@@ -116,5 +127,6 @@ pub fn warnings(model: &ModelSpec) -> Vec<String> {
             );
         }
     }
+    out.extend(super::plausibility::plausibility(model));
     out
 }
