@@ -169,3 +169,24 @@ fn run_prints_and_summary_json_lists_the_plausibility_warnings() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn check_prints_the_plausibility_warnings() {
+    let output = std::process::Command::new(env!("CARGO_BIN_EXE_flexbeam"))
+        .arg("check")
+        .arg(scene_path("kane-spin-up.toml"))
+        .args(["--set", "segment.0.E=70", "--set", "model.order=2"])
+        .output()
+        .unwrap();
+    assert!(output.status.success());
+    let text = String::from_utf8(output.stdout).unwrap();
+    assert!(
+        text.contains("warning: `segment[0].E` = 70 Pa is below"),
+        "{text}"
+    );
+    // E = 70 Pa leaves the beam's first frequency far below the spin.
+    assert!(
+        text.contains("warning: `motion.omega_z` reaches 4 rad/s"),
+        "{text}"
+    );
+}

@@ -227,10 +227,10 @@ fn spin_above_buckling(model: &ModelSpec) -> Option<String> {
             continue;
         };
         // The lateral field of the plane of this spin (normal to the axis).
-        let carried = match (model.fields, axis) {
-            (Fields::Xy, 2) | (Fields::Xz, 1) | (Fields::Xyz, _) => true,
-            _ => false,
-        };
+        let carried = matches!(
+            (model.fields, axis),
+            (Fields::Xy, 2) | (Fields::Xz, 1) | (Fields::Xyz, _)
+        );
         if !carried {
             continue;
         }

@@ -267,13 +267,13 @@ fn wrong_type_names_key_value_and_line() {
             "elements = 10",
             "elements = \"ten\"",
             "`segment[0].elements` = \"ten\"",
-            "an integer ≥ 1",
+            "an integer from 1 to 100000",
         ),
         (
             "elements = 10",
             "elements = 10.5",
             "`segment[0].elements` = 10.5",
-            "an integer ≥ 1",
+            "an integer from 1 to 100000",
         ),
         (
             "rho_inf = 0.9",
@@ -344,7 +344,7 @@ fn out_of_range_value_names_key_value_allowed_and_line() {
         (
             "elements = 10",
             "elements = 0",
-            "`segment[0].elements` = 0 is not allowed; it must be an integer ≥ 1",
+            "`segment[0].elements` = 0 is not allowed; it must be an integer from 1 to 100000",
         ),
         (
             "E = 7.0e10",
