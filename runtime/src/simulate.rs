@@ -789,8 +789,90 @@ pub fn simulate_until(
     interrupted: &dyn Fn() -> bool,
 ) -> Result<RunResult, SetupError> {
     let variant = SetupError::variant_of(spec)?;
-    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => run_variant::<K>(spec, &variant, observe, interrupted))
+    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => run_variant::<K>(spec, &variant, observe, interrupted, Start::Initial))
         .ok_or_else(|| SetupError::no_variant(spec))?
+}
+
+/// Why a free vibration from a mode cannot start.
+#[derive(Debug, thiserror::Error)]
+pub enum FreeVibrationError {
+    /// The model cannot be set up.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// Its modes cannot be computed.
+    #[error(transparent)]
+    Modal(#[from] crate::modal::ModalError),
+    /// The mode asked for is not one of the model's.
+    #[error("mode {mode}: the model has modes 1 to {available}")]
+    NoMode {
+        /// The mode asked for.
+        mode: usize,
+        /// How many modes the model has.
+        available: usize,
+    },
+    /// The tip amplitude is not a finite number > 0.
+    #[error("tip amplitude {0} m: expected a finite number > 0")]
+    Amplitude(f64),
+}
+
+/// Runs a free vibration of `spec`: the beam released at rest at t = 0
+/// from its mode `mode` (1 the lowest, at the model's initial spin about
+/// z, [`crate::modal::modes_of`]), scaled so that the tip's largest
+/// displacement component is `tip_amplitude` m, instead of the initial
+/// state the model names. Records go to `observe` as in [`simulate`].
+///
+/// For a linear model (order 2) without motion or damping the exact
+/// response is the mode turning at its own frequency, `q(t) = φ cos ωt`:
+/// what the phase error of an integrator is measured against.
+///
+/// # Errors
+/// If the model cannot be set up, its modes cannot be computed, it has no
+/// mode `mode`, or the amplitude is not a finite number > 0.
+pub fn simulate_from_mode(
+    spec: &ModelSpec,
+    mode: usize,
+    tip_amplitude: f64,
+    observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
+) -> Result<RunResult, FreeVibrationError> {
+    if !(tip_amplitude.is_finite() && tip_amplitude > 0.0) {
+        return Err(FreeVibrationError::Amplitude(tip_amplitude));
+    }
+    let variant = SetupError::variant_of(spec)?;
+    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => {
+        let omega = crate::modal::initial_spin(spec);
+        let available = crate::modal::unknowns(spec)?;
+        if mode == 0 || mode > available {
+            return Err(FreeVibrationError::NoMode { mode, available });
+        }
+        let modes = crate::modal::modes_of::<K>(spec, omega, mode)?;
+        let shape = modes.modes[mode - 1].shape.clone();
+        run_variant::<K>(spec, &variant, observe, &|| false, Start::Shape { shape, tip_amplitude })
+            .map_err(FreeVibrationError::from)
+    })
+    .ok_or_else(|| FreeVibrationError::Setup(SetupError::no_variant(spec)))?
+}
+
+/// Where a run starts.
+enum Start {
+    /// The model's initial state (`initial.state`).
+    Initial,
+    /// At rest in this shape (by global unknown), scaled to a tip amplitude, m.
+    Shape { shape: Vec<f64>, tip_amplitude: f64 },
+}
+
+impl<K: BeamElement> Simulation<K> {
+    /// Sets the state to `shape` scaled so that its largest tip
+    /// displacement component is `tip_amplitude`, at rest.
+    fn start_from_shape(&mut self, shape: &[f64], tip_amplitude: f64) -> Result<(), String> {
+        let tip = self.system().tip_displacement(shape);
+        let largest = tip.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        if largest == 0.0 {
+            return Err("the mode does not move the tip".to_owned());
+        }
+        let q: Vec<f64> = shape.iter().map(|x| x * tip_amplitude / largest).collect();
+        let q_dot = vec![0.0; q.len()];
+        self.set_state(&q, &q_dot).map_err(|e| e.to_string())
+    }
 }
 
 fn run_variant<K: BeamElement>(
@@ -798,6 +880,7 @@ fn run_variant<K: BeamElement>(
     variant: &str,
     observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
     interrupted: &dyn Fn() -> bool,
+    from: Start,
 ) -> Result<RunResult, SetupError> {
     let start = Instant::now();
     let mut sim = Simulation::<K>::new(spec)?;
@@ -806,13 +889,21 @@ fn run_variant<K: BeamElement>(
         records += 1;
         observe(r)
     };
-    let outcome = match sim.initialize(spec.initial) {
+    let initialized = match &from {
+        Start::Initial => sim.initialize(spec.initial).map_err(|e| {
+            format!("initial state (initial.state = \"{}\"): {e}", spec.initial)
+        }),
+        Start::Shape {
+            shape,
+            tip_amplitude,
+        } => sim
+            .start_from_shape(shape, *tip_amplitude)
+            .map_err(|e| format!("initial state (a mode shape): {e}")),
+    };
+    let outcome = match initialized {
         Ok(()) if interrupted() => Outcome::Interrupted { time: 0.0 },
         Ok(()) => sim.run_until(spec.output.every, &mut watch, interrupted),
-        Err(e) => Outcome::Failed {
-            time: 0.0,
-            reason: format!("initial state (initial.state = \"{}\"): {e}", spec.initial),
-        },
+        Err(reason) => Outcome::Failed { time: 0.0, reason },
     };
     Ok(RunResult {
         outcome,

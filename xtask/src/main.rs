@@ -5,13 +5,17 @@
 //!   stale files, if the committed output differs from what the generator
 //!   produces now ([`regenerate`]);
 //! - `cargo xtask work-precision [--quick] [--out DIR]` runs the
-//!   work-precision study of the Kane spin-up and writes a CSV, a JSON
-//!   report and two plots to DIR (default `target/work-precision`)
-//!   ([`work_precision`]).
+//!   work-precision study (the Kane spin-up, a telescopic deployment, a
+//!   free vibration of the third mode) and writes CSVs, a JSON report and
+//!   plots to DIR (default `target/work-precision`) ([`work_precision`]);
+//! - `cargo xtask scaling [--quick]` measures the cost per element from 4 to
+//!   1024 elements, against simulated time and against segments
+//!   ([`scaling`]).
 //!
 //! This file only reads the command line and reports failures.
 
 mod regenerate;
+mod scaling;
 mod work_precision;
 
 use clap::{Parser, Subcommand};
@@ -42,6 +46,17 @@ enum Command {
         /// Output folder (default: target/work-precision).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Only these problems: spin-up, telescopic, free-vibration
+        /// (repeatable; default all).
+        #[arg(long)]
+        problem: Vec<String>,
+    },
+    /// The scaling study: cost per element from 4 to 1024 elements, against
+    /// simulated time and against segments.
+    Scaling {
+        /// Fewer meshes, one run each instead of the fastest of three.
+        #[arg(long)]
+        quick: bool,
     },
 }
 
@@ -63,10 +78,15 @@ fn main() -> ExitCode {
                 regenerate::Mode::Write
             },
         ),
-        Command::WorkPrecision { quick, out } => {
+        Command::WorkPrecision {
+            quick,
+            out,
+            problem,
+        } => {
             let out = out.unwrap_or_else(|| root.join("target").join("work-precision"));
-            work_precision::study(&root, quick, &out)
+            work_precision::study(&root, quick, &out, &problem)
         }
+        Command::Scaling { quick } => scaling::scaling(&root, quick),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -27,15 +27,28 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a scene: timeseries.csv, summary.json and tip plots in the output folder.
+    ///
+    /// Several scenes, or `--sweep`, make a sweep: every scene × every
+    /// combination of the swept values, one run per core (`--jobs`), each
+    /// in its own folder `<out>/<scene name>[/<key=value,...>]`, then a
+    /// table of the runs (also `sweep.csv` in the output folder).
     Run {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        /// Output folder (default: out/<scene name>).
+        /// Scene files (TOML).
+        #[arg(required = true, num_args = 1..)]
+        scene: Vec<PathBuf>,
+        /// Output folder (default: out/<scene name>; for a sweep out/sweep).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Override a scene key, e.g. `--set solver.dt=5e-4` (repeatable).
+        /// Override a scene key, e.g. `--set solver.dt=5e-4` (repeatable; every run of a sweep).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+        /// Sweep a scene key over values, e.g. `--sweep solver.dt=1e-3,5e-4`
+        /// (repeatable: the grid of every combination).
+        #[arg(long = "sweep", value_name = "KEY=V1,V2,...")]
+        sweep: Vec<String>,
+        /// Runs at a time in a sweep (default: the cores available).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+        jobs: Option<u32>,
         /// No progress bar, no summary on the terminal (a failure is still
         /// reported on standard error).
         #[arg(long)]
@@ -149,6 +162,11 @@ enum Command {
         /// Print nothing; the exit status says whether the scene is valid.
         #[arg(long)]
         quiet: bool,
+        /// Advise an integrator, a step and elements per segment for this
+        /// relative error of the tip history (e.g. 1e-5), with the reasoning
+        /// (`advice` in the JSON).
+        #[arg(long, value_name = "RELATIVE_ERROR")]
+        accuracy: Option<f64>,
     },
     /// Evaluate one element kernel at a state: residual, tangents and mass as JSON.
     Element {
@@ -246,6 +264,24 @@ enum CommandError {
     /// The signal handlers of `run` could not be installed.
     #[error("cannot catch SIGINT and SIGTERM: {0}")]
     Signals(std::io::Error),
+    /// `check --accuracy` cannot advise.
+    #[error(transparent)]
+    Accuracy(#[from] flexbeam::report::accuracy::AccuracyError),
+    /// A `--sweep` is malformed.
+    #[error(transparent)]
+    SweepFlag(#[from] flexbeam::report::SweepError),
+    /// Runs of a sweep could not be carried out (each is named in the table).
+    #[error(
+        "{errors} of {runs} runs could not be carried out ({failed} more failed in simulation); see the table"
+    )]
+    Sweep {
+        /// Runs that could not be carried out (invalid scene, setup, output).
+        errors: usize,
+        /// Runs whose simulation failed.
+        failed: usize,
+        /// Runs of the sweep.
+        runs: usize,
+    },
     /// The element input is not a valid element state.
     #[error("{}: {source}", input_name(path))]
     Element {
@@ -565,14 +601,87 @@ fn parse_range(text: &str) -> Result<Vec<f64>, CommandError> {
         .collect())
 }
 
+/// `flexbeam run` over several scenes or a `--sweep` grid: the runs on
+/// `jobs` threads, a line per finished run on standard error (unless
+/// `quiet`), the table on standard output and in `sweep.csv`.
+fn run_sweep(
+    scenes: &[PathBuf],
+    out: Option<PathBuf>,
+    set: &[String],
+    sweep: &[String],
+    jobs: Option<u32>,
+    quiet: bool,
+) -> Result<Finished, CommandError> {
+    // The common overrides are checked once, before any run starts.
+    overrides(set)?;
+    let out = out.unwrap_or_else(|| PathBuf::from("out").join("sweep"));
+    let runs = flexbeam::report::sweep_runs(scenes, set, sweep, &out)?;
+    let jobs = flexbeam::report::worker_count(jobs.map(|j| j as usize), runs.len());
+    let signal = catch_interrupts().map_err(CommandError::Signals)?;
+    let interrupted = || signal.load(Ordering::Relaxed) != 0;
+    let start = std::time::Instant::now();
+    let total = runs.len();
+    let finished = std::sync::atomic::AtomicUsize::new(0);
+    let done = |r: &flexbeam::report::SweepResult| {
+        let k = finished.fetch_add(1, Ordering::Relaxed) + 1;
+        if !quiet || !r.completed() {
+            tell(&format!(
+                "[{k}/{total}] {}: {}",
+                r.run.out_dir.display(),
+                flexbeam::report::outcome_text(&r.outcome)
+            ));
+        }
+    };
+    let command_line: Vec<String> = std::env::args().collect();
+    let results = flexbeam::report::run_sweep(&runs, jobs, &interrupted, &command_line, &done);
+    flexbeam::report::write_sweep_csv(&out, &results)?;
+    if !quiet {
+        say(&flexbeam::report::sweep_table(
+            &results,
+            jobs,
+            start.elapsed().as_secs_f64(),
+        ))?;
+    }
+    let code = signal.load(Ordering::Relaxed);
+    if code != 0 {
+        return Ok(Finished::Interrupted(
+            u8::try_from(code).unwrap_or(EXIT_SIGINT),
+        ));
+    }
+    let errors = results
+        .iter()
+        .filter(|r| matches!(r.outcome, flexbeam::report::SweepOutcome::Error(_)))
+        .count();
+    let failed = results.iter().filter(|r| !r.completed()).count();
+    if errors > 0 {
+        return Err(CommandError::Sweep {
+            errors,
+            failed: failed - errors,
+            runs: results.len(),
+        });
+    }
+    Ok(if failed > 0 {
+        tell(&format!("flexbeam: {failed} of {} runs failed", results.len()));
+        Finished::SimulationFailed
+    } else {
+        Finished::Completed
+    })
+}
+
 fn run(cli: Cli) -> Result<Finished, CommandError> {
     match cli.command {
         Command::Run {
             scene,
             out,
             set,
+            sweep,
+            jobs,
             quiet,
         } => {
+            if scene.len() > 1 || !sweep.is_empty() {
+                return run_sweep(&scene, out, &set, &sweep, jobs, quiet);
+            }
+            let scene = scene.into_iter().next().expect("clap requires a scene");
             let overrides = overrides(&set)?;
             let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
             let signal = catch_interrupts().map_err(CommandError::Signals)?;
@@ -774,6 +883,7 @@ fn run(cli: Cli) -> Result<Finished, CommandError> {
             set,
             json,
             quiet,
+            accuracy,
         } => {
             let loaded = overrides(&set).and_then(|o| flexbeam::load_scene(&scene, &o));
             let model = match loaded {
@@ -794,13 +904,19 @@ fn run(cli: Cli) -> Result<Finished, CommandError> {
             };
             let warnings = flexbeam::scene::warnings(&model);
             let plan = flexbeam::report::plan(&model);
+            let advice = accuracy
+                .map(|a| flexbeam::report::accuracy::advise(&model, a))
+                .transpose()?;
             if json {
-                let report = serde_json::json!({
+                let mut report = serde_json::json!({
                     "scene": scene.display().to_string(),
                     "valid": true,
                     "warnings": warnings,
                     "plan": plan,
                 });
+                if let Some(a) = &advice {
+                    report["advice"] = a.to_json();
+                }
                 say_line(&serde_json::to_string_pretty(&report).expect("JSON prints"))?;
             } else if !quiet {
                 let mut text = format!("{}: valid\n", scene.display());
@@ -808,6 +924,9 @@ fn run(cli: Cli) -> Result<Finished, CommandError> {
                     text.push_str(&format!("warning: {warning}\n"));
                 }
                 text.push_str(&plan_text(&plan));
+                if let Some(a) = &advice {
+                    text.push_str(&a.text());
+                }
                 say(&text)?;
             }
             Ok(Finished::Completed)

@@ -9,17 +9,23 @@
 //! module composes scenes, simulations and output files; it computes no
 //! mechanics and formats no files of its own (that is [`crate::output`]).
 
+pub mod accuracy;
 mod campbell;
 mod compare;
 mod modes;
 pub mod provenance;
 mod run;
 mod statics;
+mod sweep;
 
 pub use campbell::write_campbell;
 pub use compare::{Choice, ChoiceError, choice_dir, choices, compare_models};
 pub use modes::{write_modes, write_state_space};
 pub use run::{
     RunError, RunOptions, RunReport, default_out_dir, plan, run_scene, run_scene_with, summary_text,
+};
+pub use sweep::{
+    SweepError, SweepOutcome, SweepResult, SweepRun, outcome_text, parse_sweep, run_sweep, sweep_runs, sweep_table,
+    worker_count, write_sweep_csv, SWEEP_FILE,
 };
 pub use statics::{STATIC_PATH_FILE, STATIC_SUMMARY_FILE, StaticReport, run_static, static_text};

@@ -135,7 +135,6 @@ impl Case {
     /// (the beam and motion are restated, so an edit of the scene's
     /// defaults does not silently change the study).
     pub(super) fn model(&self, scene_file: &Path) -> Result<ModelSpec, String> {
-        let p = format!("{:e}", self.parameter);
         let mut overrides: Vec<(&str, String)> = vec![
             ("model.fields", "xy".into()),
             // The study's figures (docs/benchmarks.md) are of the seed's
@@ -151,6 +150,17 @@ impl Case {
             ("solver.t_end", format!("{T_END:?}")),
             ("output.every", format!("{EVERY:e}")),
         ];
+        overrides.extend(self.solver_overrides());
+        let overrides: Vec<(&str, &str)> =
+            overrides.iter().map(|(k, v)| (*k, v.as_str())).collect();
+        scene::load(scene_file, &overrides).map_err(|e| e.to_string())
+    }
+
+    /// The solver's overrides of this case: integrator, step or tolerance
+    /// (and the first step of an adaptive run), ρ∞ = 0.9 for generalized-α.
+    pub(super) fn solver_overrides(&self) -> Vec<(&'static str, String)> {
+        let p = format!("{:e}", self.parameter);
+        let mut overrides = Vec::new();
         match self.integrator {
             Integrator::AlphaFixed => overrides.extend([
                 ("solver.integrator", "generalized-alpha".into()),
@@ -182,9 +192,7 @@ impl Case {
                 ("solver.dt", format!("{RADAU_FIRST_DT:e}")),
             ]),
         }
-        let overrides: Vec<(&str, &str)> =
-            overrides.iter().map(|(k, v)| (*k, v.as_str())).collect();
-        scene::load(scene_file, &overrides).map_err(|e| e.to_string())
+        overrides
     }
 }
 

@@ -20,18 +20,48 @@
 //! [`mod@report`] writes and prints the results, [`mod@plot`] draws them.
 
 mod cases;
+mod pareto;
 mod plot;
+mod problems;
 mod report;
 mod run;
 
 use cases::cases;
-use report::{Row, print_ratios, print_table, write_csv, write_report};
+use report::{Row, print_front, print_ratios, print_table, write_csv, write_report};
 use run::{Run, RunOutcome, deviation, reference, run};
 use std::path::Path;
 use std::time::Instant;
 
-/// Runs the study and writes its files to `out`.
-pub fn study(root: &Path, quick: bool, out: &Path) -> Result<(), String> {
+/// The problems of the study, by name: `spin-up` (this module's own),
+/// `telescopic` and `free-vibration` ([`mod@problems`]).
+pub const PROBLEMS: [&str; 3] = ["spin-up", "telescopic", "free-vibration"];
+
+/// Runs the problems named in `which` (all when empty) and writes their
+/// files to `out` (the spin-up's at its top, the others' in a folder each).
+pub fn study(root: &Path, quick: bool, out: &Path, which: &[String]) -> Result<(), String> {
+    if let Some(bad) = which.iter().find(|w| !PROBLEMS.contains(&w.as_str())) {
+        return Err(format!(
+            "--problem {bad}: not a problem of the study; the problems are {}",
+            PROBLEMS.join(", ")
+        ));
+    }
+    let wanted = |name: &str| which.is_empty() || which.iter().any(|w| w == name);
+    let budget = if quick { 4.0 } else { 40.0 };
+    if wanted("spin-up") {
+        spin_up(root, quick, out)?;
+    }
+    for problem in problems::Problem::ALL {
+        if wanted(problem.name()) {
+            // The further problems' budget is half the spin-up's: their
+            // dearest families (rk45) only need to show where they stand.
+            problems::study(problem, root, quick, budget / 2.0, out)?;
+        }
+    }
+    Ok(())
+}
+
+/// The spin-up study, written to `out`.
+fn spin_up(root: &Path, quick: bool, out: &Path) -> Result<(), String> {
     let scene_file = root.join("scenes").join("kane-spin-up.toml");
     let budget = if quick { 4.0 } else { 40.0 };
     let start = Instant::now();
@@ -121,6 +151,7 @@ pub fn study(root: &Path, quick: bool, out: &Path) -> Result<(), String> {
         );
     }
     print_ratios(&rows);
+    print_front(&rows, &reference);
     println!(
         "\nwrote {}/work-precision.{{csv,json,png,svg}} and convergence.{{png,svg}} in {:.0} s",
         out.display(),

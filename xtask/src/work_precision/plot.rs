@@ -1,7 +1,8 @@
 //! The study's plots: work-precision and convergence in the mesh.
 
 use super::cases::{CUBIC_AXIAL_ELEMENTS, Integrator, PLAIN_ELEMENTS};
-use super::report::Row;
+use super::pareto;
+use super::report::{Row, points};
 use super::run::Reference;
 use flexbeam::output::plot_xy;
 use flexbeam_generated::ElementKind;
@@ -12,7 +13,10 @@ pub(super) fn plot(out: &Path, rows: &[Row], reference: &Reference) -> Result<()
     // only. The palette has ten colours; the cubic-axial curves come
     // first, so a colour used twice marks a plain curve, orders of
     // magnitude higher.
-    let mut series: Vec<(String, Vec<(f64, f64)>)> = Vec::new();
+    let mut series: Vec<(String, Vec<(f64, f64)>)> = vec![(
+        "Pareto front".to_owned(),
+        pareto::front_curve(&points(rows, reference)),
+    )];
     for (element, counts) in [
         (ElementKind::CubicAxial, CUBIC_AXIAL_ELEMENTS),
         (ElementKind::Plain, PLAIN_ELEMENTS),

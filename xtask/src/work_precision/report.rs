@@ -4,6 +4,7 @@
 use super::cases::{
     CUBIC_AXIAL_ELEMENTS, Case, EVERY, FIXED_DT, Integrator, PLAIN_ELEMENTS, T_END,
 };
+use super::pareto;
 use super::run::{Reference, Run, RunOutcome};
 use flexbeam::output::{format_number, write_json_atomic};
 use flexbeam_generated::ElementKind;
@@ -70,10 +71,12 @@ pub(super) fn write_csv(path: &Path, rows: &[Row], reference: &Reference) -> Res
         "newton_iterations",
         "max_abs_error",
         "relative_error",
+        "pareto",
         "outcome",
     ])
     .map_err(fail)?;
-    for r in rows {
+    let front = pareto::front(&points(rows, reference));
+    for (r, on) in rows.iter().zip(front) {
         let c = r.run.counters;
         w.write_record([
             r.case.integrator.name().to_owned(),
@@ -86,6 +89,7 @@ pub(super) fn write_csv(path: &Path, rows: &[Row], reference: &Reference) -> Res
             optional_count(c.map(|c| c.newton_iterations)),
             optional(r.error),
             optional(r.relative_error(reference)),
+            on.to_string(),
             r.outcome(),
         ])
         .map_err(fail)?;
@@ -141,9 +145,43 @@ pub(super) fn write_report(
     write_json_atomic(&path, &report).map_err(|e| e.to_string())
 }
 
+/// `(wall time, relative error)` of every row (NaN where there is none),
+/// the points of the Pareto front.
+pub(super) fn points(rows: &[Row], reference: &Reference) -> Vec<(f64, f64)> {
+    rows.iter()
+        .map(|r| {
+            (
+                r.run.wall_time,
+                r.relative_error(reference).unwrap_or(f64::NAN),
+            )
+        })
+        .collect()
+}
+
+/// The Pareto front of the spin-up, cheapest first.
+pub(super) fn print_front(rows: &[Row], reference: &Reference) {
+    let points = points(rows, reference);
+    let front = pareto::front(&points);
+    let mut on: Vec<usize> = (0..rows.len()).filter(|&i| front[i]).collect();
+    on.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0));
+    println!();
+    let describe = |i: usize| format!("{} ({:.3} s)", rows[i].case.describe(), points[i].0);
+    pareto::print_cheapest(&points, &describe);
+    println!("Pareto front of the spin-up (cheapest first; relative error):");
+    for i in on {
+        println!(
+            "  {:<44} {:>8.3} s  {:.3e}",
+            rows[i].case.describe(),
+            points[i].0,
+            points[i].1
+        );
+    }
+}
+
 pub(super) fn print_table(rows: &[Row], reference: &Reference) {
+    let front = pareto::front(&points(rows, reference));
     println!(
-        "{:<26} {:<11} {:>3} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10} {:>9}  outcome",
+        "{:<26} {:<11} {:>3} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10} {:>9} {:>5}  outcome",
         "integrator",
         "element",
         "n",
@@ -155,10 +193,11 @@ pub(super) fn print_table(rows: &[Row], reference: &Reference) {
         "µs/step",
         "error [m]",
         "rel.error",
+        "front",
     );
     let count = |x: Option<u64>| x.map_or_else(|| "-".into(), |v| v.to_string());
     let sci = |x: Option<f64>| x.map_or_else(|| "-".into(), |v| format!("{v:.3e}"));
-    for r in rows {
+    for (r, on) in rows.iter().zip(front) {
         let c = r.run.counters;
         let per_step = c
             .filter(|c| c.steps > 0)
@@ -168,7 +207,7 @@ pub(super) fn print_table(rows: &[Row], reference: &Reference) {
             _ => r.outcome(),
         };
         println!(
-            "{:<26} {:<11} {:>3} {:>8.0e} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10} {:>9}  {outcome}",
+            "{:<26} {:<11} {:>3} {:>8.0e} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10} {:>9} {:>5}  {outcome}",
             r.case.integrator.name(),
             r.case.element.name(),
             r.case.elements,
@@ -184,6 +223,7 @@ pub(super) fn print_table(rows: &[Row], reference: &Reference) {
             per_step.map_or_else(|| "-".into(), |v| format!("{v:.1}")),
             sci(r.error),
             sci(r.relative_error(reference)),
+            if on { "*" } else { "" },
         );
     }
 }

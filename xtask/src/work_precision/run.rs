@@ -76,21 +76,26 @@ pub(super) fn run(model: &ModelSpec, budget: Option<f64>) -> Result<Run, String>
             records,
             wall_time: r.wall_time,
             counters: Some(r.counters),
-            outcome: match r.outcome {
-                Outcome::Completed => RunOutcome::Completed,
-                Outcome::Failed { time, reason } => RunOutcome::Failed { time, reason },
-                // `simulate` is never interrupted; kept for completeness.
-                Outcome::Interrupted { time } => RunOutcome::Failed {
-                    time,
-                    reason: "interrupted".to_owned(),
-                },
-                Outcome::Stopped { time } => RunOutcome::OverBudget {
-                    time,
-                    budget: budget.unwrap_or(f64::INFINITY),
-                },
-            },
+            outcome: run_outcome(r.outcome, budget),
         }),
         Err(e) => Err(e.to_string()),
+    }
+}
+
+/// The study's outcome of a simulation stopped (if at all) by `budget`.
+pub(super) fn run_outcome(outcome: Outcome, budget: Option<f64>) -> RunOutcome {
+    match outcome {
+        Outcome::Completed => RunOutcome::Completed,
+        Outcome::Failed { time, reason } => RunOutcome::Failed { time, reason },
+        // `simulate` is never interrupted; kept for completeness.
+        Outcome::Interrupted { time } => RunOutcome::Failed {
+            time,
+            reason: "interrupted".to_owned(),
+        },
+        Outcome::Stopped { time } => RunOutcome::OverBudget {
+            time,
+            budget: budget.unwrap_or(f64::INFINITY),
+        },
     }
 }
 

@@ -1,0 +1,87 @@
+//! The Pareto front of a work-precision study: the runs no other run beats
+//! in both wall time and error. Runs nothing.
+
+/// For each point `(wall time, error)`, whether it is on the front: no
+/// other point has a wall time and an error as small, one of them smaller.
+/// Points with a non-finite coordinate are never on it (and beat nothing).
+pub(super) fn front(points: &[(f64, f64)]) -> Vec<bool> {
+    let finite = |&(w, e): &(f64, f64)| w.is_finite() && e.is_finite();
+    points
+        .iter()
+        .map(|p| {
+            finite(p)
+                && !points.iter().any(|q| {
+                    finite(q) && q.0 <= p.0 && q.1 <= p.1 && (q.0 < p.0 || q.1 < p.1)
+                })
+        })
+        .collect()
+}
+
+/// The front's points in order of wall time, for a curve.
+pub(super) fn front_curve(points: &[(f64, f64)]) -> Vec<(f64, f64)> {
+    let on = front(points);
+    let mut curve: Vec<(f64, f64)> = points
+        .iter()
+        .zip(on)
+        .filter(|(_, on)| *on)
+        .map(|(p, _)| *p)
+        .collect();
+    curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+    curve
+}
+
+/// The cheapest point on the front with an error at most `target`: its index.
+pub(super) fn cheapest_within(points: &[(f64, f64)], target: f64) -> Option<usize> {
+    let on = front(points);
+    (0..points.len())
+        .filter(|&i| on[i] && points[i].1 <= target)
+        .min_by(|&a, &b| points[a].0.total_cmp(&points[b].0))
+}
+
+/// The errors the study chooses settings for.
+pub(super) const TARGETS: [f64; 5] = [1e-3, 1e-4, 1e-5, 5e-6, 1e-6];
+
+/// Prints, for each of [`TARGETS`], the cheapest run on the front that
+/// reaches it (`describe` names a run by its index).
+pub(super) fn print_cheapest(points: &[(f64, f64)], describe: &dyn Fn(usize) -> String) {
+    println!("cheapest on the front for an error of at most:");
+    for target in TARGETS {
+        match cheapest_within(points, target) {
+            Some(i) => println!("  {target:e}: {}, error {:.2e}", describe(i), points[i].1),
+            None => println!("  {target:e}: no run of the study"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_front_keeps_what_nothing_beats() {
+        let points = [
+            (1.0, 1e-3),
+            (2.0, 1e-4),
+            (2.0, 1e-3), // beaten by the first (same error, dearer) and the second
+            (3.0, 1e-6),
+            (4.0, 1e-5), // beaten by the fourth
+            (f64::NAN, 1e-9),
+            (0.5, f64::NAN),
+        ];
+        assert_eq!(
+            front(&points),
+            [true, true, false, true, false, false, false]
+        );
+        assert_eq!(
+            front_curve(&points),
+            [(1.0, 1e-3), (2.0, 1e-4), (3.0, 1e-6)]
+        );
+        assert_eq!(cheapest_within(&points, 5e-4), Some(1));
+        assert_eq!(cheapest_within(&points, 1e-7), None);
+    }
+
+    #[test]
+    fn equal_points_are_both_on_the_front() {
+        assert_eq!(front(&[(1.0, 1.0), (1.0, 1.0)]), [true, true]);
+    }
+}
