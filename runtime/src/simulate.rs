@@ -890,9 +890,9 @@ fn run_variant<K: BeamElement>(
         observe(r)
     };
     let initialized = match &from {
-        Start::Initial => sim.initialize(spec.initial).map_err(|e| {
-            format!("initial state (initial.state = \"{}\"): {e}", spec.initial)
-        }),
+        Start::Initial => sim
+            .initialize(spec.initial)
+            .map_err(|e| format!("initial state (initial.state = \"{}\"): {e}", spec.initial)),
         Start::Shape {
             shape,
             tip_amplitude,

@@ -37,7 +37,10 @@ fn tip_history(model: &ModelSpec) -> Vec<(f64, f64)> {
 fn followed(scene: &str, t_end: f64, accuracy: f64) -> f64 {
     let base = vec![("solver.t_end".to_owned(), format!("{t_end}"))];
     let advice = advise(&load(scene, &base), accuracy).unwrap();
-    println!("{scene}, t_end = {t_end} s, accuracy {accuracy:e}:\n{}", advice.text());
+    println!(
+        "{scene}, t_end = {t_end} s, accuracy {accuracy:e}:\n{}",
+        advice.text()
+    );
     let mut advised = base.clone();
     advised.extend(advice.overrides());
     let run = tip_history(&load(scene, &advised));

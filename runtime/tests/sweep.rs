@@ -42,7 +42,10 @@ fn two_scenes_times_two_steps_run_in_four_folders() {
         "{}",
         String::from_utf8_lossy(&output.stderr)
     );
-    for (scene, title_part) in [("kane-spin-up", "Kane"), ("telescopic-arm-deploy", "Telescopic")] {
+    for (scene, title_part) in [
+        ("kane-spin-up", "Kane"),
+        ("telescopic-arm-deploy", "Telescopic"),
+    ] {
         for (dt, steps) in [("2e-3", 100), ("1e-3", 200)] {
             let dir = out.join(scene).join(format!("solver.dt={dt}"));
             let s = summary(&dir);
@@ -86,7 +89,11 @@ fn a_failing_run_is_reported_and_the_others_complete() {
         .arg(&out)
         .output()
         .unwrap();
-    assert_eq!(output.status.code(), Some(3), "a failed simulation: status 3");
+    assert_eq!(
+        output.status.code(),
+        Some(3),
+        "a failed simulation: status 3"
+    );
     let stdout = String::from_utf8_lossy(&output.stdout);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stdout.contains("1 of 2 runs completed"), "{stdout}");
@@ -119,12 +126,19 @@ fn an_invalid_value_fails_its_run_alone_and_names_the_key() {
         .arg(&out)
         .output()
         .unwrap();
-    assert_eq!(output.status.code(), Some(1), "a run not carried out: status 1");
+    assert_eq!(
+        output.status.code(),
+        Some(1),
+        "a run not carried out: status 1"
+    );
     let stdout = String::from_utf8_lossy(&output.stdout);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(stdout.contains("error: "), "{stdout}");
     assert!(stderr.contains("solver.dt"), "{stderr}");
-    assert!(stderr.contains("1 of 2 runs could not be carried out"), "{stderr}");
+    assert!(
+        stderr.contains("1 of 2 runs could not be carried out"),
+        "{stderr}"
+    );
     assert_eq!(
         summary(&out.join("kane-spin-up/solver.dt=1e-3"))["outcome"]["status"],
         "completed"
@@ -136,7 +150,10 @@ fn an_invalid_value_fails_its_run_alone_and_names_the_key() {
 fn a_malformed_sweep_is_refused_before_any_run() {
     let out = temp_dir("sweep-malformed");
     for (sweep, expected) in [
-        ("solver.dt", "--sweep solver.dt: expected `key=value,value,...`"),
+        (
+            "solver.dt",
+            "--sweep solver.dt: expected `key=value,value,...`",
+        ),
         ("solver.dt=1e-3,,5e-4", "a swept value is empty"),
     ] {
         let output = flexbeam()

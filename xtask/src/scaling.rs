@@ -26,8 +26,11 @@ use flexbeam::simulate::{Outcome, RunResult, simulate};
 use std::ops::ControlFlow;
 use std::path::Path;
 
+/// Scene overrides, `(key, value)`.
+type Overrides = &'static [(&'static str, &'static str)];
+
 /// The integrators of the mesh study: name, overrides, the short end time.
-const INTEGRATORS: [(&str, &[(&str, &str)], f64); 2] = [
+const INTEGRATORS: [(&str, Overrides, f64); 2] = [
     (
         "generalized-alpha dt=2e-3",
         &[
@@ -90,10 +93,8 @@ pub fn scaling(root: &Path, quick: bool) -> Result<(), String> {
         let mut first: Option<f64> = None;
         for &n in meshes {
             let run_to = |t_end: f64| -> Result<RunResult, String> {
-                let mut o: Vec<(&str, String)> = solver
-                    .iter()
-                    .map(|(k, v)| (*k, (*v).to_owned()))
-                    .collect();
+                let mut o: Vec<(&str, String)> =
+                    solver.iter().map(|(k, v)| (*k, (*v).to_owned())).collect();
                 o.push(("segment.0.elements", n.to_string()));
                 o.push(("solver.t_end", format!("{t_end:e}")));
                 fastest(&model(root, &o)?, repeats)

@@ -661,7 +661,10 @@ fn run_sweep(
         });
     }
     Ok(if failed > 0 {
-        tell(&format!("flexbeam: {failed} of {} runs failed", results.len()));
+        tell(&format!(
+            "flexbeam: {failed} of {} runs failed",
+            results.len()
+        ));
         Finished::SimulationFailed
     } else {
         Finished::Completed

@@ -31,8 +31,8 @@
 //! knows one frequency, not the loads or the strain measures.
 
 use crate::model::{IntegratorKind, ModelSpec};
-use flexbeam_generated::{ElementKind, Fields};
 use crate::motion::MotionProfile;
+use flexbeam_generated::{ElementKind, Fields};
 use serde_json::json;
 
 /// An integrator's calibration: order p, error constant C_I, the largest

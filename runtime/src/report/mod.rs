@@ -24,8 +24,8 @@ pub use modes::{write_modes, write_state_space};
 pub use run::{
     RunError, RunOptions, RunReport, default_out_dir, plan, run_scene, run_scene_with, summary_text,
 };
-pub use sweep::{
-    SweepError, SweepOutcome, SweepResult, SweepRun, outcome_text, parse_sweep, run_sweep, sweep_runs, sweep_table,
-    worker_count, write_sweep_csv, SWEEP_FILE,
-};
 pub use statics::{STATIC_PATH_FILE, STATIC_SUMMARY_FILE, StaticReport, run_static, static_text};
+pub use sweep::{
+    SWEEP_FILE, SweepError, SweepOutcome, SweepResult, SweepRun, outcome_text, parse_sweep,
+    run_sweep, sweep_runs, sweep_table, worker_count, write_sweep_csv,
+};

@@ -8,8 +8,8 @@
 //! simulation that stops) is reported in its row and the others go on.
 
 use super::run::{RunError, RunOptions, run_scene_with};
-use crate::scene::{SceneError, split_override};
 use crate::output::{OutputError, format_number, write_csv_atomic};
+use crate::scene::{SceneError, split_override};
 use crate::simulate::Outcome;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;

@@ -18,6 +18,9 @@
 //!
 //! [`mod@cases`] lists the runs, [`mod@run`] runs them and the reference,
 //! [`mod@report`] writes and prints the results, [`mod@plot`] draws them.
+//! [`mod@problems`] adds a telescopic deployment and a free vibration of
+//! the third mode (phase error over 100 periods), each in a folder of its
+//! own; [`mod@pareto`] finds the Pareto front every table marks.
 
 mod cases;
 mod pareto;

@@ -10,9 +10,9 @@ pub(super) fn front(points: &[(f64, f64)]) -> Vec<bool> {
         .iter()
         .map(|p| {
             finite(p)
-                && !points.iter().any(|q| {
-                    finite(q) && q.0 <= p.0 && q.1 <= p.1 && (q.0 < p.0 || q.1 < p.1)
-                })
+                && !points
+                    .iter()
+                    .any(|q| finite(q) && q.0 <= p.0 && q.1 <= p.1 && (q.0 < p.0 || q.1 < p.1))
         })
         .collect()
 }
@@ -38,14 +38,18 @@ pub(super) fn cheapest_within(points: &[(f64, f64)], target: f64) -> Option<usiz
         .min_by(|&a, &b| points[a].0.total_cmp(&points[b].0))
 }
 
-/// The errors the study chooses settings for.
+/// The relative errors the study chooses settings for.
 pub(super) const TARGETS: [f64; 5] = [1e-3, 1e-4, 1e-5, 5e-6, 1e-6];
 
-/// Prints, for each of [`TARGETS`], the cheapest run on the front that
+/// Prints, for each of `targets`, the cheapest run on the front that
 /// reaches it (`describe` names a run by its index).
-pub(super) fn print_cheapest(points: &[(f64, f64)], describe: &dyn Fn(usize) -> String) {
+pub(super) fn print_cheapest(
+    points: &[(f64, f64)],
+    targets: &[f64],
+    describe: &dyn Fn(usize) -> String,
+) {
     println!("cheapest on the front for an error of at most:");
-    for target in TARGETS {
+    for &target in targets {
         match cheapest_within(points, target) {
             Some(i) => println!("  {target:e}: {}, error {:.2e}", describe(i), points[i].1),
             None => println!("  {target:e}: no run of the study"),

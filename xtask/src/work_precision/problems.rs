@@ -97,6 +97,15 @@ impl Problem {
         }
     }
 
+    /// The errors the table names the cheapest run for: relative errors,
+    /// or phase errors in rad (the 16-element mesh alone is 0.025 rad off).
+    fn targets(self) -> &'static [f64] {
+        match self {
+            Problem::Telescopic => &pareto::TARGETS,
+            Problem::FreeVibration => &[1.0, 0.5, 0.1, 0.03],
+        }
+    }
+
     /// The mesh: elements per tube, or elements of the beam.
     fn meshes(self) -> [usize; 3] {
         match self {
@@ -140,14 +149,16 @@ impl Problem {
         let mut out = Vec::new();
         for &elements in meshes {
             for integrator in Integrator::ALL {
-                out.extend(self.parameters(integrator, quick).into_iter().map(|parameter| {
-                    Case {
-                        integrator,
-                        element: ElementKind::CubicAxial,
-                        elements,
-                        parameter,
-                    }
-                }));
+                out.extend(
+                    self.parameters(integrator, quick)
+                        .into_iter()
+                        .map(|parameter| Case {
+                            integrator,
+                            element: ElementKind::CubicAxial,
+                            elements,
+                            parameter,
+                        }),
+                );
             }
         }
         out
@@ -160,7 +171,11 @@ impl Problem {
             Problem::Telescopic => {
                 for k in 0..3 {
                     overrides.push((
-                        ["segment.0.elements", "segment.1.elements", "segment.2.elements"][k],
+                        [
+                            "segment.0.elements",
+                            "segment.1.elements",
+                            "segment.2.elements",
+                        ][k],
                         case.elements.to_string(),
                     ));
                 }
@@ -226,8 +241,9 @@ fn run(problem: Problem, model: &ModelSpec, budget: Option<f64>) -> Result<Run, 
         };
         match problem {
             Problem::Telescopic => simulate(model, &mut observe).map_err(|e| e.to_string()),
-            Problem::FreeVibration => simulate_from_mode(model, MODE, AMPLITUDE, &mut observe)
-                .map_err(|e| e.to_string()),
+            Problem::FreeVibration => {
+                simulate_from_mode(model, MODE, AMPLITUDE, &mut observe).map_err(|e| e.to_string())
+            }
         }
     }?;
     Ok(Run {
@@ -352,12 +368,17 @@ fn reference(problem: Problem, root: &Path, quick: bool) -> Result<Reference, St
                 parameter: 1e-12,
                 ..main_case
             };
-            let (main_model, check_model) =
-                (problem.model(root, &main_case)?, problem.model(root, &check_case)?);
+            let (main_model, check_model) = (
+                problem.model(root, &main_case)?,
+                problem.model(root, &check_case)?,
+            );
             let (main, check) = std::thread::scope(|s| {
                 let check = s.spawn(|| run(problem, &check_model, None));
                 let main = run(problem, &main_model, None);
-                (main, check.join().expect("the reference check does not panic"))
+                (
+                    main,
+                    check.join().expect("the reference check does not panic"),
+                )
             });
             let (main, check) = (main?, check?);
             for (case, r) in [(&main_case, &main), (&check_case, &check)] {
@@ -492,7 +513,10 @@ pub(super) fn study(
             run(problem, &problem.model(root, &case)?, Some(budget))?
         };
         let measure = if run.outcome == RunOutcome::Completed {
-            Some(measure(&run, &reference, &case).map_err(|e| format!("{}: {e}", case.describe()))?)
+            Some(
+                measure(&run, &reference, &case)
+                    .map_err(|e| format!("{}: {e}", case.describe()))?,
+            )
         } else {
             None
         };
@@ -500,7 +524,10 @@ pub(super) fn study(
             "  {:<40} {:>8.2} s  {}",
             case.describe(),
             run.wall_time,
-            measure.map_or_else(|| format!("{:?}", run.outcome), |m| format!("{:.3e}", m.error))
+            measure.map_or_else(
+                || format!("{:?}", run.outcome),
+                |m| format!("{:.3e}", m.error)
+            )
         );
         rows.push(Row { case, run, measure });
     }
@@ -544,7 +571,10 @@ fn write_csv(problem: Problem, path: &Path, rows: &[Row], front: &[bool]) -> Res
         "outcome",
     ])
     .map_err(fail)?;
-    let number = |x: Option<f64>| x.filter(|v| v.is_finite()).map_or_else(String::new, format_number);
+    let number = |x: Option<f64>| {
+        x.filter(|v| v.is_finite())
+            .map_or_else(String::new, format_number)
+    };
     let count = |x: Option<u64>| x.map_or_else(String::new, |v| v.to_string());
     for (r, on) in rows.iter().zip(front) {
         let c = r.run.counters;
@@ -570,10 +600,8 @@ fn write_csv(problem: Problem, path: &Path, rows: &[Row], front: &[bool]) -> Res
 }
 
 fn plot(problem: Problem, dir: &Path, rows: &[Row], points: &[(f64, f64)]) -> Result<(), String> {
-    let mut series: Vec<(String, Vec<(f64, f64)>)> = vec![(
-        "Pareto front".to_owned(),
-        pareto::front_curve(points),
-    )];
+    let mut series: Vec<(String, Vec<(f64, f64)>)> =
+        vec![("Pareto front".to_owned(), pareto::front_curve(points))];
     for integrator in Integrator::ALL {
         for n in problem.meshes() {
             let curve: Vec<(f64, f64)> = rows
@@ -630,10 +658,10 @@ fn print_table(problem: Problem, rows: &[Row], front: &[bool], reference: &Refer
             None => (format!("{:?}", r.run.outcome), String::new(), String::new()),
         };
         println!(
-            "{:<26} {:>3} {:>8.0e} {:>8} {:>7} {:>7} {:>7} {:>10} {:>10} {:>6}  {}",
+            "{:<26} {:>3} {:>8} {:>8} {:>7} {:>7} {:>7} {:>10} {:>10} {:>6}  {}",
             r.case.integrator.name(),
             r.case.elements,
-            r.case.parameter,
+            format!("{:e}", r.case.parameter),
             if r.run.wall_time.is_finite() {
                 format!("{:.3}", r.run.wall_time)
             } else {
@@ -651,7 +679,7 @@ fn print_table(problem: Problem, rows: &[Row], front: &[bool], reference: &Refer
     println!("{}", reference.description());
     let points: Vec<(f64, f64)> = rows.iter().map(Row::point).collect();
     let describe = |i: usize| format!("{} ({:.3} s)", rows[i].case.describe(), points[i].0);
-    pareto::print_cheapest(&points, &describe);
+    pareto::print_cheapest(&points, problem.targets(), &describe);
     println!("Pareto front (cheapest first):");
     let mut on: Vec<usize> = (0..rows.len()).filter(|&i| front[i]).collect();
     on.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0));
@@ -686,7 +714,10 @@ mod tests {
             .collect();
         let (phase, amplitude) = phase_and_amplitude(&records, omega).unwrap();
         let expected = (omega_num - omega) * records.last().unwrap()[0];
-        assert!((phase - expected).abs() < 1e-3 * expected, "{phase} against {expected}");
+        assert!(
+            (phase - expected).abs() < 1e-3 * expected,
+            "{phase} against {expected}"
+        );
         assert!((amplitude - 0.5).abs() < 1e-6, "{amplitude}");
     }
 
@@ -704,6 +735,9 @@ mod tests {
             .collect();
         let (phase, _) = phase_and_amplitude(&records, omega).unwrap();
         let expected = (omega_num - omega) * records.last().unwrap()[0];
-        assert!((phase - expected).abs() < 1e-2 * expected, "{phase} against {expected}");
+        assert!(
+            (phase - expected).abs() < 1e-2 * expected,
+            "{phase} against {expected}"
+        );
     }
 }

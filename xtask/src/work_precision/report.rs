@@ -166,7 +166,7 @@ pub(super) fn print_front(rows: &[Row], reference: &Reference) {
     on.sort_by(|&a, &b| points[a].0.total_cmp(&points[b].0));
     println!();
     let describe = |i: usize| format!("{} ({:.3} s)", rows[i].case.describe(), points[i].0);
-    pareto::print_cheapest(&points, &describe);
+    pareto::print_cheapest(&points, &pareto::TARGETS, &describe);
     println!("Pareto front of the spin-up (cheapest first; relative error):");
     for i in on {
         println!(
@@ -207,11 +207,11 @@ pub(super) fn print_table(rows: &[Row], reference: &Reference) {
             _ => r.outcome(),
         };
         println!(
-            "{:<26} {:<11} {:>3} {:>8.0e} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10} {:>9} {:>5}  {outcome}",
+            "{:<26} {:<11} {:>3} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8} {:>10} {:>9} {:>5}  {outcome}",
             r.case.integrator.name(),
             r.case.element.name(),
             r.case.elements,
-            r.case.parameter,
+            format!("{:e}", r.case.parameter),
             if r.run.wall_time.is_finite() {
                 format!("{:.2}", r.run.wall_time)
             } else {
