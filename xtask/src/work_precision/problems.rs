@@ -718,7 +718,9 @@ mod tests {
             (phase - expected).abs() < 1e-3 * expected,
             "{phase} against {expected}"
         );
-        assert!((amplitude - 0.5).abs() < 1e-6, "{amplitude}");
+        // The fit at ω of a cosine at ω' drifting by 2π·1e-4 over the
+        // window overestimates its amplitude by about 5e-5 of it.
+        assert!((amplitude - 0.5).abs() < 1e-4, "{amplitude}");
     }
 
     #[test]
