@@ -194,6 +194,25 @@ kebab_names!(IntegratorKind, "an integrator", {
     Radau5 => "radau5",
 });
 
+/// When generalized-α forms and factors its iteration matrix. Default:
+/// [`JacobianPolicy::EveryIteration`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum JacobianPolicy {
+    /// Simplified Newton: the factored matrix of exact tangents is kept
+    /// across iterations and steps while the iterations contract fast, and
+    /// formed anew when the contraction slows, the step size changes or
+    /// the iterations fail (`reuse`).
+    Reuse,
+    /// Full Newton: a new matrix every iteration (`every-iteration`).
+    #[default]
+    EveryIteration,
+}
+
+kebab_names!(JacobianPolicy, "a Jacobian policy", {
+    Reuse => "reuse",
+    EveryIteration => "every-iteration",
+});
+
 /// Solver settings. A scene must give `dt` and `t_end`; every other field
 /// has the default documented on it, as [`SolverSpec::new`] sets it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -223,6 +242,10 @@ pub struct SolverSpec {
     pub newton_tolerance: f64,
     /// Newton iterations per step before the step fails. Default 25.
     pub max_iterations: usize,
+    /// When generalized-α forms its iteration matrix. Default
+    /// [`JacobianPolicy::EveryIteration`] (Radau IIA always follows RADAU5's reuse
+    /// rules; rk45 has none).
+    pub jacobian: JacobianPolicy,
 }
 
 impl SolverSpec {
@@ -249,6 +272,7 @@ impl SolverSpec {
             t_end,
             newton_tolerance: 1e-10,
             max_iterations: 25,
+            jacobian: JacobianPolicy::EveryIteration,
         }
     }
 }

@@ -146,3 +146,86 @@ fn a_failing_step_keeps_the_last_accepted_state() {
     assert!((1.0..2.5).contains(time), "failed at {time}");
     assert!(failure.to_string().contains("Newton"), "{failure}");
 }
+
+/// The tip deflection of every accepted step of `m` (fixed steps), with
+/// the factorizations counted up to each step.
+fn tip_history<K: BeamElement>(m: &ModelSpec) -> Vec<(f64, f64, u64)> {
+    let mut stepper = Stepper::<K>::new(m).unwrap();
+    stepper.initialize(m.initial).unwrap();
+    let mut out = Vec::new();
+    while let Step::Accepted { to, .. } = stepper.step().unwrap() {
+        let q = stepper.state().q.clone();
+        let v = stepper.system().tip_displacement(&q)[1];
+        out.push((to, v, stepper.counters().factorizations));
+    }
+    out
+}
+
+/// A large tip force applied within two steps (200 N lateral on the Kane
+/// beam at rest: a static deflection PL³/3EI = 4.8 m of the 10 m beam,
+/// far into large rotation) makes the iteration matrix of the straight beam
+/// useless as the beam deflects: the steps after it refactor, where the
+/// steps at rest before it factor nothing. Both
+/// policies converge to the same steps: the tip deflections differ by no
+/// more than the steps times the Newton tolerance on the scaled
+/// correction (tol · L per step, accumulated).
+#[test]
+fn a_sudden_large_load_refactors_and_matches_full_newton() {
+    use flexbeam::model::{JacobianPolicy, LoadPlace, LoadSpec};
+    use flexbeam::motion::Profile;
+    use flexbeam_generated::XyCubicAxialSmallStrainO4;
+    use flexbeam_tests::support::cantilever_model;
+    let mut m = cantilever_model(
+        flexbeam_generated::Fields::Xy,
+        ElementKind::CubicAxial,
+        4,
+        8,
+        10.0,
+    );
+    let onset = 0.1;
+    let ramp = Profile::SmoothStep {
+        from: 0.0,
+        to: 1.0,
+        start: onset,
+        duration: 4e-3,
+    };
+    m.loads.push(LoadSpec {
+        at: LoadPlace::Tip,
+        force: [0.0, 200.0, 0.0],
+        moment: [0.0; 3],
+        follower: false,
+        scale: Some(ramp.build(std::path::Path::new(".")).unwrap()),
+    });
+    m.solver.dt = 2e-3;
+    m.solver.t_end = 1.0;
+    m.solver.jacobian = JacobianPolicy::Reuse;
+    let reuse = tip_history::<XyCubicAxialSmallStrainO4>(&m);
+    m.solver.jacobian = JacobianPolicy::EveryIteration;
+    let full = tip_history::<XyCubicAxialSmallStrainO4>(&m);
+    assert_eq!(reuse.len(), full.len());
+    // At rest before the load: no factorization after the first step's.
+    let before: Vec<_> = reuse.iter().filter(|(t, ..)| *t < onset).collect();
+    let rest = before.last().unwrap().2;
+    assert_eq!(rest, before[0].2, "factorizations at rest: {rest}");
+    // The load: new factorizations as the beam deflects.
+    let (reused, formed) = (reuse.last().unwrap().2, full.last().unwrap().2);
+    assert!(
+        reused > rest && reused < formed,
+        "{reused} factorizations reused, {formed} formed every iteration"
+    );
+    let peak = full.iter().map(|r| r.1.abs()).fold(0.0, f64::max);
+    assert!(peak > 1.0, "a large deflection: {peak} m");
+    let bound = full.len() as f64 * m.solver.newton_tolerance * 10.0;
+    let worst = reuse
+        .iter()
+        .zip(&full)
+        .map(|(a, b)| (a.1 - b.1).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst <= bound,
+        "tip deflections differ by {worst:.3e} m (bound {bound:.1e} m, peak {peak:.3} m)"
+    );
+    println!(
+        "reuse: {reused} factorizations, full Newton {formed}; tip deflections differ by {worst:.3e} m of {peak:.3} m"
+    );
+}

@@ -3,7 +3,7 @@
 //! then write `summary.json` and the tip plots.
 
 use super::provenance;
-use crate::model::{IntegratorKind, LoadPlace, ModelSpec};
+use crate::model::{IntegratorKind, JacobianPolicy, LoadPlace, ModelSpec};
 use crate::output::{self, OutputError, Panel, TimeSeriesWriter};
 use crate::scene::{self, SceneError};
 use crate::simulate::{Outcome, Record, RunResult, SetupError, simulate_until};
@@ -69,8 +69,12 @@ pub fn plan(model: &ModelSpec) -> serde_json::Value {
         "newton": if model.order == 2 { "none (linear model: one solve per step)" } else { "exact tangents" },
         "iteration_matrix": if model.order == 2 && fixed && spin_constant && generalized_alpha {
             "factored once"
-        } else {
+        } else if !generalized_alpha || (model.order == 2 && model.hub.is_none()) {
             "refactored as needed"
+        } else if model.solver.jacobian == JacobianPolicy::EveryIteration {
+            "factored every Newton iteration"
+        } else {
+            "kept while Newton contracts fast, refactored when it slows"
         },
         "integrator": model.solver.integrator.name(),
         "adaptive": model.solver.adaptive || model.solver.integrator == IntegratorKind::RungeKutta45,
@@ -205,6 +209,7 @@ pub fn run_scene_with(
             "dt_max": model.solver.dt_max,
             "t_end": model.solver.t_end,
             "newton_tolerance": model.solver.newton_tolerance,
+            "jacobian": model.solver.jacobian.name(),
         },
         "outcome": result.outcome,
         "wall_time_s": result.wall_time,

@@ -163,6 +163,7 @@ pub const SCHEMA: &[(&str, &str)] = &[
     ("solver.t_end", "a number > 0 (s)"),
     ("solver.newton_tolerance", "a number > 0"),
     ("solver.max_iterations", "an integer ≥ 1"),
+    ("solver.jacobian", "\"reuse\" or \"every-iteration\""),
     ("output", "a table"),
     ("output.every", "a number > 0 (s)"),
 ];
@@ -369,6 +370,7 @@ pub(super) struct RawSolver {
     pub(super) t_end: Option<f64>,
     pub(super) newton_tolerance: Option<f64>,
     pub(super) max_iterations: Option<i64>,
+    pub(super) jacobian: Option<String>,
 }
 
 #[derive(Debug, Default, Deserialize)]

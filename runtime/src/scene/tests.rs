@@ -5,7 +5,8 @@ use super::error::{closest, edit_distance, number};
 use super::schema::{PROFILE_PARAMETERS, allowed};
 use super::*;
 use crate::model::{
-    DampingSpec, InitialState, IntegratorKind, LoadPlace, OutputSpec, SolverSpec, quoted_choices,
+    DampingSpec, InitialState, IntegratorKind, JacobianPolicy, LoadPlace, OutputSpec, SolverSpec,
+    quoted_choices,
 };
 use crate::motion::Profile;
 use flexbeam_generated::{
@@ -50,6 +51,7 @@ dt_min = 1e-9
 t_end = 30.0
 newton_tolerance = 1e-10
 max_iterations = 25
+jacobian = "reuse"                 # or "every-iteration" (default)
 [output]
 every = 0.01
 "#;
@@ -153,6 +155,7 @@ fn kane_example_parses_into_the_expected_model() {
             t_end: 30.0,
             newton_tolerance: 1e-10,
             max_iterations: 25,
+            jacobian: JacobianPolicy::Reuse,
         }
     );
     assert_eq!(m.output, OutputSpec { every: 0.01 });
@@ -181,6 +184,7 @@ fn defaults_are_applied() {
     assert_eq!(s.dt_max, 1.0);
     assert_eq!(s.newton_tolerance, 1e-10);
     assert_eq!(s.max_iterations, 25);
+    assert_eq!(s.jacobian, JacobianPolicy::EveryIteration);
     // Integers are accepted for real numbers; the x-z section uses I_y.
     let section = m.segments[0].section;
     assert_eq!(section.eiy, 2.1e11 * 8.3e-10);
@@ -411,6 +415,16 @@ fn out_of_range_value_names_key_value_allowed_and_line() {
             "integrator = \"generalized-alpha\"",
             "integrator = \"generalised-alpha\"",
             "(did you mean \"generalized-alpha\"?)",
+        ),
+        (
+            "jacobian = \"reuse\"",
+            "jacobian = \"every-iteratoin\"",
+            "`solver.jacobian` = \"every-iteratoin\" is not allowed; it must be \"reuse\" or \"every-iteration\" (did you mean \"every-iteration\"?)",
+        ),
+        (
+            "jacobian = \"reuse\"",
+            "jacobian = \"resue\"",
+            "(did you mean \"reuse\"?)",
         ),
         (
             "element = \"cubic-axial\"",
@@ -1204,6 +1218,10 @@ fn names_and_defaults_are_those_of_the_model() {
         allowed("initial.state"),
         Some(quoted_choices(InitialState::NAMES).as_str())
     );
+    assert_eq!(
+        allowed("solver.jacobian"),
+        Some(quoted_choices(JacobianPolicy::NAMES).as_str())
+    );
     let docs = include_str!("../../../docs/scenes.md");
     let solver = SolverSpec::default();
     let expected = [
@@ -1236,6 +1254,7 @@ fn names_and_defaults_are_those_of_the_model() {
             "solver.max_iterations",
             format!("`{}`", solver.max_iterations),
         ),
+        ("solver.jacobian", format!("`\"{}\"`", solver.jacobian)),
         ("output.every", format!("`{}`", OutputSpec::default().every)),
         (
             "initial.state",

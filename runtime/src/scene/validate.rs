@@ -579,6 +579,7 @@ impl Scene {
             None => defaults.max_iterations,
             Some(n) => self.at_least_one("solver.max_iterations", n)?,
         };
+        let jacobian = self.named("solver.jacobian", raw.jacobian.as_deref())?;
         if adaptive {
             if dt_min > dt {
                 return Err(self.invalid(
@@ -622,6 +623,7 @@ impl Scene {
             t_end,
             newton_tolerance,
             max_iterations,
+            jacobian,
         })
     }
 

@@ -5,12 +5,19 @@
 //! The Newton unknown is the end-of-step acceleration q̈_{n+1}; q, q̇ and the
 //! acceleration-like variable a follow it linearly. A linear model (N = 2)
 //! solves once per step, and when its matrices are constant the iteration
-//! matrix is factored once for the whole run. The local error estimate of
+//! matrix is factored once for the whole run. A nonlinear model iterates by
+//! full Newton ([`JacobianPolicy::EveryIteration`], the default) or by
+//! simplified Newton ([`JacobianPolicy::Reuse`], [`Newton::solve_reusing`]):
+//! the factored iteration matrix `S = M + c_v C + c_q K_T` serves across
+//! iterations and steps while the iterations contract fast and the step
+//! size is the one it was formed for (c_q and c_v depend on h), and full
+//! Newton forms it anew when the contraction slows or fails. The local error estimate of
 //! adaptive steps is `h²(β − 1/6)(q̈_{n+1} − q̈_n)` (Zienkiewicz & Xie 1991).
 
 use super::banded::BandedMatrix;
-use super::newton::{Newton, NewtonProblem, NewtonSettings, weighted_norm};
+use super::newton::{Newton, NewtonProblem, NewtonSettings, Restart, Reuse, weighted_norm};
 use super::{Counters, State, StepError};
+use crate::model::JacobianPolicy;
 use crate::system::{Assembly, BeamSystem, LinearParts, TangentCoefficients};
 use flexbeam_generated::BeamElement;
 
@@ -53,6 +60,10 @@ pub struct GeneralizedAlpha {
     /// Step the iteration matrix was factored for (linear models with
     /// constant matrices reuse it).
     factored_for: Option<f64>,
+    policy: JacobianPolicy,
+    /// The simplified Newton's held factors, and the step they are for.
+    reuse: Reuse,
+    reuse_h: f64,
 }
 
 /// Newton's iterate of one step: the end-of-step state, moved by
@@ -60,6 +71,9 @@ pub struct GeneralizedAlpha {
 struct StepIterate<'a, K: BeamElement> {
     system: &'a mut BeamSystem<K>,
     parts: &'a mut LinearParts,
+    /// The step's start, for [`Restart::restart`].
+    state: &'a State,
+    coefficients: AlphaCoefficients,
     next: &'a mut State,
     /// `(1 − α_f)/(1 − α_m)`: a per unit of q̈.
     ratio: f64,
@@ -152,19 +166,64 @@ impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
     }
 }
 
+impl<K: BeamElement> Restart for StepIterate<'_, K> {
+    fn restart(&mut self) {
+        predict(self.coefficients, self.state, self.h, self.next);
+    }
+}
+
+/// The predictor `q̈_{n+1} = q̈_n` of the step `state → next` of `h`, and
+/// the a, q, q̇ that follow from it.
+fn predict(coefficients: AlphaCoefficients, state: &State, h: f64, next: &mut State) {
+    let AlphaCoefficients {
+        alpha_m,
+        alpha_f,
+        gamma,
+        beta,
+    } = coefficients;
+    let ratio = (1.0 - alpha_f) / (1.0 - alpha_m);
+    next.t = state.t + h;
+    for i in 0..state.q.len() {
+        next.q_ddot[i] = state.q_ddot[i];
+        next.a[i] = (alpha_f * state.q_ddot[i] - alpha_m * state.a[i]) / (1.0 - alpha_m)
+            + ratio * next.q_ddot[i];
+        next.q[i] = state.q[i]
+            + h * state.q_dot[i]
+            + h * h * ((0.5 - beta) * state.a[i] + beta * next.a[i]);
+        next.q_dot[i] = state.q_dot[i] + h * ((1.0 - gamma) * state.a[i] + gamma * next.a[i]);
+    }
+}
+
 impl GeneralizedAlpha {
-    /// Workspaces for `system`; corrections that make the residual larger
-    /// are backtracked (halved, up to 6 times).
+    /// Workspaces for `system`; corrections of full Newton that make the
+    /// residual larger are backtracked (halved, up to 6 times). `policy`
+    /// says when a nonlinear model forms its iteration matrix.
     pub fn new<K: BeamElement>(
         system: &BeamSystem<K>,
         rho_inf: f64,
         newton: NewtonSettings,
+        policy: JacobianPolicy,
     ) -> Self {
         GeneralizedAlpha {
             coefficients: AlphaCoefficients::new(rho_inf),
             newton: Newton::new(system.new_matrix(), newton, 6),
             factored_for: None,
+            policy,
+            reuse: Reuse::default(),
+            reuse_h: f64::NAN,
         }
+    }
+
+    /// Forgets the held iteration matrix (the state was set from outside):
+    /// the next step forms a new one.
+    pub fn restart(&mut self) {
+        self.reuse = Reuse::default();
+    }
+
+    /// The last contraction rate measured by the simplified Newton (0
+    /// when none since the last factorization).
+    pub fn contraction(&self) -> f64 {
+        self.reuse.theta
     }
 
     /// Advances `state` by `h` into `next` (which is overwritten). `parts`
@@ -188,26 +247,17 @@ impl GeneralizedAlpha {
             gamma,
             beta,
         } = self.coefficients;
-        let t = state.t + h;
-        system.assemble(t, parts, Assembly::TimeVarying);
+        system.assemble(state.t + h, parts, Assembly::TimeVarying);
         let ratio = (1.0 - alpha_f) / (1.0 - alpha_m);
         let (c_q, c_v) = (h * h * beta * ratio, h * gamma * ratio);
-        // Predictor: q̈_{n+1} = q̈_n.
-        next.t = t;
-        for i in 0..state.q.len() {
-            next.q_ddot[i] = state.q_ddot[i];
-            next.a[i] = (alpha_f * state.q_ddot[i] - alpha_m * state.a[i]) / (1.0 - alpha_m)
-                + ratio * next.q_ddot[i];
-            next.q[i] = state.q[i]
-                + h * state.q_dot[i]
-                + h * h * ((0.5 - beta) * state.a[i] + beta * next.a[i]);
-            next.q_dot[i] = state.q_dot[i] + h * ((1.0 - gamma) * state.a[i] + gamma * next.a[i]);
-        }
+        predict(self.coefficients, state, h, next);
         let linear = !system.nonlinear();
         let constant = linear && system.matrices_constant();
         let mut iterate = StepIterate {
             system,
             parts,
+            state,
+            coefficients: self.coefficients,
             next,
             ratio,
             c_q,
@@ -216,7 +266,16 @@ impl GeneralizedAlpha {
             constant,
             factored_for: &mut self.factored_for,
         };
-        self.newton.solve(&mut iterate, linear, counters)
+        if linear || self.policy == JacobianPolicy::EveryIteration {
+            return self.newton.solve(&mut iterate, linear, counters);
+        }
+        // The iteration matrix depends on h through c_q and c_v.
+        if self.reuse_h != h {
+            self.reuse.valid = false;
+            self.reuse_h = h;
+        }
+        self.newton
+            .solve_reusing(&mut iterate, counters, &mut self.reuse)
     }
 
     /// The local error estimate of the step `state → next` (weighted norm,

@@ -8,6 +8,12 @@
 //! and the loop: backtracking a correction that makes the residual larger,
 //! one solve for a linear problem, convergence on a weighted norm of the
 //! correction. It allocates nothing after [`Newton::new`].
+//!
+//! [`Newton::solve_reusing`] is the simplified Newton of the time steps: it
+//! keeps the factored iteration matrix across iterations and calls while
+//! the iterations contract fast, decides convergence on the contraction
+//! estimate, and falls back to full Newton from the starting iterate when
+//! the contraction slows or fails (see [`Reuse`]).
 
 use super::banded::BandedMatrix;
 use super::{Counters, StepError};
@@ -57,6 +63,42 @@ pub trait NewtonProblem {
     fn correction_norm(&self, d: &[f64], settings: &NewtonSettings) -> f64;
     /// Whether the iterate is finite.
     fn is_finite(&self) -> bool;
+}
+
+/// A [`NewtonProblem`] whose iterate can go back to where it started, for
+/// [`Newton::solve_reusing`]'s retry with a fresh iteration matrix.
+pub trait Restart: NewtonProblem {
+    /// Moves the iterate back to its starting value (the predictor).
+    fn restart(&mut self);
+}
+
+/// The contraction rate `θ = ‖Δ_k‖/‖Δ_{k−1}‖` above which a factored
+/// iteration matrix is given up: the next [`Newton::solve_reusing`] starts
+/// with a new one.
+pub const REFACTOR_CONTRACTION: f64 = 0.25;
+
+/// The simplified Newton has converged when its estimate of the error left,
+/// `η‖Δ‖`, is at most this fraction of the tolerance. A stale matrix leaves
+/// its remainders with the same sign step after step, where they add up:
+/// on the Kane spin-up (dt = 2e-3 s, 15 000 steps) accepting `η‖Δ‖ ≤ 1`
+/// moved the tip history by a third of its time-step error.
+pub const REUSE_KAPPA: f64 = 0.1;
+
+/// What [`Newton::solve_reusing`] keeps between calls.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Reuse {
+    /// Whether the matrix of the [`Newton`] holds factors that may serve
+    /// as the iteration matrix. The caller clears it when the matrix
+    /// changes in form (a new step size, a new state set from outside);
+    /// [`Newton::solve_reusing`] sets it once it has factored one.
+    pub valid: bool,
+    /// The last contraction rate measured with these factors (0 before
+    /// any: a fresh factorization is an exact Newton matrix).
+    pub theta: f64,
+    /// The error estimate per unit of correction, `η = θ/(1 − θ)` of the
+    /// last measured θ (1 after a new factorization: not trusted to
+    /// contract before it is measured).
+    pub eta: f64,
 }
 
 /// Newton's method with its workspaces.
@@ -157,5 +199,97 @@ impl Newton {
             correction: last,
             recent: recent.iter().fold(0.0, |m: f64, x| m.max(*x)),
         })
+    }
+
+    /// Simplified Newton from the problem's current iterate, reusing the
+    /// factors the matrix holds while `reuse` says they are valid and their
+    /// last contraction θ was at most [`REFACTOR_CONTRACTION`]:
+    ///
+    /// - each iteration solves with the held factors; from the second on,
+    ///   θ = ‖Δ_k‖/‖Δ_{k−1}‖ (weighted norms) estimates the contraction,
+    ///   and the iteration has converged when `η‖Δ_k‖ ≤ κ` ([`REUSE_KAPPA`]) with
+    ///   `η = θ/(1 − θ)`, the estimate of the error left; the first
+    ///   correction takes the η of the last call raised to the power 0.8
+    ///   (RADAU5's rule, Hairer & Wanner 1996, IV.8: an estimate not
+    ///   measured again drifts towards 1 call by call, so a second
+    ///   iteration measures θ anew), and η = 1 after a new factorization;
+    /// - a θ ≥ 1 (diverging), a convergence predicted not to come within
+    ///   the iterations allowed (`η‖Δ_k‖θ^left > κ`), or an iterate that is
+    ///   not finite gives the held factors up: the iterate goes back to its
+    ///   start ([`Restart::restart`]) and full Newton ([`Newton::solve`],
+    ///   a new matrix every iteration) solves the problem, its last
+    ///   factorization then held for the next calls. So does a call
+    ///   without valid factors.
+    ///
+    /// A θ above [`REFACTOR_CONTRACTION`] in a converged iteration keeps
+    /// this solution and makes the next call start fresh.
+    ///
+    /// # Errors
+    /// As [`Newton::solve`], when full Newton fails too.
+    pub fn solve_reusing(
+        &mut self,
+        problem: &mut impl Restart,
+        counters: &mut Counters,
+        reuse: &mut Reuse,
+    ) -> Result<(), StepError> {
+        if reuse.valid && reuse.theta <= REFACTOR_CONTRACTION {
+            if self.simplified(problem, counters, reuse) {
+                return Ok(());
+            }
+            problem.restart();
+        }
+        reuse.valid = false;
+        reuse.theta = 0.0;
+        reuse.eta = 1.0;
+        self.solve(problem, false, counters)?;
+        // The matrix holds the factors of the last tangent.
+        reuse.valid = true;
+        Ok(())
+    }
+
+    /// The iterations of [`Newton::solve_reusing`] with the held factors;
+    /// whether they converged.
+    fn simplified(
+        &mut self,
+        problem: &mut impl Restart,
+        counters: &mut Counters,
+        reuse: &mut Reuse,
+    ) -> bool {
+        let max = self.settings.max_iterations;
+        let mut eta = reuse.eta.max(f64::EPSILON).powf(0.8);
+        reuse.eta = eta;
+        let mut previous = f64::INFINITY;
+        for k in 0..max {
+            problem.residual(&mut self.residual);
+            self.correction
+                .iter_mut()
+                .zip(&self.residual)
+                .for_each(|(d, r)| *d = -r);
+            self.matrix.solve(&mut self.correction);
+            counters.newton_iterations += 1;
+            problem.apply(1.0, &self.correction);
+            let norm = problem.correction_norm(&self.correction, &self.settings);
+            if !norm.is_finite() || !problem.is_finite() {
+                return false;
+            }
+            if k > 0 {
+                let theta = norm / previous;
+                reuse.theta = theta;
+                if theta >= 1.0 {
+                    return false;
+                }
+                eta = theta / (1.0 - theta);
+                reuse.eta = eta;
+                let left = (max - 1 - k) as i32;
+                if eta * norm * theta.powi(left) > REUSE_KAPPA {
+                    return false;
+                }
+            }
+            if eta * norm <= REUSE_KAPPA {
+                return true;
+            }
+            previous = norm.max(f64::MIN_POSITIVE);
+        }
+        false
     }
 }

@@ -143,9 +143,12 @@ impl<K: BeamElement> Stepper<K> {
             max_iterations: spec.solver.max_iterations,
         };
         let method = match spec.solver.integrator {
-            IntegratorKind::GeneralizedAlpha => {
-                Method::Implicit(GeneralizedAlpha::new(&system, spec.solver.rho_inf, newton))
-            }
+            IntegratorKind::GeneralizedAlpha => Method::Implicit(GeneralizedAlpha::new(
+                &system,
+                spec.solver.rho_inf,
+                newton,
+                spec.solver.jacobian,
+            )),
             IntegratorKind::RungeKutta45 => Method::Explicit(DormandPrince::new(&system)),
             IntegratorKind::Radau5 => Method::Radau(Box::new(Radau5::new(
                 &system,
@@ -249,8 +252,10 @@ impl<K: BeamElement> Stepper<K> {
     }
 
     fn restart_from_state(&mut self) {
-        if let Method::Radau(radau) = &mut self.method {
-            radau.restart();
+        match &mut self.method {
+            Method::Radau(radau) => radau.restart(),
+            Method::Implicit(alpha) => alpha.restart(),
+            Method::Explicit(_) => {}
         }
         self.previous.clone_from(&self.state);
         self.grid_start = self.state.t;
