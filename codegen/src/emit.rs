@@ -126,6 +126,25 @@ pub fn kernel_body(
     parameter: &ParameterSource,
     state: &dyn Fn(Var) -> TokenStream,
 ) -> TokenStream {
+    kernel_body_with(outputs, parameter, state, None, false)
+}
+
+/// How a prepared kernel reads the coefficient of a state monomial that
+/// depends on the parameters: a sign and the expression of the prepared
+/// value (`c[k]`), registering the coefficient on first sight.
+pub type CoefficientSource<'a> = &'a mut dyn FnMut(&Poly) -> (bool, TokenStream);
+
+/// [`kernel_body`], with every parameter-dependent coefficient of a state
+/// monomial read through `coefficient` (a prepared kernel) when given;
+/// constant coefficients stay literals. With `fresh` the outputs are local
+/// arrays the body writes once: it assigns their entries instead of adding.
+pub fn kernel_body_with(
+    outputs: &[Output],
+    parameter: &ParameterSource,
+    state: &dyn Fn(Var) -> TokenStream,
+    mut coefficient: Option<CoefficientSource<'_>>,
+    fresh: bool,
+) -> TokenStream {
     let state_set = state_set_of(outputs);
     let mut lets = Lets::new();
     let mut params: Vec<TokenStream> = Vec::new();
@@ -191,6 +210,13 @@ pub fn kernel_body(
             let mut terms: Vec<(bool, TokenStream)> = Vec::new();
             for (state_mono, param_poly) in poly.collect(&state_set) {
                 let s = monomial(&mut lets, &state_mono, true);
+                if let Some(prepared) = coefficient.as_mut()
+                    && param_poly.terms().any(|(m, _)| !m.is_one())
+                {
+                    let (negative, c) = prepared(&param_poly);
+                    terms.push((negative, s.map_or(c.clone(), |s| quote!(#c * #s))));
+                    continue;
+                }
                 let mut coefficient = parameter_terms(&mut lets, &param_poly, &mut monomial);
                 match s {
                     None => terms.append(&mut coefficient),
@@ -232,15 +258,27 @@ pub fn kernel_body(
                     );
                     chunk_count += 1;
                     let id = ident(&format!("entry_{chunk_count}"));
-                    params.push(quote! {
-                        let #id = #value;
-                        #slice[#a] += #id;
-                        #slice[#b] += #id;
+                    params.push(if fresh {
+                        quote! {
+                            let #id = #value;
+                            #slice[#a] = #id;
+                            #slice[#b] = #id;
+                        }
+                    } else {
+                        quote! {
+                            let #id = #value;
+                            #slice[#a] += #id;
+                            #slice[#b] += #id;
+                        }
                     });
                 }
                 _ => {
                     let a = Literal::usize_unsuffixed(index);
-                    params.push(quote!(#slice[#a] += #value;));
+                    params.push(if fresh {
+                        quote!(#slice[#a] = #value;)
+                    } else {
+                        quote!(#slice[#a] += #value;)
+                    });
                 }
             }
         }

@@ -342,6 +342,33 @@ pub trait BeamElement {
     /// its tangent (nothing for N = 2).
     fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]);
 
+    /// Number of the strain kernels' prepared coefficients: the values that
+    /// depend on the element's length and section alone, computed once per
+    /// length by [`Self::prepare_strain`] so that
+    /// [`Self::strain_nonlinear_prepared`] evaluates only the state
+    /// polynomials. 0 for a variant without prepared kernels (the linear
+    /// model, the spatial variants): its prepared methods evaluate the
+    /// ordinary kernels from the inputs they are given.
+    const STRAIN_COEFFICIENTS: usize = 0;
+    /// Overwrites `c` (`STRAIN_COEFFICIENTS` entries) with the prepared
+    /// strain coefficients at `e`'s length and section.
+    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
+        let _ = (e, c);
+    }
+    /// [`Self::strain_nonlinear`] from coefficients `c` prepared at `e`'s
+    /// length and section (the same values to round-off; `e` is read only
+    /// by a variant without prepared kernels).
+    fn strain_nonlinear_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) {
+        let _ = c;
+        Self::strain_nonlinear(e, q, r, k);
+    }
+    /// [`Self::strain_nonlinear_residual`] from prepared coefficients (see
+    /// [`Self::strain_nonlinear_prepared`]).
+    fn strain_nonlinear_residual_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) {
+        let _ = c;
+        Self::strain_nonlinear_residual(e, q, r);
+    }
+
     /// Strain energy of the element at `q`.
     fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64;
 
@@ -523,6 +550,23 @@ pub trait StrainModel {
     fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]);
     /// Adds `r_nl(q)` (nothing for N = 2).
     fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]);
+    /// Number of prepared strain coefficients (see
+    /// [`BeamElement::STRAIN_COEFFICIENTS`]; 0 for none).
+    const STRAIN_COEFFICIENTS: usize = 0;
+    /// Overwrites `c` with the prepared strain coefficients at `e`.
+    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
+        let _ = (e, c);
+    }
+    /// [`Self::strain_nonlinear`] from prepared coefficients.
+    fn strain_nonlinear_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) {
+        let _ = c;
+        Self::strain_nonlinear(e, q, r, k);
+    }
+    /// [`Self::strain_nonlinear_residual`] from prepared coefficients.
+    fn strain_nonlinear_residual_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) {
+        let _ = c;
+        Self::strain_nonlinear_residual(e, q, r);
+    }
     /// Strain energy of the element at `q`.
     fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64;
     /// Adds the strain parts of the energy flow: `out[0]` the drive power's

@@ -346,6 +346,384 @@ pub fn end_density_o3(e: &ElementInputs, ei: f64, a: &[f64], out: &mut [f64]) {
         + 2.0 * l_m2_eiz * a4_a5 + 0.5 * l_m2_eiz * a4_p2 + 2.0 * l_m2_eiz * a5_p2;
     out[1] += sum_1 + sum_2;
 }
+/// Number of prepared coefficients of model order 3, small-strain measures: the entries of J = ∂a/∂q that depend on l and every coefficient of the gradient and Hessian in the strain coordinates, functions of l and the section alone.
+pub const COEFFICIENTS_O3: usize = 29;
+/// Overwrites `c` with the coefficients of the prepared kernels of model order 3, small-strain measures, at the element's length and section (`c` holds `COEFFICIENTS_O3`).
+pub fn prepare_o3(e: &ElementInputs, ei: f64, c: &mut [f64]) {
+    assert_eq!(c.len(), 29, "c must hold 29 entries");
+    c.fill(0.0);
+    let l = e.l;
+    let l_m1 = 1.0 / l;
+    let ea = e.section.ea;
+    let l_ea = l * ea;
+    let eiz = ei;
+    let l_m1_eiz = l_m1 * eiz;
+    c[0] += -l_m1;
+    c[1] += 2.3142857142857145 * l_ea;
+    c[2] += -0.2571428571428571 * l_ea;
+    c[3] += 0.12857142857142856 * l_ea;
+    c[4] += -0.02142857142857143 * l_ea;
+    c[5] += -14.4 * l_m1_eiz + 0.7714285714285715 * l_ea;
+    c[6] += 4.2 * l_m1_eiz - 0.08571428571428572 * l_ea;
+    c[7] += -0.6 * l_m1_eiz + 0.04285714285714286 * l_ea;
+    c[8] += -0.6 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[9] += 0.08571428571428572 * l_ea;
+    c[10] += -0.014285714285714285 * l_ea;
+    c[11] += 1.2 * l_m1_eiz - 0.08571428571428572 * l_ea;
+    c[12] += 1.9 * l_m1_eiz + 0.04285714285714286 * l_ea;
+    c[13] += -0.1 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[14] += -3.2 * l_m1_eiz + 0.02857142857142857 * l_ea;
+    c[15] += -0.7 * l_m1_eiz - 0.004761904761904762 * l_ea;
+    c[16] += -0.2 * l_m1_eiz - 0.004761904761904762 * l_ea;
+    c[17] += -0.5142857142857142 * l_ea;
+    c[18] += -0.04285714285714286 * l_ea;
+    c[19] += 8.4 * l_m1_eiz - 0.17142857142857143 * l_ea;
+    c[20] += -1.2 * l_m1_eiz - 0.014285714285714285 * l_ea;
+    c[21] += -0.02857142857142857 * l_ea;
+    c[22] += 3.8 * l_m1_eiz + 0.08571428571428572 * l_ea;
+    c[23] += -0.2 * l_m1_eiz - 0.014285714285714285 * l_ea;
+    c[24] += -1.4 * l_m1_eiz - 0.009523809523809525 * l_ea;
+    c[25] += -28.8 * l_m1_eiz + 1.542857142857143 * l_ea;
+    c[26] += 2.4 * l_m1_eiz - 0.17142857142857143 * l_ea;
+    c[27] += -6.4 * l_m1_eiz + 0.05714285714285714 * l_ea;
+    c[28] += -0.4 * l_m1_eiz - 0.009523809523809525 * l_ea;
+}
+/// Adds the strain residual beyond linear r_nl(q) = Jᵀ g_nl(a) and its tangent Jᵀ H_nl(a) J from coefficients prepared by `prepare_o3` (the same values as the unprepared kernels, to round-off), small-strain measures, model order 3: the Hessian by degree, the gradient from it.
+pub fn nonlinear_prepared_o3(c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) {
+    assert_eq!(c.len(), 29, "c must hold 29 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    assert_eq!(k.len(), 64, "k must hold 64 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut p1 = [0.0; 36];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a4 = a_q4;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a5 = a_q5;
+    p1[0] = c[1] * a0 + c[2] * a1 + c[2] * a4;
+    let entry_1 = c[2] * a0 + c[3] * a1 + c[4] * a4;
+    p1[1] = entry_1;
+    p1[6] = entry_1;
+    let entry_2 = c[5] * a2 + c[6] * a3 + c[6] * a5;
+    p1[2] = entry_2;
+    p1[12] = entry_2;
+    let entry_3 = c[6] * a2 + c[7] * a3 + c[8] * a5;
+    p1[3] = entry_3;
+    p1[18] = entry_3;
+    let entry_4 = c[2] * a0 + c[4] * a1 + c[3] * a4;
+    p1[4] = entry_4;
+    p1[24] = entry_4;
+    let entry_5 = c[6] * a2 + c[8] * a3 + c[7] * a5;
+    p1[5] = entry_5;
+    p1[30] = entry_5;
+    p1[7] = c[3] * a0 + c[9] * a1 + c[10] * a4;
+    let entry_6 = c[11] * a2 + c[12] * a3 + c[13] * a5;
+    p1[8] = entry_6;
+    p1[13] = entry_6;
+    let entry_7 = c[12] * a2 + c[14] * a3 + c[15] * a5;
+    p1[9] = entry_7;
+    p1[19] = entry_7;
+    let entry_8 = c[4] * a0 + c[10] * a1 + c[10] * a4;
+    p1[10] = entry_8;
+    p1[25] = entry_8;
+    let entry_9 = c[13] * a2 + c[15] * a3 + c[16] * a5;
+    p1[11] = entry_9;
+    p1[31] = entry_9;
+    p1[14] = c[5] * a0 + c[11] * a1 + c[11] * a4;
+    let entry_10 = c[6] * a0 + c[12] * a1 + c[13] * a4;
+    p1[15] = entry_10;
+    p1[20] = entry_10;
+    let entry_11 = c[11] * a2 + c[13] * a3 + c[12] * a5;
+    p1[16] = entry_11;
+    p1[26] = entry_11;
+    let entry_12 = c[6] * a0 + c[13] * a1 + c[12] * a4;
+    p1[17] = entry_12;
+    p1[32] = entry_12;
+    p1[21] = c[7] * a0 + c[14] * a1 + c[16] * a4;
+    let entry_13 = c[13] * a2 + c[16] * a3 + c[15] * a5;
+    p1[22] = entry_13;
+    p1[27] = entry_13;
+    let entry_14 = c[8] * a0 + c[15] * a1 + c[15] * a4;
+    p1[23] = entry_14;
+    p1[33] = entry_14;
+    p1[28] = c[3] * a0 + c[10] * a1 + c[9] * a4;
+    let entry_15 = c[12] * a2 + c[15] * a3 + c[14] * a5;
+    p1[29] = entry_15;
+    p1[34] = entry_15;
+    p1[35] = c[7] * a0 + c[16] * a1 + c[14] * a4;
+    let s_0_0 = p1[0];
+    let h_0_0 = 2.0 * s_0_0;
+    let s_0_1 = p1[1];
+    let h_0_1 = 2.0 * s_0_1;
+    let s_0_2 = p1[2];
+    let h_0_2 = 2.0 * s_0_2;
+    let s_0_3 = p1[3];
+    let h_0_3 = 2.0 * s_0_3;
+    let s_0_4 = p1[4];
+    let h_0_4 = 2.0 * s_0_4;
+    let s_0_5 = p1[5];
+    let h_0_5 = 2.0 * s_0_5;
+    let s_1_1 = p1[7];
+    let h_1_1 = 2.0 * s_1_1;
+    let s_1_2 = p1[8];
+    let h_1_2 = 2.0 * s_1_2;
+    let s_1_3 = p1[9];
+    let h_1_3 = 2.0 * s_1_3;
+    let s_1_4 = p1[10];
+    let h_1_4 = 2.0 * s_1_4;
+    let s_1_5 = p1[11];
+    let h_1_5 = 2.0 * s_1_5;
+    let s_2_2 = p1[14];
+    let h_2_2 = 2.0 * s_2_2;
+    let s_2_3 = p1[15];
+    let h_2_3 = 2.0 * s_2_3;
+    let s_2_4 = p1[16];
+    let h_2_4 = 2.0 * s_2_4;
+    let s_2_5 = p1[17];
+    let h_2_5 = 2.0 * s_2_5;
+    let s_3_3 = p1[21];
+    let h_3_3 = 2.0 * s_3_3;
+    let s_3_4 = p1[22];
+    let h_3_4 = 2.0 * s_3_4;
+    let s_3_5 = p1[23];
+    let h_3_5 = 2.0 * s_3_5;
+    let s_4_4 = p1[28];
+    let h_4_4 = 2.0 * s_4_4;
+    let s_4_5 = p1[29];
+    let h_4_5 = 2.0 * s_4_5;
+    let s_5_5 = p1[35];
+    let h_5_5 = 2.0 * s_5_5;
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3 + s_0_4 * a_q4
+        + s_0_5 * a_q5;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3 + s_1_4 * a_q4
+        + s_1_5 * a_q5;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3 + s_2_4 * a_q4
+        + s_2_5 * a_q5;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3 + s_3_4 * a_q4
+        + s_3_5 * a_q5;
+    let g_4 = s_0_4 * a_q0 + s_1_4 * a_q1 + s_2_4 * a_q2 + s_3_4 * a_q3 + s_4_4 * a_q4
+        + s_4_5 * a_q5;
+    let g_5 = s_0_5 * a_q0 + s_1_5 * a_q1 + s_2_5 * a_q2 + s_3_5 * a_q3 + s_4_5 * a_q4
+        + s_5_5 * a_q5;
+    r[0] += c[0] * g_0;
+    r[1] += g_1;
+    r[2] += c[0] * g_2;
+    r[3] += g_3;
+    r[4] += -c[0] * g_0;
+    r[5] += g_4;
+    r[6] += -c[0] * g_2;
+    r[7] += g_5;
+    let hj_0_0 = c[0] * h_0_0;
+    let hj_0_1 = h_0_1;
+    let hj_0_2 = c[0] * h_0_2;
+    let hj_0_3 = h_0_3;
+    let hj_0_4 = -c[0] * h_0_0;
+    let hj_0_5 = h_0_4;
+    let hj_0_6 = -c[0] * h_0_2;
+    let hj_0_7 = h_0_5;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = h_1_1;
+    let hj_1_2 = c[0] * h_1_2;
+    let hj_1_3 = h_1_3;
+    let hj_1_4 = -c[0] * h_0_1;
+    let hj_1_5 = h_1_4;
+    let hj_1_6 = -c[0] * h_1_2;
+    let hj_1_7 = h_1_5;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = h_1_2;
+    let hj_2_2 = c[0] * h_2_2;
+    let hj_2_3 = h_2_3;
+    let hj_2_4 = -c[0] * h_0_2;
+    let hj_2_5 = h_2_4;
+    let hj_2_6 = -c[0] * h_2_2;
+    let hj_2_7 = h_2_5;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = h_1_3;
+    let hj_3_2 = c[0] * h_2_3;
+    let hj_3_3 = h_3_3;
+    let hj_3_4 = -c[0] * h_0_3;
+    let hj_3_5 = h_3_4;
+    let hj_3_6 = -c[0] * h_2_3;
+    let hj_3_7 = h_3_5;
+    let hj_4_0 = c[0] * h_0_4;
+    let hj_4_1 = h_1_4;
+    let hj_4_2 = c[0] * h_2_4;
+    let hj_4_3 = h_3_4;
+    let hj_4_4 = -c[0] * h_0_4;
+    let hj_4_5 = h_4_4;
+    let hj_4_6 = -c[0] * h_2_4;
+    let hj_4_7 = h_4_5;
+    let hj_5_0 = c[0] * h_0_5;
+    let hj_5_1 = h_1_5;
+    let hj_5_2 = c[0] * h_2_5;
+    let hj_5_3 = h_3_5;
+    let hj_5_4 = -c[0] * h_0_5;
+    let hj_5_5 = h_4_5;
+    let hj_5_6 = -c[0] * h_2_5;
+    let hj_5_7 = h_5_5;
+    k[0] += c[0] * hj_0_0;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[8] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[16] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[24] += k_0_3;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[32] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[40] += k_0_5;
+    let k_0_6 = c[0] * hj_0_6;
+    k[6] += k_0_6;
+    k[48] += k_0_6;
+    let k_0_7 = c[0] * hj_0_7;
+    k[7] += k_0_7;
+    k[56] += k_0_7;
+    k[9] += hj_1_1;
+    let k_1_2 = hj_1_2;
+    k[10] += k_1_2;
+    k[17] += k_1_2;
+    let k_1_3 = hj_1_3;
+    k[11] += k_1_3;
+    k[25] += k_1_3;
+    let k_1_4 = hj_1_4;
+    k[12] += k_1_4;
+    k[33] += k_1_4;
+    let k_1_5 = hj_1_5;
+    k[13] += k_1_5;
+    k[41] += k_1_5;
+    let k_1_6 = hj_1_6;
+    k[14] += k_1_6;
+    k[49] += k_1_6;
+    let k_1_7 = hj_1_7;
+    k[15] += k_1_7;
+    k[57] += k_1_7;
+    k[18] += c[0] * hj_2_2;
+    let k_2_3 = c[0] * hj_2_3;
+    k[19] += k_2_3;
+    k[26] += k_2_3;
+    let k_2_4 = c[0] * hj_2_4;
+    k[20] += k_2_4;
+    k[34] += k_2_4;
+    let k_2_5 = c[0] * hj_2_5;
+    k[21] += k_2_5;
+    k[42] += k_2_5;
+    let k_2_6 = c[0] * hj_2_6;
+    k[22] += k_2_6;
+    k[50] += k_2_6;
+    let k_2_7 = c[0] * hj_2_7;
+    k[23] += k_2_7;
+    k[58] += k_2_7;
+    k[27] += hj_3_3;
+    let k_3_4 = hj_3_4;
+    k[28] += k_3_4;
+    k[35] += k_3_4;
+    let k_3_5 = hj_3_5;
+    k[29] += k_3_5;
+    k[43] += k_3_5;
+    let k_3_6 = hj_3_6;
+    k[30] += k_3_6;
+    k[51] += k_3_6;
+    let k_3_7 = hj_3_7;
+    k[31] += k_3_7;
+    k[59] += k_3_7;
+    k[36] += -c[0] * hj_0_4;
+    let k_4_5 = -c[0] * hj_0_5;
+    k[37] += k_4_5;
+    k[44] += k_4_5;
+    let k_4_6 = -c[0] * hj_0_6;
+    k[38] += k_4_6;
+    k[52] += k_4_6;
+    let k_4_7 = -c[0] * hj_0_7;
+    k[39] += k_4_7;
+    k[60] += k_4_7;
+    k[45] += hj_4_5;
+    let k_5_6 = hj_4_6;
+    k[46] += k_5_6;
+    k[53] += k_5_6;
+    let k_5_7 = hj_4_7;
+    k[47] += k_5_7;
+    k[61] += k_5_7;
+    k[54] += -c[0] * hj_2_6;
+    let k_6_7 = -c[0] * hj_2_7;
+    k[55] += k_6_7;
+    k[62] += k_6_7;
+    k[63] += hj_5_7;
+}
+/// Adds the strain residual beyond linear r_nl(q) = Jᵀ g_nl(a) from coefficients prepared by `prepare_o3`, without its tangent, small-strain measures, model order 3.
+pub fn nonlinear_residual_prepared_o3(c: &[f64], q: &[f64], r: &mut [f64]) {
+    assert_eq!(c.len(), 29, "c must hold 29 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut g = [0.0; 6];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a0_a1 = a0 * a1;
+    let a4 = a_q4;
+    let a0_a4 = a0 * a4;
+    let a0_p2 = a0 * a0;
+    let a1_a4 = a1 * a4;
+    let a1_p2 = a1 * a1;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a2_a3 = a2 * a3;
+    let a5 = a_q5;
+    let a2_a5 = a2 * a5;
+    let a2_p2 = a2 * a2;
+    let a3_a5 = a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a4_p2 = a4 * a4;
+    let a5_p2 = a5 * a5;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    let a0_a5 = a0 * a5;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a1_a5 = a1 * a5;
+    let a2_a4 = a2 * a4;
+    let a3_a4 = a3 * a4;
+    let a4_a5 = a4 * a5;
+    g[0] = c[17] * a0_a1 + c[17] * a0_a4 + c[1] * a0_p2 + c[18] * a1_a4 + c[3] * a1_p2
+        + c[19] * a2_a3 + c[19] * a2_a5 + c[5] * a2_p2 + c[20] * a3_a5 + c[7] * a3_p2
+        + c[3] * a4_p2 + c[7] * a5_p2;
+    g[1] = -c[2] * a0_a1 + c[18] * a0_a4 + c[2] * a0_p2 + c[21] * a1_a4 + c[9] * a1_p2
+        + c[22] * a2_a3 + c[23] * a2_a5 + c[11] * a2_p2 + c[24] * a3_a5 + c[14] * a3_p2
+        + c[10] * a4_p2 + c[16] * a5_p2;
+    g[2] = c[25] * a0_a2 + c[19] * a0_a3 + c[19] * a0_a5 + c[26] * a1_a2 + c[22] * a1_a3
+        + c[23] * a1_a5 + c[26] * a2_a4 + c[23] * a3_a4 + c[22] * a4_a5;
+    g[3] = c[19] * a0_a2 - c[11] * a0_a3 + c[20] * a0_a5 + c[22] * a1_a2 + c[27] * a1_a3
+        + c[24] * a1_a5 + c[23] * a2_a4 + c[28] * a3_a4 + c[24] * a4_a5;
+    g[4] = c[18] * a0_a1 - c[2] * a0_a4 + c[2] * a0_p2 + c[21] * a1_a4 + c[10] * a1_p2
+        + c[23] * a2_a3 + c[22] * a2_a5 + c[11] * a2_p2 + c[24] * a3_a5 + c[16] * a3_p2
+        + c[9] * a4_p2 + c[14] * a5_p2;
+    g[5] = c[19] * a0_a2 + c[20] * a0_a3 - c[11] * a0_a5 + c[23] * a1_a2 + c[24] * a1_a3
+        + c[28] * a1_a5 + c[22] * a2_a4 + c[24] * a3_a4 + c[27] * a4_a5;
+    r[0] += c[0] * g[0];
+    r[1] += g[1];
+    r[2] += c[0] * g[2];
+    r[3] += g[3];
+    r[4] += -c[0] * g[0];
+    r[5] += g[4];
+    r[6] += -c[0] * g[2];
+    r[7] += g[5];
+}
 /// Strain energy V(a) of the element in its strain coordinates a, small-strain measures, model order 4.
 pub fn energy_o4(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {
     assert_eq!(a.len(), 6, "a must hold 6 entries");
@@ -1348,6 +1726,690 @@ pub fn end_density_o4(e: &ElementInputs, ei: f64, a: &[f64], out: &mut [f64]) {
         + (-6.0 * l_m2_eiz + 0.5 * ea) * a4_p3_a5 + (-l_m2_eiz + 0.125 * ea) * a4_p4
         + 2.0 * l_m2_eiz * a5_p2 + (-4.0 * l_m2_eiz + 0.125 * ea) * a5_p4;
     out[1] += sum_1 + sum_2 + sum_3 + sum_4 + sum_5;
+}
+/// Number of prepared coefficients of model order 4, small-strain measures: the entries of J = ∂a/∂q that depend on l and every coefficient of the gradient and Hessian in the strain coordinates, functions of l and the section alone.
+pub const COEFFICIENTS_O4: usize = 122;
+/// Overwrites `c` with the coefficients of the prepared kernels of model order 4, small-strain measures, at the element's length and section (`c` holds `COEFFICIENTS_O4`).
+pub fn prepare_o4(e: &ElementInputs, ei: f64, c: &mut [f64]) {
+    assert_eq!(c.len(), 122, "c must hold 122 entries");
+    c.fill(0.0);
+    let l = e.l;
+    let l_m1 = 1.0 / l;
+    let ea = e.section.ea;
+    let l_ea = l * ea;
+    let eiz = ei;
+    let l_m1_eiz = l_m1 * eiz;
+    c[0] += -l_m1;
+    c[1] += 2.3142857142857145 * l_ea;
+    c[2] += -0.2571428571428571 * l_ea;
+    c[3] += 0.12857142857142856 * l_ea;
+    c[4] += -0.02142857142857143 * l_ea;
+    c[5] += -14.4 * l_m1_eiz + 0.7714285714285715 * l_ea;
+    c[6] += 4.2 * l_m1_eiz - 0.08571428571428572 * l_ea;
+    c[7] += -0.6 * l_m1_eiz + 0.04285714285714286 * l_ea;
+    c[8] += -0.6 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[9] += 0.08571428571428572 * l_ea;
+    c[10] += -0.014285714285714285 * l_ea;
+    c[11] += 1.2 * l_m1_eiz - 0.08571428571428572 * l_ea;
+    c[12] += 1.9 * l_m1_eiz + 0.04285714285714286 * l_ea;
+    c[13] += -0.1 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[14] += -3.2 * l_m1_eiz + 0.02857142857142857 * l_ea;
+    c[15] += -0.7 * l_m1_eiz - 0.004761904761904762 * l_ea;
+    c[16] += -0.2 * l_m1_eiz - 0.004761904761904762 * l_ea;
+    c[17] += 1.0285714285714285 * l_ea;
+    c[18] += 0.04285714285714286 * l_ea;
+    c[19] += 0.6857142857142857 * l_m1_eiz - 0.08571428571428572 * l_ea;
+    c[20] += 4.114285714285714 * l_m1_eiz + 0.34285714285714286 * l_ea;
+    c[21] += -0.34285714285714286 * l_m1_eiz;
+    c[22] += -0.5714285714285714 * l_m1_eiz + 0.014285714285714285 * l_ea;
+    c[23] += -0.007142857142857143 * l_ea;
+    c[24] += 0.0035714285714285713 * l_ea;
+    c[25] += 1.2571428571428571 * l_m1_eiz + 0.02857142857142857 * l_ea;
+    c[26] += 0.05714285714285714 * l_m1_eiz;
+    c[27] += -2.057142857142857 * l_m1_eiz - 0.04285714285714286 * l_ea;
+    c[28] += -0.1619047619047619 * l_m1_eiz - 0.002380952380952381 * l_ea;
+    c[29] += -1.180952380952381 * l_m1_eiz + 0.0011904761904761906 * l_ea;
+    c[30] += 0.08571428571428572 * l_m1_eiz - 0.0011904761904761906 * l_ea;
+    c[31] += 8.228571428571428 * l_m1_eiz + 0.6857142857142857 * l_ea;
+    c[32] += -4.114285714285714 * l_m1_eiz - 0.08571428571428572 * l_ea;
+    c[33] += -1.1428571428571428 * l_m1_eiz + 0.02857142857142857 * l_ea;
+    c[34] += -2.361904761904762 * l_m1_eiz + 0.002380952380952381 * l_ea;
+    c[35] += 0.17142857142857143 * l_m1_eiz - 0.002380952380952381 * l_ea;
+    c[36] += 0.02857142857142857 * l_ea;
+    c[37] += 0.8380952380952381 * l_m1_eiz + 0.002380952380952381 * l_ea;
+    c[38] += 0.7047619047619048 * l_m1_eiz - 0.002380952380952381 * l_ea;
+    c[39] += -0.33015873015873015 * l_m1_eiz - 0.002380952380952381 * l_ea;
+    c[40] += 0.8126984126984127 * l_m1_eiz + 0.009523809523809525 * l_ea;
+    c[41] += 0.002380952380952381 * l_ea;
+    c[42] += -0.12063492063492064 * l_m1_eiz + 0.0007936507936507937 * l_ea;
+    c[43] += 1.2571428571428571 * l_m1_eiz;
+    c[44] += -0.42857142857142855 * l_m1_eiz - 0.002380952380952381 * l_ea;
+    c[45] += 1.6253968253968254 * l_m1_eiz + 0.01904761904761905 * l_ea;
+    c[46] += 0.7365079365079366 * l_m1_eiz - 0.002380952380952381 * l_ea;
+    c[47] += 0.15873015873015872 * l_m1_eiz + 0.0015873015873015873 * l_ea;
+    c[48] += 0.004761904761904762 * l_ea;
+    c[49] += 0.6285714285714286 * l_m1_eiz;
+    c[50] += 0.3682539682539683 * l_m1_eiz - 0.0011904761904761906 * l_ea;
+    c[51] += -0.24126984126984127 * l_m1_eiz + 0.0015873015873015873 * l_ea;
+    c[52] += 10.285714285714286 * l_m1_eiz - 0.2571428571428571 * l_ea;
+    c[53] += -24.685714285714287 * l_m1_eiz + 1.0285714285714285 * l_ea;
+    c[54] += -1.1428571428571428 * l_m1_eiz;
+    c[55] += -1.3714285714285714 * l_m1_eiz + 0.04285714285714286 * l_ea;
+    c[56] += 0.34285714285714286 * l_m1_eiz - 0.04285714285714286 * l_ea;
+    c[57] += 0.41904761904761906 * l_m1_eiz + 0.0011904761904761906 * l_ea;
+    c[58] += -2.742857142857143 * l_m1_eiz + 0.08571428571428572 * l_ea;
+    c[59] += 5.142857142857143 * l_m1_eiz - 0.12857142857142856 * l_ea;
+    c[60] += 0.3047619047619048 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[61] += 2.2857142857142856 * l_m1_eiz + 0.0035714285714285713 * l_ea;
+    c[62] += 0.3523809523809524 * l_m1_eiz - 0.0011904761904761906 * l_ea;
+    c[63] += 0.1523809523809524 * l_m1_eiz - 0.0035714285714285713 * l_ea;
+    c[64] += 4.571428571428571 * l_m1_eiz + 0.007142857142857143 * l_ea;
+    c[65] += -1.2190476190476192 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[66] += -4.876190476190477 * l_m1_eiz + 0.02857142857142857 * l_ea;
+    c[67] += -0.0761904761904762 * l_m1_eiz + 0.002380952380952381 * l_ea;
+    c[68] += -0.17142857142857143 * l_m1_eiz;
+    c[69] += -0.16507936507936508 * l_m1_eiz - 0.0011904761904761906 * l_ea;
+    c[70] += -0.5714285714285714 * l_m1_eiz;
+    c[71] += -0.1523809523809524 * l_m1_eiz + 0.004761904761904762 * l_ea;
+    c[72] += -0.6095238095238096 * l_m1_eiz - 0.0035714285714285713 * l_ea;
+    c[73] += -0.5142857142857142 * l_ea;
+    c[74] += 2.057142857142857 * l_m1_eiz - 0.2571428571428571 * l_ea;
+    c[75] += 12.342857142857143 * l_m1_eiz + 1.0285714285714285 * l_ea;
+    c[76] += -1.0285714285714285 * l_m1_eiz;
+    c[77] += -1.7142857142857142 * l_m1_eiz + 0.04285714285714286 * l_ea;
+    c[78] += -0.38571428571428573 * l_ea;
+    c[79] += 3.7714285714285714 * l_m1_eiz + 0.08571428571428572 * l_ea;
+    c[80] += -6.171428571428572 * l_m1_eiz - 0.12857142857142856 * l_ea;
+    c[81] += -0.4857142857142857 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[82] += -3.5428571428571427 * l_m1_eiz + 0.0035714285714285713 * l_ea;
+    c[83] += -0.010714285714285714 * l_ea;
+    c[84] += 0.2571428571428571 * l_m1_eiz - 0.0035714285714285713 * l_ea;
+    c[85] += 8.4 * l_m1_eiz - 0.17142857142857143 * l_ea;
+    c[86] += -1.2 * l_m1_eiz - 0.014285714285714285 * l_ea;
+    c[87] += 2.5142857142857142 * l_m1_eiz + 0.007142857142857143 * l_ea;
+    c[88] += 2.1142857142857143 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[89] += -0.9904761904761905 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[90] += 2.4380952380952383 * l_m1_eiz + 0.02857142857142857 * l_ea;
+    c[91] += -0.3619047619047619 * l_m1_eiz + 0.002380952380952381 * l_ea;
+    c[92] += 3.8 * l_m1_eiz + 0.08571428571428572 * l_ea;
+    c[93] += -1.2857142857142858 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[94] += -0.2 * l_m1_eiz - 0.014285714285714285 * l_ea;
+    c[95] += 1.8857142857142857 * l_m1_eiz;
+    c[96] += 0.47619047619047616 * l_m1_eiz + 0.004761904761904762 * l_ea;
+    c[97] += -1.4 * l_m1_eiz - 0.009523809523809525 * l_ea;
+    c[98] += 1.1047619047619048 * l_m1_eiz - 0.0035714285714285713 * l_ea;
+    c[99] += -12.342857142857143 * l_m1_eiz - 0.2571428571428571 * l_ea;
+    c[100] += -28.8 * l_m1_eiz + 1.542857142857143 * l_ea;
+    c[101] += 1.0285714285714285 * l_m1_eiz - 0.12857142857142856 * l_ea;
+    c[102] += 2.4 * l_m1_eiz - 0.17142857142857143 * l_ea;
+    c[103] += 3.7714285714285714 * l_m1_eiz;
+    c[104] += 1.2571428571428571 * l_m1_eiz + 0.0035714285714285713 * l_ea;
+    c[105] += 1.0571428571428572 * l_m1_eiz - 0.0035714285714285713 * l_ea;
+    c[106] += -3.4285714285714284 * l_m1_eiz;
+    c[107] += -4.114285714285714 * l_m1_eiz + 0.12857142857142856 * l_ea;
+    c[108] += 15.428571428571429 * l_m1_eiz - 0.38571428571428573 * l_ea;
+    c[109] += 0.45714285714285713 * l_m1_eiz - 0.010714285714285714 * l_ea;
+    c[110] += -7.085714285714285 * l_m1_eiz + 0.007142857142857143 * l_ea;
+    c[111] += 0.5142857142857142 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[112] += -0.5142857142857142 * l_m1_eiz;
+    c[113] += -6.4 * l_m1_eiz + 0.05714285714285714 * l_ea;
+    c[114] += 2.2095238095238097 * l_m1_eiz - 0.007142857142857143 * l_ea;
+    c[115] += -0.49523809523809526 * l_m1_eiz - 0.0035714285714285713 * l_ea;
+    c[116] += 0.9142857142857143 * l_m1_eiz - 0.02142857142857143 * l_ea;
+    c[117] += 6.857142857142857 * l_m1_eiz + 0.010714285714285714 * l_ea;
+    c[118] += -1.7142857142857142 * l_m1_eiz;
+    c[119] += -0.4 * l_m1_eiz - 0.009523809523809525 * l_ea;
+    c[120] += -0.22857142857142856 * l_m1_eiz + 0.007142857142857143 * l_ea;
+    c[121] += -1.8285714285714285 * l_m1_eiz - 0.010714285714285714 * l_ea;
+}
+/// Adds the strain residual beyond linear r_nl(q) = Jᵀ g_nl(a) and its tangent Jᵀ H_nl(a) J from coefficients prepared by `prepare_o4` (the same values as the unprepared kernels, to round-off), small-strain measures, model order 4: the Hessian by degree, the gradient from it.
+pub fn nonlinear_prepared_o4(c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) {
+    assert_eq!(c.len(), 122, "c must hold 122 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    assert_eq!(k.len(), 64, "k must hold 64 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut p1 = [0.0; 36];
+    let mut p2 = [0.0; 36];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a4 = a_q4;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a5 = a_q5;
+    let a0_a1 = a0 * a1;
+    let a0_a4 = a0 * a4;
+    let a0_p2 = a0 * a0;
+    let a1_p2 = a1 * a1;
+    let a2_a3 = a2 * a3;
+    let a2_a5 = a2 * a5;
+    let a2_p2 = a2 * a2;
+    let a3_a5 = a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a4_p2 = a4 * a4;
+    let a5_p2 = a5 * a5;
+    let a1_a4 = a1 * a4;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    let a0_a5 = a0 * a5;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a1_a5 = a1 * a5;
+    let a2_a4 = a2 * a4;
+    let a3_a4 = a3 * a4;
+    let a4_a5 = a4 * a5;
+    p1[0] = c[1] * a0 + c[2] * a1 + c[2] * a4;
+    let entry_1 = c[2] * a0 + c[3] * a1 + c[4] * a4;
+    p1[1] = entry_1;
+    p1[6] = entry_1;
+    let entry_2 = c[5] * a2 + c[6] * a3 + c[6] * a5;
+    p1[2] = entry_2;
+    p1[12] = entry_2;
+    let entry_3 = c[6] * a2 + c[7] * a3 + c[8] * a5;
+    p1[3] = entry_3;
+    p1[18] = entry_3;
+    let entry_4 = c[2] * a0 + c[4] * a1 + c[3] * a4;
+    p1[4] = entry_4;
+    p1[24] = entry_4;
+    let entry_5 = c[6] * a2 + c[8] * a3 + c[7] * a5;
+    p1[5] = entry_5;
+    p1[30] = entry_5;
+    p1[7] = c[3] * a0 + c[9] * a1 + c[10] * a4;
+    let entry_6 = c[11] * a2 + c[12] * a3 + c[13] * a5;
+    p1[8] = entry_6;
+    p1[13] = entry_6;
+    let entry_7 = c[12] * a2 + c[14] * a3 + c[15] * a5;
+    p1[9] = entry_7;
+    p1[19] = entry_7;
+    let entry_8 = c[4] * a0 + c[10] * a1 + c[10] * a4;
+    p1[10] = entry_8;
+    p1[25] = entry_8;
+    let entry_9 = c[13] * a2 + c[15] * a3 + c[16] * a5;
+    p1[11] = entry_9;
+    p1[31] = entry_9;
+    p1[14] = c[5] * a0 + c[11] * a1 + c[11] * a4;
+    let entry_10 = c[6] * a0 + c[12] * a1 + c[13] * a4;
+    p1[15] = entry_10;
+    p1[20] = entry_10;
+    let entry_11 = c[11] * a2 + c[13] * a3 + c[12] * a5;
+    p1[16] = entry_11;
+    p1[26] = entry_11;
+    let entry_12 = c[6] * a0 + c[13] * a1 + c[12] * a4;
+    p1[17] = entry_12;
+    p1[32] = entry_12;
+    p1[21] = c[7] * a0 + c[14] * a1 + c[16] * a4;
+    let entry_13 = c[13] * a2 + c[16] * a3 + c[15] * a5;
+    p1[22] = entry_13;
+    p1[27] = entry_13;
+    let entry_14 = c[8] * a0 + c[15] * a1 + c[15] * a4;
+    p1[23] = entry_14;
+    p1[33] = entry_14;
+    p1[28] = c[3] * a0 + c[10] * a1 + c[9] * a4;
+    let entry_15 = c[12] * a2 + c[15] * a3 + c[14] * a5;
+    p1[29] = entry_15;
+    p1[34] = entry_15;
+    p1[35] = c[7] * a0 + c[16] * a1 + c[14] * a4;
+    p2[0] = c[2] * a0_a1 + c[2] * a0_a4 + c[17] * a0_p2 + c[18] * a1_p2 + c[19] * a2_a3
+        + c[19] * a2_a5 + c[20] * a2_p2 + c[21] * a3_a5 + c[22] * a3_p2 + c[18] * a4_p2
+        + c[22] * a5_p2;
+    let entry_16 = c[9] * a0_a1 - c[3] * a0_p2 + c[23] * a1_a4 + c[24] * a1_p2
+        + c[25] * a2_a3 + c[26] * a2_a5 + c[27] * a2_p2 + c[28] * a3_a5 + c[29] * a3_p2
+        - c[24] * a4_p2 + c[30] * a5_p2;
+    p2[1] = entry_16;
+    p2[6] = entry_16;
+    let entry_17 = c[31] * a0_a2 + c[19] * a0_a3 + c[19] * a0_a5 + c[32] * a1_a2
+        + c[25] * a1_a3 + c[26] * a1_a5 + c[32] * a2_a4 + c[26] * a3_a4 + c[25] * a4_a5;
+    p2[2] = entry_17;
+    p2[12] = entry_17;
+    let entry_18 = c[19] * a0_a2 + c[33] * a0_a3 + c[21] * a0_a5 + c[25] * a1_a2
+        + c[34] * a1_a3 + c[28] * a1_a5 + c[26] * a2_a4 + c[35] * a3_a4 + c[28] * a4_a5;
+    p2[3] = entry_18;
+    p2[18] = entry_18;
+    let entry_19 = c[9] * a0_a4 - c[3] * a0_p2 + c[23] * a1_a4 - c[24] * a1_p2
+        + c[26] * a2_a3 + c[25] * a2_a5 + c[27] * a2_p2 + c[28] * a3_a5 + c[30] * a3_p2
+        + c[24] * a4_p2 + c[29] * a5_p2;
+    p2[4] = entry_19;
+    p2[24] = entry_19;
+    let entry_20 = c[19] * a0_a2 + c[21] * a0_a3 + c[33] * a0_a5 + c[26] * a1_a2
+        + c[28] * a1_a3 + c[35] * a1_a5 + c[25] * a2_a4 + c[28] * a3_a4 + c[34] * a4_a5;
+    p2[5] = entry_20;
+    p2[30] = entry_20;
+    p2[7] = -c[23] * a0_a1 + c[23] * a0_a4 + c[18] * a0_p2 + c[23] * a1_a4
+        + c[36] * a1_p2 + c[37] * a2_a3 + c[38] * a2_a5 + c[22] * a2_p2 + c[39] * a3_a5
+        + c[40] * a3_p2 + c[41] * a4_p2 + c[42] * a5_p2;
+    let entry_21 = c[32] * a0_a2 + c[25] * a0_a3 + c[26] * a0_a5 + c[33] * a1_a2
+        + c[37] * a1_a3 + c[38] * a1_a5 + c[43] * a2_a4 + c[44] * a3_a4 + c[44] * a4_a5;
+    p2[8] = entry_21;
+    p2[13] = entry_21;
+    let entry_22 = c[25] * a0_a2 + c[34] * a0_a3 + c[28] * a0_a5 + c[37] * a1_a2
+        + c[45] * a1_a3 + c[39] * a1_a5 + c[44] * a2_a4 + c[46] * a3_a4 + c[47] * a4_a5;
+    p2[9] = entry_22;
+    p2[19] = entry_22;
+    let entry_23 = c[23] * a0_a1 + c[23] * a0_a4 + c[48] * a1_a4 - c[24] * a1_p2
+        + c[44] * a2_a3 + c[44] * a2_a5 + c[49] * a2_p2 + c[47] * a3_a5 + c[50] * a3_p2
+        - c[24] * a4_p2 + c[50] * a5_p2;
+    p2[10] = entry_23;
+    p2[25] = entry_23;
+    let entry_24 = c[26] * a0_a2 + c[28] * a0_a3 + c[35] * a0_a5 + c[38] * a1_a2
+        + c[39] * a1_a3 + c[51] * a1_a5 + c[44] * a2_a4 + c[47] * a3_a4 + c[46] * a4_a5;
+    p2[11] = entry_24;
+    p2[31] = entry_24;
+    p2[14] = c[32] * a0_a1 + c[32] * a0_a4 + c[20] * a0_p2 + c[43] * a1_a4
+        + c[22] * a1_p2 + c[52] * a2_a3 + c[52] * a2_a5 + c[53] * a2_p2 + c[54] * a3_a5
+        + c[55] * a3_p2 + c[22] * a4_p2 + c[55] * a5_p2;
+    let entry_25 = c[25] * a0_a1 + c[26] * a0_a4 + c[56] * a0_p2 + c[44] * a1_a4
+        + c[57] * a1_p2 + c[58] * a2_a3 + c[54] * a2_a5 + c[59] * a2_p2 + c[60] * a3_a5
+        + c[61] * a3_p2 + c[62] * a4_p2 + c[63] * a5_p2;
+    p2[15] = entry_25;
+    p2[20] = entry_25;
+    let entry_26 = c[32] * a0_a2 + c[26] * a0_a3 + c[25] * a0_a5 + c[43] * a1_a2
+        + c[44] * a1_a3 + c[44] * a1_a5 + c[33] * a2_a4 + c[38] * a3_a4 + c[37] * a4_a5;
+    p2[16] = entry_26;
+    p2[26] = entry_26;
+    let entry_27 = c[26] * a0_a1 + c[25] * a0_a4 + c[56] * a0_p2 + c[44] * a1_a4
+        + c[62] * a1_p2 + c[54] * a2_a3 + c[58] * a2_a5 + c[59] * a2_p2 + c[60] * a3_a5
+        + c[63] * a3_p2 + c[57] * a4_p2 + c[61] * a5_p2;
+    p2[17] = entry_27;
+    p2[32] = entry_27;
+    p2[21] = c[34] * a0_a1 + c[35] * a0_a4 + c[22] * a0_p2 + c[46] * a1_a4
+        + c[40] * a1_p2 + c[64] * a2_a3 + c[60] * a2_a5 + c[55] * a2_p2 + c[65] * a3_a5
+        + c[66] * a3_p2 + c[42] * a4_p2 + c[67] * a5_p2;
+    let entry_28 = c[26] * a0_a2 + c[35] * a0_a3 + c[28] * a0_a5 + c[44] * a1_a2
+        + c[46] * a1_a3 + c[47] * a1_a5 + c[38] * a2_a4 + c[51] * a3_a4 + c[39] * a4_a5;
+    p2[22] = entry_28;
+    p2[27] = entry_28;
+    let entry_29 = c[28] * a0_a1 + c[28] * a0_a4 + c[68] * a0_p2 + c[47] * a1_a4
+        + c[69] * a1_p2 + c[60] * a2_a3 + c[60] * a2_a5 + c[70] * a2_p2 + c[71] * a3_a5
+        + c[72] * a3_p2 + c[69] * a4_p2 + c[72] * a5_p2;
+    p2[23] = entry_29;
+    p2[33] = entry_29;
+    p2[28] = c[23] * a0_a1 - c[23] * a0_a4 + c[18] * a0_p2 + c[23] * a1_a4
+        + c[41] * a1_p2 + c[38] * a2_a3 + c[37] * a2_a5 + c[22] * a2_p2 + c[39] * a3_a5
+        + c[42] * a3_p2 + c[36] * a4_p2 + c[40] * a5_p2;
+    let entry_30 = c[25] * a0_a2 + c[28] * a0_a3 + c[34] * a0_a5 + c[44] * a1_a2
+        + c[47] * a1_a3 + c[46] * a1_a5 + c[37] * a2_a4 + c[39] * a3_a4 + c[45] * a4_a5;
+    p2[29] = entry_30;
+    p2[34] = entry_30;
+    p2[35] = c[35] * a0_a1 + c[34] * a0_a4 + c[22] * a0_p2 + c[46] * a1_a4
+        + c[42] * a1_p2 + c[60] * a2_a3 + c[64] * a2_a5 + c[55] * a2_p2 + c[65] * a3_a5
+        + c[67] * a3_p2 + c[40] * a4_p2 + c[66] * a5_p2;
+    let s_0_0 = p1[0] + p2[0];
+    let h_0_0 = 2.0 * s_0_0 + p2[0];
+    let s_0_1 = p1[1] + p2[1];
+    let h_0_1 = 2.0 * s_0_1 + p2[1];
+    let s_0_2 = p1[2] + p2[2];
+    let h_0_2 = 2.0 * s_0_2 + p2[2];
+    let s_0_3 = p1[3] + p2[3];
+    let h_0_3 = 2.0 * s_0_3 + p2[3];
+    let s_0_4 = p1[4] + p2[4];
+    let h_0_4 = 2.0 * s_0_4 + p2[4];
+    let s_0_5 = p1[5] + p2[5];
+    let h_0_5 = 2.0 * s_0_5 + p2[5];
+    let s_1_1 = p1[7] + p2[7];
+    let h_1_1 = 2.0 * s_1_1 + p2[7];
+    let s_1_2 = p1[8] + p2[8];
+    let h_1_2 = 2.0 * s_1_2 + p2[8];
+    let s_1_3 = p1[9] + p2[9];
+    let h_1_3 = 2.0 * s_1_3 + p2[9];
+    let s_1_4 = p1[10] + p2[10];
+    let h_1_4 = 2.0 * s_1_4 + p2[10];
+    let s_1_5 = p1[11] + p2[11];
+    let h_1_5 = 2.0 * s_1_5 + p2[11];
+    let s_2_2 = p1[14] + p2[14];
+    let h_2_2 = 2.0 * s_2_2 + p2[14];
+    let s_2_3 = p1[15] + p2[15];
+    let h_2_3 = 2.0 * s_2_3 + p2[15];
+    let s_2_4 = p1[16] + p2[16];
+    let h_2_4 = 2.0 * s_2_4 + p2[16];
+    let s_2_5 = p1[17] + p2[17];
+    let h_2_5 = 2.0 * s_2_5 + p2[17];
+    let s_3_3 = p1[21] + p2[21];
+    let h_3_3 = 2.0 * s_3_3 + p2[21];
+    let s_3_4 = p1[22] + p2[22];
+    let h_3_4 = 2.0 * s_3_4 + p2[22];
+    let s_3_5 = p1[23] + p2[23];
+    let h_3_5 = 2.0 * s_3_5 + p2[23];
+    let s_4_4 = p1[28] + p2[28];
+    let h_4_4 = 2.0 * s_4_4 + p2[28];
+    let s_4_5 = p1[29] + p2[29];
+    let h_4_5 = 2.0 * s_4_5 + p2[29];
+    let s_5_5 = p1[35] + p2[35];
+    let h_5_5 = 2.0 * s_5_5 + p2[35];
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3 + s_0_4 * a_q4
+        + s_0_5 * a_q5;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3 + s_1_4 * a_q4
+        + s_1_5 * a_q5;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3 + s_2_4 * a_q4
+        + s_2_5 * a_q5;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3 + s_3_4 * a_q4
+        + s_3_5 * a_q5;
+    let g_4 = s_0_4 * a_q0 + s_1_4 * a_q1 + s_2_4 * a_q2 + s_3_4 * a_q3 + s_4_4 * a_q4
+        + s_4_5 * a_q5;
+    let g_5 = s_0_5 * a_q0 + s_1_5 * a_q1 + s_2_5 * a_q2 + s_3_5 * a_q3 + s_4_5 * a_q4
+        + s_5_5 * a_q5;
+    r[0] += c[0] * g_0;
+    r[1] += g_1;
+    r[2] += c[0] * g_2;
+    r[3] += g_3;
+    r[4] += -c[0] * g_0;
+    r[5] += g_4;
+    r[6] += -c[0] * g_2;
+    r[7] += g_5;
+    let hj_0_0 = c[0] * h_0_0;
+    let hj_0_1 = h_0_1;
+    let hj_0_2 = c[0] * h_0_2;
+    let hj_0_3 = h_0_3;
+    let hj_0_4 = -c[0] * h_0_0;
+    let hj_0_5 = h_0_4;
+    let hj_0_6 = -c[0] * h_0_2;
+    let hj_0_7 = h_0_5;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = h_1_1;
+    let hj_1_2 = c[0] * h_1_2;
+    let hj_1_3 = h_1_3;
+    let hj_1_4 = -c[0] * h_0_1;
+    let hj_1_5 = h_1_4;
+    let hj_1_6 = -c[0] * h_1_2;
+    let hj_1_7 = h_1_5;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = h_1_2;
+    let hj_2_2 = c[0] * h_2_2;
+    let hj_2_3 = h_2_3;
+    let hj_2_4 = -c[0] * h_0_2;
+    let hj_2_5 = h_2_4;
+    let hj_2_6 = -c[0] * h_2_2;
+    let hj_2_7 = h_2_5;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = h_1_3;
+    let hj_3_2 = c[0] * h_2_3;
+    let hj_3_3 = h_3_3;
+    let hj_3_4 = -c[0] * h_0_3;
+    let hj_3_5 = h_3_4;
+    let hj_3_6 = -c[0] * h_2_3;
+    let hj_3_7 = h_3_5;
+    let hj_4_0 = c[0] * h_0_4;
+    let hj_4_1 = h_1_4;
+    let hj_4_2 = c[0] * h_2_4;
+    let hj_4_3 = h_3_4;
+    let hj_4_4 = -c[0] * h_0_4;
+    let hj_4_5 = h_4_4;
+    let hj_4_6 = -c[0] * h_2_4;
+    let hj_4_7 = h_4_5;
+    let hj_5_0 = c[0] * h_0_5;
+    let hj_5_1 = h_1_5;
+    let hj_5_2 = c[0] * h_2_5;
+    let hj_5_3 = h_3_5;
+    let hj_5_4 = -c[0] * h_0_5;
+    let hj_5_5 = h_4_5;
+    let hj_5_6 = -c[0] * h_2_5;
+    let hj_5_7 = h_5_5;
+    k[0] += c[0] * hj_0_0;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[8] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[16] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[24] += k_0_3;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[32] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[40] += k_0_5;
+    let k_0_6 = c[0] * hj_0_6;
+    k[6] += k_0_6;
+    k[48] += k_0_6;
+    let k_0_7 = c[0] * hj_0_7;
+    k[7] += k_0_7;
+    k[56] += k_0_7;
+    k[9] += hj_1_1;
+    let k_1_2 = hj_1_2;
+    k[10] += k_1_2;
+    k[17] += k_1_2;
+    let k_1_3 = hj_1_3;
+    k[11] += k_1_3;
+    k[25] += k_1_3;
+    let k_1_4 = hj_1_4;
+    k[12] += k_1_4;
+    k[33] += k_1_4;
+    let k_1_5 = hj_1_5;
+    k[13] += k_1_5;
+    k[41] += k_1_5;
+    let k_1_6 = hj_1_6;
+    k[14] += k_1_6;
+    k[49] += k_1_6;
+    let k_1_7 = hj_1_7;
+    k[15] += k_1_7;
+    k[57] += k_1_7;
+    k[18] += c[0] * hj_2_2;
+    let k_2_3 = c[0] * hj_2_3;
+    k[19] += k_2_3;
+    k[26] += k_2_3;
+    let k_2_4 = c[0] * hj_2_4;
+    k[20] += k_2_4;
+    k[34] += k_2_4;
+    let k_2_5 = c[0] * hj_2_5;
+    k[21] += k_2_5;
+    k[42] += k_2_5;
+    let k_2_6 = c[0] * hj_2_6;
+    k[22] += k_2_6;
+    k[50] += k_2_6;
+    let k_2_7 = c[0] * hj_2_7;
+    k[23] += k_2_7;
+    k[58] += k_2_7;
+    k[27] += hj_3_3;
+    let k_3_4 = hj_3_4;
+    k[28] += k_3_4;
+    k[35] += k_3_4;
+    let k_3_5 = hj_3_5;
+    k[29] += k_3_5;
+    k[43] += k_3_5;
+    let k_3_6 = hj_3_6;
+    k[30] += k_3_6;
+    k[51] += k_3_6;
+    let k_3_7 = hj_3_7;
+    k[31] += k_3_7;
+    k[59] += k_3_7;
+    k[36] += -c[0] * hj_0_4;
+    let k_4_5 = -c[0] * hj_0_5;
+    k[37] += k_4_5;
+    k[44] += k_4_5;
+    let k_4_6 = -c[0] * hj_0_6;
+    k[38] += k_4_6;
+    k[52] += k_4_6;
+    let k_4_7 = -c[0] * hj_0_7;
+    k[39] += k_4_7;
+    k[60] += k_4_7;
+    k[45] += hj_4_5;
+    let k_5_6 = hj_4_6;
+    k[46] += k_5_6;
+    k[53] += k_5_6;
+    let k_5_7 = hj_4_7;
+    k[47] += k_5_7;
+    k[61] += k_5_7;
+    k[54] += -c[0] * hj_2_6;
+    let k_6_7 = -c[0] * hj_2_7;
+    k[55] += k_6_7;
+    k[62] += k_6_7;
+    k[63] += hj_5_7;
+}
+/// Adds the strain residual beyond linear r_nl(q) = Jᵀ g_nl(a) from coefficients prepared by `prepare_o4`, without its tangent, small-strain measures, model order 4.
+pub fn nonlinear_residual_prepared_o4(c: &[f64], q: &[f64], r: &mut [f64]) {
+    assert_eq!(c.len(), 122, "c must hold 122 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut g = [0.0; 6];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a0_a1 = a0 * a1;
+    let a1_p2 = a1 * a1;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a0_a2 = a0 * a2;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a5 = a_q5;
+    let a0_a2_a5 = a0_a2 * a5;
+    let a2_p2 = a2 * a2;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a0_a3 = a0 * a3;
+    let a0_a3_a5 = a0_a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a4 = a_q4;
+    let a0_a4 = a0 * a4;
+    let a4_p2 = a4 * a4;
+    let a0_a4_p2 = a0 * a4_p2;
+    let a5_p2 = a5 * a5;
+    let a0_a5_p2 = a0 * a5_p2;
+    let a0_p2 = a0 * a0;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a4 = a0_p2 * a4;
+    let a0_p3 = a0_p2 * a0;
+    let a1_a2 = a1 * a2;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_a2_a5 = a1_a2 * a5;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a3 = a1 * a3;
+    let a1_a3_a5 = a1_a3 * a5;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_a4 = a1 * a4;
+    let a1_a4_p2 = a1 * a4_p2;
+    let a1_a5_p2 = a1 * a5_p2;
+    let a1_p2_a4 = a1_p2 * a4;
+    let a1_p3 = a1_p2 * a1;
+    let a2_a3 = a2 * a3;
+    let a2_a3_a4 = a2_a3 * a4;
+    let a2_a4 = a2 * a4;
+    let a2_a4_a5 = a2_a4 * a5;
+    let a2_a5 = a2 * a5;
+    let a2_p2_a4 = a2_p2 * a4;
+    let a3_a4 = a3 * a4;
+    let a3_a4_a5 = a3_a4 * a5;
+    let a3_a5 = a3 * a5;
+    let a3_p2_a4 = a3_p2 * a4;
+    let a4_a5_p2 = a4 * a5_p2;
+    let a4_p3 = a4_p2 * a4;
+    let a0_a1_a4 = a0_a1 * a4;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a0_a1_a5 = a0_a1 * a5;
+    let a0_a2_a4 = a0_a2 * a4;
+    let a0_a3_a4 = a0_a3 * a4;
+    let a0_a4_a5 = a0_a4 * a5;
+    let a0_a5 = a0 * a5;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a0_p2_a5 = a0_p2 * a5;
+    let a1_a2_a4 = a1_a2 * a4;
+    let a1_a3_a4 = a1_a3 * a4;
+    let a1_a4_a5 = a1_a4 * a5;
+    let a1_a5 = a1 * a5;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a1_p2_a5 = a1_p2 * a5;
+    let a2_a3_a5 = a2_a3 * a5;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_a4_p2 = a2 * a4_p2;
+    let a2_a5_p2 = a2 * a5_p2;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a2_p2_a5 = a2_p2 * a5;
+    let a2_p3 = a2_p2 * a2;
+    let a3_a4_p2 = a3 * a4_p2;
+    let a3_a5_p2 = a3 * a5_p2;
+    let a3_p2_a5 = a3_p2 * a5;
+    let a3_p3 = a3_p2 * a3;
+    let a4_a5 = a4 * a5;
+    let a4_p2_a5 = a4_p2 * a5;
+    let a5_p3 = a5_p2 * a5;
+    let sum_1 = c[73] * a0_a1 + c[3] * a0_a1_p2 + c[74] * a0_a2_a3 + c[74] * a0_a2_a5
+        + c[75] * a0_a2_p2 + c[76] * a0_a3_a5 + c[77] * a0_a3_p2 + c[73] * a0_a4
+        + c[3] * a0_a4_p2 + c[77] * a0_a5_p2 + c[1] * a0_p2 + c[78] * a0_p2_a1
+        + c[78] * a0_p2_a4 + c[17] * a0_p3 + c[79] * a1_a2_a3 - c[68] * a1_a2_a5
+        + c[80] * a1_a2_p2 + c[81] * a1_a3_a5 + c[82] * a1_a3_p2 - c[18] * a1_a4
+        + c[83] * a1_a4_p2 + c[84] * a1_a5_p2 + c[3] * a1_p2 + c[83] * a1_p2_a4;
+    let sum_2 = c[24] * a1_p3 + c[85] * a2_a3 - c[68] * a2_a3_a4 + c[79] * a2_a4_a5
+        + c[85] * a2_a5 + c[5] * a2_p2 + c[80] * a2_p2_a4 + c[81] * a3_a4_a5
+        + c[86] * a3_a5 + c[7] * a3_p2 + c[84] * a3_p2_a4 + c[82] * a4_a5_p2
+        + c[3] * a4_p2 + c[24] * a4_p3 + c[7] * a5_p2;
+    g[0] = sum_1 + sum_2;
+    let sum_3 = -c[2] * a0_a1 + c[4] * a0_a1_a4 - c[83] * a0_a1_p2 + c[79] * a0_a2_a3
+        - c[68] * a0_a2_a5 + c[80] * a0_a2_p2 + c[81] * a0_a3_a5 + c[82] * a0_a3_p2
+        - c[18] * a0_a4 + c[83] * a0_a4_p2 + c[84] * a0_a5_p2 + c[2] * a0_p2
+        + c[3] * a0_p2_a1 - c[3] * a0_p3 + c[87] * a1_a2_a3 + c[88] * a1_a2_a5
+        + c[77] * a1_a2_p2 + c[89] * a1_a3_a5 + c[90] * a1_a3_p2 - c[36] * a1_a4
+        - c[23] * a1_a4_p2 + c[91] * a1_a5_p2 + c[9] * a1_p2 + c[83] * a1_p2_a4;
+    let sum_4 = c[36] * a1_p3 + c[92] * a2_a3 + c[93] * a2_a3_a4 + c[93] * a2_a4_a5
+        + c[94] * a2_a5 + c[11] * a2_p2 + c[95] * a2_p2_a4 + c[96] * a3_a4_a5
+        + c[97] * a3_a5 + c[14] * a3_p2 + c[98] * a3_p2_a4 + c[98] * a4_a5_p2
+        + c[10] * a4_p2 - c[24] * a4_p3 + c[16] * a5_p2;
+    g[1] = sum_3 + sum_4;
+    let sum_5 = c[99] * a0_a1_a2 + c[79] * a0_a1_a3 - c[68] * a0_a1_a5 + c[100] * a0_a2
+        + c[99] * a0_a2_a4 + c[85] * a0_a3 - c[68] * a0_a3_a4 + c[79] * a0_a4_a5
+        + c[85] * a0_a5 + c[75] * a0_p2_a2 + c[101] * a0_p2_a3 + c[101] * a0_p2_a5
+        + c[102] * a1_a2 + c[103] * a1_a2_a4 + c[92] * a1_a3 + c[93] * a1_a3_a4
+        + c[93] * a1_a4_a5 + c[94] * a1_a5 + c[77] * a1_p2_a2 + c[104] * a1_p2_a3
+        + c[105] * a1_p2_a5 + c[106] * a2_a3_a5 + c[107] * a2_a3_p2 + c[102] * a2_a4;
+    let sum_6 = c[77] * a2_a4_p2 + c[107] * a2_a5_p2 + c[108] * a2_p2_a3
+        + c[108] * a2_p2_a5 + c[53] * a2_p3 + c[94] * a3_a4 + c[105] * a3_a4_p2
+        + c[109] * a3_a5_p2 + c[109] * a3_p2_a5 + c[61] * a3_p3 + c[92] * a4_a5
+        + c[104] * a4_p2_a5 + c[61] * a5_p3;
+    g[2] = sum_5 + sum_6;
+    let sum_7 = c[79] * a0_a1_a2 + c[110] * a0_a1_a3 + c[81] * a0_a1_a5 + c[85] * a0_a2
+        - c[68] * a0_a2_a4 - c[11] * a0_a3 + c[111] * a0_a3_a4 + c[81] * a0_a4_a5
+        + c[86] * a0_a5 + c[101] * a0_p2_a2 + c[77] * a0_p2_a3 + c[112] * a0_p2_a5
+        + c[92] * a1_a2 + c[93] * a1_a2_a4 + c[113] * a1_a3 + c[114] * a1_a3_a4
+        + c[96] * a1_a4_a5 + c[97] * a1_a5 + c[104] * a1_p2_a2 + c[90] * a1_p2_a3
+        + c[115] * a1_p2_a5 + c[116] * a2_a3_a5 + c[117] * a2_a3_p2 + c[94] * a2_a4;
+    let sum_8 = c[105] * a2_a4_p2 + c[109] * a2_a5_p2 + c[107] * a2_p2_a3
+        + c[118] * a2_p2_a5 + c[59] * a2_p3 + c[119] * a3_a4 + c[91] * a3_a4_p2
+        + c[120] * a3_a5_p2 + c[121] * a3_p2_a5 + c[66] * a3_p3 + c[97] * a4_a5
+        + c[115] * a4_p2_a5 + c[72] * a5_p3;
+    g[3] = sum_7 + sum_8;
+    let sum_9 = -c[18] * a0_a1 + c[4] * a0_a1_a4 + c[83] * a0_a1_p2 - c[68] * a0_a2_a3
+        + c[79] * a0_a2_a5 + c[80] * a0_a2_p2 + c[81] * a0_a3_a5 + c[84] * a0_a3_p2
+        - c[2] * a0_a4 - c[83] * a0_a4_p2 + c[82] * a0_a5_p2 + c[2] * a0_p2
+        + c[3] * a0_p2_a4 - c[3] * a0_p3 + c[93] * a1_a2_a3 + c[93] * a1_a2_a5
+        + c[95] * a1_a2_p2 + c[96] * a1_a3_a5 + c[98] * a1_a3_p2 - c[36] * a1_a4
+        + c[83] * a1_a4_p2 + c[98] * a1_a5_p2 + c[10] * a1_p2 - c[23] * a1_p2_a4;
+    let sum_10 = -c[24] * a1_p3 + c[94] * a2_a3 + c[88] * a2_a3_a4 + c[87] * a2_a4_a5
+        + c[92] * a2_a5 + c[11] * a2_p2 + c[77] * a2_p2_a4 + c[89] * a3_a4_a5
+        + c[97] * a3_a5 + c[16] * a3_p2 + c[91] * a3_p2_a4 + c[90] * a4_a5_p2
+        + c[9] * a4_p2 + c[36] * a4_p3 + c[14] * a5_p2;
+    g[4] = sum_9 + sum_10;
+    let sum_11 = -c[68] * a0_a1_a2 + c[81] * a0_a1_a3 + c[111] * a0_a1_a5 + c[85] * a0_a2
+        + c[79] * a0_a2_a4 + c[86] * a0_a3 + c[81] * a0_a3_a4 + c[110] * a0_a4_a5
+        - c[11] * a0_a5 + c[101] * a0_p2_a2 + c[112] * a0_p2_a3 + c[77] * a0_p2_a5
+        + c[94] * a1_a2 + c[93] * a1_a2_a4 + c[97] * a1_a3 + c[96] * a1_a3_a4
+        + c[114] * a1_a4_a5 + c[119] * a1_a5 + c[105] * a1_p2_a2 + c[115] * a1_p2_a3
+        + c[91] * a1_p2_a5 + c[116] * a2_a3_a5 + c[109] * a2_a3_p2 + c[92] * a2_a4;
+    let sum_12 = c[104] * a2_a4_p2 + c[117] * a2_a5_p2 + c[118] * a2_p2_a3
+        + c[107] * a2_p2_a5 + c[59] * a2_p3 + c[97] * a3_a4 + c[115] * a3_a4_p2
+        + c[121] * a3_a5_p2 + c[120] * a3_p2_a5 + c[72] * a3_p3 + c[113] * a4_a5
+        + c[90] * a4_p2_a5 + c[66] * a5_p3;
+    g[5] = sum_11 + sum_12;
+    r[0] += c[0] * g[0];
+    r[1] += g[1];
+    r[2] += c[0] * g[2];
+    r[3] += g[3];
+    r[4] += -c[0] * g[0];
+    r[5] += g[4];
+    r[6] += -c[0] * g[2];
+    r[7] += g[5];
 }
 /// Strain energy V(a) of the element in its strain coordinates a, small-strain measures, model order 6.
 pub fn energy_o6(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {
@@ -4850,6 +5912,2201 @@ pub fn end_density_o6(e: &ElementInputs, ei: f64, a: &[f64], out: &mut [f64]) {
     out[1]
         += sum_1 + sum_2 + sum_3 + sum_4 + sum_5 + sum_6 + sum_7 + sum_8 + sum_9 + sum_10
             + sum_11 + sum_12 + sum_13 + sum_14;
+}
+/// Number of prepared coefficients of model order 6, small-strain measures: the entries of J = ∂a/∂q that depend on l and every coefficient of the gradient and Hessian in the strain coordinates, functions of l and the section alone.
+pub const COEFFICIENTS_O6: usize = 394;
+/// Overwrites `c` with the coefficients of the prepared kernels of model order 6, small-strain measures, at the element's length and section (`c` holds `COEFFICIENTS_O6`).
+pub fn prepare_o6(e: &ElementInputs, ei: f64, c: &mut [f64]) {
+    assert_eq!(c.len(), 394, "c must hold 394 entries");
+    c.fill(0.0);
+    let l = e.l;
+    let l_m1 = 1.0 / l;
+    let ea = e.section.ea;
+    let l_ea = l * ea;
+    let eiz = ei;
+    let l_m1_eiz = l_m1 * eiz;
+    c[0] += -6.0 * l_m1;
+    c[1] += 1.5 * l_ea;
+    c[2] += 0.75 * l_ea;
+    c[3] += 0.5 * l_ea;
+    c[4] += 0.375 * l_ea;
+    c[5] += 0.3 * l_ea;
+    c[6] += 0.25 * l_ea;
+    c[7] += 0.16666666666666666 * l_ea;
+    c[8] += -l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[9] += -l_m1_eiz + 0.125 * l_ea;
+    c[10] += -1.3333333333333333 * l_m1_eiz + 0.1 * l_ea;
+    c[11] += -0.5 * l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[12] += -0.5 * l_m1_eiz + 0.125 * l_ea;
+    c[13] += -1.1666666666666667 * l_m1_eiz + 0.1 * l_ea;
+    c[14] += -1.5 * l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[15] += 0.21428571428571427 * l_ea;
+    c[16] += -0.6666666666666666 * l_m1_eiz + 0.1 * l_ea;
+    c[17] += -l_m1_eiz + 0.1 * l_ea;
+    c[18] += -1.25 * l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[19] += -1.6 * l_m1_eiz + 0.07142857142857142 * l_ea;
+    c[20] += 0.3333333333333333 * l_ea;
+    c[21] += 0.1 * l_ea;
+    c[22] += 0.1111111111111111 * l_ea;
+    c[23] += -0.6666666666666666 * l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[24] += -0.3333333333333333 * l_m1_eiz + 0.05555555555555555 * l_ea;
+    c[25] += -0.4444444444444444 * l_m1_eiz + 0.03333333333333333 * l_ea;
+    c[26] += 0.2 * l_ea;
+    c[27] += 0.125 * l_ea;
+    c[28] += 0.08333333333333333 * l_ea;
+    c[29] += 0.3333333333333333 * l_m1_eiz + 0.1111111111111111 * l_ea;
+    c[30] += 0.3333333333333333 * l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[31] += -0.1111111111111111 * l_m1_eiz + 0.06666666666666667 * l_ea;
+    c[32] += 0.041666666666666664 * l_ea;
+    c[33] += -0.16666666666666666 * l_m1_eiz + 0.027777777777777776 * l_ea;
+    c[34] += 0.07142857142857142 * l_ea;
+    c[35] += 0.4444444444444444 * l_m1_eiz + 0.06666666666666667 * l_ea;
+    c[36] += 0.05555555555555555 * l_ea;
+    c[37] += 0.16666666666666666 * l_m1_eiz + 0.05555555555555555 * l_ea;
+    c[38] += 0.1111111111111111 * l_m1_eiz + 0.03333333333333333 * l_ea;
+    c[39] += 0.023809523809523808 * l_ea;
+    c[40] += -0.6666666666666666 * l_m1_eiz + 0.1111111111111111 * l_ea;
+    c[41] += 0.2222222222222222 * l_m1_eiz + 0.06666666666666667 * l_ea;
+    c[42] += -0.8888888888888888 * l_m1_eiz + 0.06666666666666667 * l_ea;
+    c[43] += 0.047619047619047616 * l_ea;
+    c[44] += 0.6666666666666666 * l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[45] += 0.6666666666666666 * l_m1_eiz + 0.06666666666666667 * l_ea;
+    c[46] += 0.3333333333333333 * l_m1_eiz + 0.05555555555555555 * l_ea;
+    c[47] += 0.2222222222222222 * l_m1_eiz + 0.03333333333333333 * l_ea;
+    c[48] += 0.06666666666666667 * l_m1_eiz + 0.023809523809523808 * l_ea;
+    c[49] += 0.14285714285714285 * l_ea;
+    c[50] += 0.0625 * l_ea;
+    c[51] += 0.7777777777777778 * l_m1_eiz + 0.06666666666666667 * l_ea;
+    c[52] += 0.8333333333333334 * l_m1_eiz + 0.05555555555555555 * l_ea;
+    c[53] += 0.3333333333333333 * l_m1_eiz + 0.041666666666666664 * l_ea;
+    c[54] += 0.6 * l_m1_eiz + 0.047619047619047616 * l_ea;
+    c[55] += 0.3333333333333333 * l_m1_eiz + 0.027777777777777776 * l_ea;
+    c[56] += 0.2222222222222222 * l_m1_eiz + 0.020833333333333332 * l_ea;
+    c[57] += 0.6666666666666666 * l_m1_eiz + 0.1111111111111111 * l_ea;
+    c[58] += 0.6666666666666666 * l_m1_eiz + 0.05555555555555555 * l_ea;
+    c[59] += 0.13333333333333333 * l_m1_eiz + 0.047619047619047616 * l_ea;
+    c[60] += 0.4444444444444444 * l_m1_eiz + 0.041666666666666664 * l_ea;
+    c[61] += l_m1_eiz + 0.05555555555555555 * l_ea;
+    c[62] += 1.0666666666666667 * l_m1_eiz + 0.047619047619047616 * l_ea;
+    c[63] += 0.4444444444444444 * l_m1_eiz + 0.03333333333333333 * l_ea;
+    c[64] += 0.8888888888888888 * l_m1_eiz + 0.041666666666666664 * l_ea;
+    c[65] += 0.4666666666666667 * l_m1_eiz + 0.023809523809523808 * l_ea;
+    c[66] += 0.38095238095238093 * l_m1_eiz + 0.018518518518518517 * l_ea;
+    c[67] += 0.8888888888888888 * l_m1_eiz + 0.06666666666666667 * l_ea;
+    c[68] += 0.9333333333333333 * l_m1_eiz + 0.047619047619047616 * l_ea;
+    c[69] += 0.7619047619047619 * l_m1_eiz + 0.037037037037037035 * l_ea;
+    c[70] += -1.3333333333333333 * l_m1_eiz + 0.25 * l_ea;
+    c[71] += -0.6666666666666666 * l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[72] += -0.8888888888888888 * l_m1_eiz + 0.1 * l_ea;
+    c[73] += 0.5 * l_m1_eiz + 0.027777777777777776 * l_ea;
+    c[74] += -1.3333333333333333 * l_m1_eiz + 0.3333333333333333 * l_ea;
+    c[75] += -2.2222222222222223 * l_m1_eiz + 0.2 * l_ea;
+    c[76] += -1.3333333333333333 * l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[77] += 0.3333333333333333 * l_m1_eiz + 0.03333333333333333 * l_ea;
+    c[78] += 0.5333333333333333 * l_m1_eiz + 0.023809523809523808 * l_ea;
+    c[79] += -1.7777777777777777 * l_m1_eiz + 0.2 * l_ea;
+    c[80] += -2.6666666666666665 * l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[81] += -1.1111111111111112 * l_m1_eiz + 0.1 * l_ea;
+    c[82] += -2.0 * l_m1_eiz + 0.25 * l_ea;
+    c[83] += -3.0 * l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[84] += -1.7333333333333334 * l_m1_eiz + 0.07142857142857142 * l_ea;
+    c[85] += -0.3333333333333333 * l_m1_eiz + 0.041666666666666664 * l_ea;
+    c[86] += 0.16666666666666666 * l_m1_eiz + 0.027777777777777776 * l_ea;
+    c[87] += 0.4444444444444444 * l_m1_eiz + 0.020833333333333332 * l_ea;
+    c[88] += -0.6666666666666666 * l_m1_eiz + 0.125 * l_ea;
+    c[89] += -3.466666666666667 * l_m1_eiz + 0.14285714285714285 * l_ea;
+    c[90] += -2.0 * l_m1_eiz + 0.0625 * l_ea;
+    c[91] += -3.2 * l_m1_eiz + 0.14285714285714285 * l_ea;
+    c[92] += -4.0 * l_m1_eiz + 0.125 * l_ea;
+    c[93] += -2.2857142857142856 * l_m1_eiz + 0.05555555555555555 * l_ea;
+    c[94] += 3.0 * l_m1_eiz;
+    c[95] += 1.5 * l_m1_eiz;
+    c[96] += 2.0 * l_m1_eiz;
+    c[97] += 0.5 * l_m1_eiz;
+    c[98] += 2.5 * l_m1_eiz;
+    c[99] += l_m1_eiz;
+    c[100] += 1.75 * l_m1_eiz;
+    c[101] += 0.6666666666666666 * l_m1_eiz;
+    c[102] += 2.25 * l_m1_eiz;
+    c[103] += 0.8333333333333334 * l_m1_eiz;
+    c[104] += 1.6 * l_m1_eiz;
+    c[105] += 0.75 * l_m1_eiz;
+    c[106] += 2.1 * l_m1_eiz;
+    c[107] += 0.8 * l_m1_eiz;
+    c[108] += 0.7 * l_m1_eiz;
+    c[109] += 1.4285714285714286 * l_m1_eiz;
+    c[110] += 0.25 * l_m1_eiz;
+    c[111] += 0.3333333333333333 * l_m1_eiz;
+    c[112] += 0.4 * l_m1_eiz;
+    c[113] += 1.6666666666666667 * l_m1_eiz;
+    c[114] += 1.125 * l_m1_eiz;
+    c[115] += 1.3 * l_m1_eiz;
+    c[116] += 3.5 * l_m1_eiz;
+    c[117] += 3.2 * l_m1_eiz;
+    c[118] += 1.2 * l_m1_eiz;
+    c[119] += 0.375 * l_m1_eiz;
+    c[120] += 0.5714285714285714 * l_m1_eiz;
+    c[121] += 1.9285714285714286 * l_m1_eiz;
+    c[122] += 1.375 * l_m1_eiz;
+    c[123] += 0.4166666666666667 * l_m1_eiz;
+    c[124] += 2.1666666666666665 * l_m1_eiz;
+    c[125] += 1.25 * l_m1_eiz;
+    c[126] += 1.55 * l_m1_eiz;
+    c[127] += 0.5833333333333334 * l_m1_eiz;
+    c[128] += 1.4 * l_m1_eiz;
+    c[129] += 1.05 * l_m1_eiz;
+    c[130] += 0.9642857142857143 * l_m1_eiz;
+    c[131] += 2.75 * l_m1_eiz;
+    c[132] += 1.0833333333333333 * l_m1_eiz;
+    c[133] += 1.8333333333333333 * l_m1_eiz;
+    c[134] += 1.65 * l_m1_eiz;
+    c[135] += 0.6785714285714286 * l_m1_eiz;
+    c[136] += 2.857142857142857 * l_m1_eiz;
+    c[137] += 3.1 * l_m1_eiz;
+    c[138] += 2.0357142857142856 * l_m1_eiz;
+    c[139] += 0.55 * l_m1_eiz;
+    c[140] += 0.8571428571428571 * l_m1_eiz;
+    c[141] += 1.875 * l_m1_eiz;
+    c[142] += 0.6428571428571429 * l_m1_eiz;
+    c[143] += 1.3333333333333333 * l_m1_eiz;
+    c[144] += 0.42857142857142855 * l_m1_eiz;
+    c[145] += 1.1666666666666667 * l_m1_eiz;
+    c[146] += 1.9166666666666667 * l_m1_eiz;
+    c[147] += 1.7 * l_m1_eiz;
+    c[148] += 0.7142857142857143 * l_m1_eiz;
+    c[149] += 0.9375 * l_m1_eiz;
+    c[150] += 3.4 * l_m1_eiz;
+    c[151] += 2.2142857142857144 * l_m1_eiz;
+    c[152] += 0.6 * l_m1_eiz;
+    c[153] += 0.8125 * l_m1_eiz;
+    c[154] += 3.8333333333333335 * l_m1_eiz;
+    c[155] += 2.142857142857143 * l_m1_eiz;
+    c[156] += 2.4375 * l_m1_eiz;
+    c[157] += 0.8888888888888888 * l_m1_eiz;
+    c[158] += 0.08333333333333333 * l_m1_eiz;
+    c[159] += 2.3333333333333335 * l_m1_eiz;
+    c[160] += 0.125 * l_m1_eiz;
+    c[161] += 0.14285714285714285 * l_m1_eiz;
+    c[162] += 3.3 * l_m1_eiz;
+    c[163] += 4.0 * l_m1_eiz;
+    c[164] += 1.8 * l_m1_eiz;
+    c[165] += 0.21428571428571427 * l_m1_eiz;
+    c[166] += 2.6 * l_m1_eiz;
+    c[167] += 3.6666666666666665 * l_m1_eiz;
+    c[168] += 0.35 * l_m1_eiz;
+    c[169] += 4.428571428571429 * l_m1_eiz;
+    c[170] += 0.3125 * l_m1_eiz;
+    c[171] += 2.4 * l_m1_eiz;
+    c[172] += 1.7142857142857142 * l_m1_eiz;
+    c[173] += 4.071428571428571 * l_m1_eiz;
+    c[174] += 4.285714285714286 * l_m1_eiz;
+    c[175] += 4.875 * l_m1_eiz;
+    c[176] += 2.6666666666666665 * l_m1_eiz;
+    c[177] += 0.4444444444444444 * l_m1_eiz;
+    c[178] += 1.92 * l_m1_eiz;
+    c[179] += 0.96 * l_m1_eiz;
+    c[180] += 0.24 * l_m1_eiz;
+    c[181] += 0.6857142857142857 * l_m1_eiz;
+    c[182] += 0.64 * l_m1_eiz;
+    c[183] += 0.5333333333333333 * l_m1_eiz;
+    c[184] += 1.04 * l_m1_eiz;
+    c[185] += 0.13333333333333333 * l_m1_eiz;
+    c[186] += 0.22857142857142856 * l_m1_eiz;
+    c[187] += 0.48 * l_m1_eiz;
+    c[188] += 1.3714285714285714 * l_m1_eiz;
+    c[189] += 0.3 * l_m1_eiz;
+    c[190] += 0.2 * l_m1_eiz;
+    c[191] += 1.28 * l_m1_eiz;
+    c[192] += 0.26666666666666666 * l_m1_eiz;
+    c[193] += 0.8666666666666667 * l_m1_eiz;
+    c[194] += 0.1 * l_m1_eiz;
+    c[195] += 0.17142857142857143 * l_m1_eiz;
+    c[196] += 1.0666666666666667 * l_m1_eiz;
+    c[197] += 0.45714285714285713 * l_m1_eiz;
+    c[198] += 0.32 * l_m1_eiz;
+    c[199] += 0.7428571428571429 * l_m1_eiz;
+    c[200] += 0.08 * l_m1_eiz;
+    c[201] += 0.17777777777777778 * l_m1_eiz;
+    c[202] += 2.08 * l_m1_eiz;
+    c[203] += 1.7333333333333334 * l_m1_eiz;
+    c[204] += 1.44 * l_m1_eiz;
+    c[205] += 1.4857142857142858 * l_m1_eiz;
+    c[206] += 0.11428571428571428 * l_m1_eiz;
+    c[207] += 0.9142857142857143 * l_m1_eiz;
+    c[208] += 2.56 * l_m1_eiz;
+    c[209] += 2.057142857142857 * l_m1_eiz;
+    c[210] += 2.1333333333333333 * l_m1_eiz;
+    c[211] += 0.7111111111111111 * l_m1_eiz;
+    c[212] += 0.35555555555555557 * l_m1_eiz;
+    c[213] += 0.34285714285714286 * l_m1_eiz;
+    c[214] += 0.15 * l_m1_eiz;
+    c[215] += 0.16 * l_m1_eiz;
+    c[216] += 0.65 * l_m1_eiz;
+    c[217] += 0.06666666666666667 * l_m1_eiz;
+    c[218] += 1.0285714285714285 * l_m1_eiz;
+    c[219] += 2.742857142857143 * l_m1_eiz;
+    c[220] += 1.8285714285714285 * l_m1_eiz;
+    c[221] += 0.43636363636363634 * l_m1_eiz;
+    c[222] += 0.5777777777777777 * l_m1_eiz;
+    c[223] += 0.05714285714285714 * l_m1_eiz;
+    c[224] += 0.14545454545454545 * l_m1_eiz;
+    c[225] += 1.1428571428571428 * l_m1_eiz;
+    c[226] += 1.1555555555555554 * l_m1_eiz;
+    c[227] += 0.9 * l_m1_eiz;
+    c[228] += 0.08888888888888889 * l_m1_eiz;
+    c[229] += 0.5818181818181818 * l_m1_eiz;
+    c[230] += 0.2909090909090909 * l_m1_eiz;
+    c[231] += 4.8 * l_m1_eiz;
+    c[232] += 3.12 * l_m1_eiz;
+    c[233] += 6.24 * l_m1_eiz;
+    c[234] += 5.4 * l_m1_eiz;
+    c[235] += 3.8 * l_m1_eiz;
+    c[236] += 2.24 * l_m1_eiz;
+    c[237] += 0.2857142857142857 * l_m1_eiz;
+    c[238] += 7.2 * l_m1_eiz;
+    c[239] += 2.88 * l_m1_eiz;
+    c[240] += 2.533333333333333 * l_m1_eiz;
+    c[241] += 0.56 * l_m1_eiz;
+    c[242] += 0.04 * l_m1_eiz;
+    c[243] += 0.022222222222222223 * l_m1_eiz;
+    c[244] += 7.6 * l_m1_eiz;
+    c[245] += 6.72 * l_m1_eiz;
+    c[246] += 4.457142857142857 * l_m1_eiz;
+    c[247] += 0.9111111111111111 * l_m1_eiz;
+    c[248] += 3.466666666666667 * l_m1_eiz;
+    c[249] += 2.9714285714285715 * l_m1_eiz;
+    c[250] += 0.45 * l_m1_eiz;
+    c[251] += 0.72 * l_m1_eiz;
+    c[252] += 8.571428571428571 * l_m1_eiz;
+    c[253] += 2.7 * l_m1_eiz;
+    c[254] += 3.6 * l_m1_eiz;
+    c[255] += 3.6444444444444444 * l_m1_eiz;
+    c[256] += 4.95 * l_m1_eiz;
+    c[257] += 4.114285714285714 * l_m1_eiz;
+    c[258] += 0.8727272727272727 * l_m1_eiz;
+    c[259] += 0.07272727272727272 * l_m1_eiz;
+    c[260] += 9.6 * l_m1_eiz;
+    c[261] += 3.5555555555555554 * l_m1_eiz;
+    c[262] += 5.466666666666667 * l_m1_eiz;
+    c[263] += 1.0909090909090908 * l_m1_eiz;
+    c[264] += 8.0 * l_m1_eiz;
+    c[265] += 10.0 * l_m1_eiz;
+    c[266] += 7.0 * l_m1_eiz;
+    c[267] += 6.0 * l_m1_eiz;
+    c[268] += l_ea;
+    c[269] += 9.0 * l_m1_eiz;
+    c[270] += 3.3333333333333335 * l_m1_eiz;
+    c[271] += 6.4 * l_m1_eiz;
+    c[272] += 3.4285714285714284 * l_m1_eiz;
+    c[273] += 6.666666666666667 * l_m1_eiz;
+    c[274] += 5.2 * l_m1_eiz;
+    c[275] += 8.4 * l_m1_eiz;
+    c[276] += l_m1_eiz + 0.3333333333333333 * l_ea;
+    c[277] += 5.0 * l_m1_eiz;
+    c[278] += l_m1_eiz + 0.25 * l_ea;
+    c[279] += -0.3333333333333333 * l_m1_eiz + 0.2 * l_ea;
+    c[280] += 4.333333333333333 * l_m1_eiz;
+    c[281] += -0.5 * l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[282] += 4.5 * l_m1_eiz;
+    c[283] += 5.333333333333333 * l_m1_eiz;
+    c[284] += 1.3333333333333333 * l_m1_eiz + 0.2 * l_ea;
+    c[285] += 2.2857142857142856 * l_m1_eiz;
+    c[286] += 0.5 * l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[287] += 0.3333333333333333 * l_m1_eiz + 0.1 * l_ea;
+    c[288] += 3.7142857142857144 * l_m1_eiz;
+    c[289] += 0.6 * l_ea;
+    c[290] += 6.857142857142857 * l_m1_eiz;
+    c[291] += 2.8 * l_m1_eiz;
+    c[292] += 5.714285714285714 * l_m1_eiz;
+    c[293] += 2.0 * l_m1_eiz + 0.25 * l_ea;
+    c[294] += 2.0 * l_m1_eiz + 0.2 * l_ea;
+    c[295] += l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[296] += 0.6666666666666666 * l_m1_eiz + 0.1 * l_ea;
+    c[297] += 0.2 * l_m1_eiz + 0.07142857142857142 * l_ea;
+    c[298] += 4.2 * l_m1_eiz;
+    c[299] += 2.3333333333333335 * l_m1_eiz + 0.2 * l_ea;
+    c[300] += 4.571428571428571 * l_m1_eiz;
+    c[301] += 2.5 * l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[302] += l_m1_eiz + 0.125 * l_ea;
+    c[303] += 1.8 * l_m1_eiz + 0.14285714285714285 * l_ea;
+    c[304] += l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[305] += 3.25 * l_m1_eiz;
+    c[306] += 0.6666666666666666 * l_m1_eiz + 0.0625 * l_ea;
+    c[307] += 3.857142857142857 * l_m1_eiz;
+    c[308] += -l_m1_eiz + 0.3333333333333333 * l_ea;
+    c[309] += 6.2 * l_m1_eiz;
+    c[310] += 5.5 * l_m1_eiz;
+    c[311] += -l_m1_eiz + 0.25 * l_ea;
+    c[312] += -2.3333333333333335 * l_m1_eiz + 0.2 * l_ea;
+    c[313] += 2.7142857142857144 * l_m1_eiz;
+    c[314] += 2.2 * l_m1_eiz;
+    c[315] += 7.714285714285714 * l_m1_eiz;
+    c[316] += 0.1875 * l_ea;
+    c[317] += 3.0 * l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[318] += 3.2 * l_m1_eiz + 0.14285714285714285 * l_ea;
+    c[319] += 1.7777777777777777 * l_m1_eiz;
+    c[320] += 1.3333333333333333 * l_m1_eiz + 0.1 * l_ea;
+    c[321] += 2.6666666666666665 * l_m1_eiz + 0.125 * l_ea;
+    c[322] += 1.4 * l_m1_eiz + 0.07142857142857142 * l_ea;
+    c[323] += 2.888888888888889 * l_m1_eiz;
+    c[324] += 1.1428571428571428 * l_m1_eiz + 0.05555555555555555 * l_ea;
+    c[325] += 0.7272727272727273 * l_m1_eiz;
+    c[326] += 3.75 * l_m1_eiz;
+    c[327] += 1.2857142857142858 * l_m1_eiz;
+    c[328] += 0.2222222222222222 * l_m1_eiz;
+    c[329] += 7.666666666666667 * l_m1_eiz;
+    c[330] += 6.8 * l_m1_eiz;
+    c[331] += -1.3333333333333333 * l_m1_eiz + 0.2 * l_ea;
+    c[332] += -2.5 * l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[333] += 8.666666666666666 * l_m1_eiz;
+    c[334] += l_m1_eiz + 0.1 * l_ea;
+    c[335] += 11.0 * l_m1_eiz;
+    c[336] += 4.666666666666667 * l_m1_eiz;
+    c[337] += 1.5 * l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[338] += 1.6 * l_m1_eiz + 0.07142857142857142 * l_ea;
+    c[339] += -4.0 * l_m1_eiz + 0.75 * l_ea;
+    c[340] += 12.0 * l_m1_eiz;
+    c[341] += -2.0 * l_m1_eiz + 0.5 * l_ea;
+    c[342] += 15.6 * l_m1_eiz;
+    c[343] += -2.6666666666666665 * l_m1_eiz + 0.3 * l_ea;
+    c[344] += -4.0 * l_m1_eiz + 0.25 * l_ea;
+    c[345] += -3.3333333333333335 * l_m1_eiz + 0.3 * l_ea;
+    c[346] += 7.142857142857143 * l_m1_eiz;
+    c[347] += 6.333333333333333 * l_m1_eiz;
+    c[348] += 0.6666666666666666 * l_m1_eiz + 0.2 * l_ea;
+    c[349] += 7.428571428571429 * l_m1_eiz;
+    c[350] += -2.0 * l_m1_eiz + 0.3333333333333333 * l_ea;
+    c[351] += 2.0 * l_m1_eiz + 0.16666666666666666 * l_ea;
+    c[352] += 6.5 * l_m1_eiz;
+    c[353] += 5.142857142857143 * l_m1_eiz;
+    c[354] += 7.333333333333333 * l_m1_eiz;
+    c[355] += 6.6 * l_m1_eiz;
+    c[356] += 0.5 * l_m1_eiz + 0.08333333333333333 * l_ea;
+    c[357] += 13.6 * l_m1_eiz;
+    c[358] += -2.0 * l_m1_eiz + 0.2 * l_ea;
+    c[359] += 8.857142857142858 * l_m1_eiz;
+    c[360] += 1.3333333333333333 * l_m1_eiz + 0.0625 * l_ea;
+    c[361] += 0.1111111111111111 * l_m1_eiz;
+    c[362] += -6.666666666666667 * l_m1_eiz + 0.6 * l_ea;
+    c[363] += 14.285714285714286 * l_m1_eiz;
+    c[364] += -3.0 * l_m1_eiz + 0.375 * l_ea;
+    c[365] += 19.0 * l_m1_eiz;
+    c[366] += 11.2 * l_m1_eiz;
+    c[367] += 13.5 * l_m1_eiz;
+    c[368] += -2.0 * l_m1_eiz + 0.375 * l_ea;
+    c[369] += -5.2 * l_m1_eiz + 0.21428571428571427 * l_ea;
+    c[370] += 4.555555555555555 * l_m1_eiz;
+    c[371] += -4.5 * l_m1_eiz + 0.25 * l_ea;
+    c[372] += 8.25 * l_m1_eiz;
+    c[373] += 12.8 * l_m1_eiz;
+    c[374] += 10.285714285714286 * l_m1_eiz;
+    c[375] += 10.666666666666666 * l_m1_eiz;
+    c[376] += -2.6666666666666665 * l_m1_eiz + 0.2 * l_ea;
+    c[377] += 9.142857142857142 * l_m1_eiz;
+    c[378] += 1.3333333333333333 * l_m1_eiz + 0.125 * l_ea;
+    c[379] += 12.4 * l_m1_eiz;
+    c[380] += 8.142857142857142 * l_m1_eiz;
+    c[381] += 15.333333333333334 * l_m1_eiz;
+    c[382] += 9.75 * l_m1_eiz;
+    c[383] += 1.4545454545454546 * l_m1_eiz;
+    c[384] += 0.36363636363636365 * l_m1_eiz;
+    c[385] += -8.0 * l_m1_eiz + 0.5 * l_ea;
+    c[386] += 16.0 * l_m1_eiz;
+    c[387] += 21.428571428571427 * l_m1_eiz;
+    c[388] += 12.666666666666666 * l_m1_eiz;
+    c[389] += -4.8 * l_m1_eiz + 0.21428571428571427 * l_ea;
+    c[390] += 4.444444444444445 * l_m1_eiz;
+    c[391] += 18.0 * l_m1_eiz;
+    c[392] += -6.0 * l_m1_eiz + 0.1875 * l_ea;
+    c[393] += 9.11111111111111 * l_m1_eiz;
+}
+/// Adds the strain residual beyond linear r_nl(q) = Jᵀ g_nl(a) and its tangent Jᵀ H_nl(a) J from coefficients prepared by `prepare_o6` (the same values as the unprepared kernels, to round-off), small-strain measures, model order 6: the Hessian by degree, the gradient from it.
+pub fn nonlinear_prepared_o6(c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) {
+    assert_eq!(c.len(), 394, "c must hold 394 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    assert_eq!(k.len(), 64, "k must hold 64 entries");
+    let a_q0 = q[1];
+    let a_q1 = c[0] * q[0] - 4.0 * q[1] - c[0] * q[4] - 2.0 * q[5];
+    let a_q2 = -c[0] * q[0] + 3.0 * q[1] + c[0] * q[4] + 3.0 * q[5];
+    let a_q3 = q[3];
+    let a_q4 = c[0] * q[2] - 4.0 * q[3] - c[0] * q[6] - 2.0 * q[7];
+    let a_q5 = -c[0] * q[2] + 3.0 * q[3] + c[0] * q[6] + 3.0 * q[7];
+    let mut p1 = [0.0; 36];
+    let mut p2 = [0.0; 36];
+    let mut p3 = [0.0; 36];
+    let mut p4 = [0.0; 36];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a4 = a_q4;
+    let a5 = a_q5;
+    let a0_a1 = a0 * a1;
+    let a0_a2 = a0 * a2;
+    let a0_p2 = a0 * a0;
+    let a1_a2 = a1 * a2;
+    let a1_p2 = a1 * a1;
+    let a2_p2 = a2 * a2;
+    let a3_a4 = a3 * a4;
+    let a3_a5 = a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a4_a5 = a4 * a5;
+    let a4_p2 = a4 * a4;
+    let a5_p2 = a5 * a5;
+    let a0_a3 = a0 * a3;
+    let a0_a4 = a0 * a4;
+    let a0_a5 = a0 * a5;
+    let a1_a3 = a1 * a3;
+    let a1_a4 = a1 * a4;
+    let a1_a5 = a1 * a5;
+    let a2_a3 = a2 * a3;
+    let a2_a4 = a2 * a4;
+    let a2_a5 = a2 * a5;
+    let a0_a4_a5 = a0_a4 * a5;
+    let a0_a4_p2 = a0 * a4_p2;
+    let a0_a5_p2 = a0 * a5_p2;
+    let a1_a3_a4 = a1_a3 * a4;
+    let a1_a3_a5 = a1_a3 * a5;
+    let a1_a4_a5 = a1_a4 * a5;
+    let a1_a4_p2 = a1 * a4_p2;
+    let a1_a5_p2 = a1 * a5_p2;
+    let a2_a3_a4 = a2_a3 * a4;
+    let a2_a3_a5 = a2_a3 * a5;
+    let a2_a4_a5 = a2_a4 * a5;
+    let a2_a4_p2 = a2 * a4_p2;
+    let a2_a5_p2 = a2 * a5_p2;
+    let a0_a3_a4 = a0_a3 * a4;
+    let a0_a3_a5 = a0_a3 * a5;
+    let a0_a1_a4 = a0_a1 * a4;
+    let a0_a1_a5 = a0_a1 * a5;
+    let a0_a2_a4 = a0_a2 * a4;
+    let a0_a2_a5 = a0_a2 * a5;
+    let a1_a2_a4 = a1_a2 * a4;
+    let a1_a2_a5 = a1_a2 * a5;
+    let a1_p2_a4 = a1_p2 * a4;
+    let a1_p2_a5 = a1_p2 * a5;
+    let a2_p2_a4 = a2_p2 * a4;
+    let a2_p2_a5 = a2_p2 * a5;
+    let a3_a4_a5 = a3_a4 * a5;
+    let a3_a4_p2 = a3 * a4_p2;
+    let a3_a5_p2 = a3 * a5_p2;
+    let a4_a5_p2 = a4 * a5_p2;
+    let a4_p2_a5 = a4_p2 * a5;
+    let a4_p3 = a4_p2 * a4;
+    let a5_p3 = a5_p2 * a5;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a0_p2_a4 = a0_p2 * a4;
+    let a0_p2_a5 = a0_p2 * a5;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a3_p2_a4 = a3_p2 * a4;
+    let a3_p2_a5 = a3_p2 * a5;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a3_p3 = a3_p2 * a3;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p3 = a1_p2 * a1;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_p3 = a2_p2 * a2;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a0_p3 = a0_p2 * a0;
+    let a0_a1_a4_a5 = a0_a1_a4 * a5;
+    let a0_a1_a4_p2 = a0_a1 * a4_p2;
+    let a0_a1_a5_p2 = a0_a1 * a5_p2;
+    let a0_a2_a4_a5 = a0_a2_a4 * a5;
+    let a0_a2_a4_p2 = a0_a2 * a4_p2;
+    let a0_a2_a5_p2 = a0_a2 * a5_p2;
+    let a0_p2_a4_a5 = a0_p2_a4 * a5;
+    let a0_p2_a4_p2 = a0_p2 * a4_p2;
+    let a0_p2_a5_p2 = a0_p2 * a5_p2;
+    let a1_a2_a4_a5 = a1_a2_a4 * a5;
+    let a1_a2_a4_p2 = a1_a2 * a4_p2;
+    let a1_a2_a5_p2 = a1_a2 * a5_p2;
+    let a1_p2_a4_a5 = a1_p2_a4 * a5;
+    let a1_p2_a4_p2 = a1_p2 * a4_p2;
+    let a1_p2_a5_p2 = a1_p2 * a5_p2;
+    let a2_p2_a4_a5 = a2_p2_a4 * a5;
+    let a2_p2_a4_p2 = a2_p2 * a4_p2;
+    let a2_p2_a5_p2 = a2_p2 * a5_p2;
+    let a3_a4_a5_p2 = a3_a4 * a5_p2;
+    let a3_a4_p2_a5 = a3_a4_p2 * a5;
+    let a3_a4_p3 = a3 * a4_p3;
+    let a3_a5_p3 = a3 * a5_p3;
+    let a3_p2_a4_a5 = a3_p2_a4 * a5;
+    let a3_p2_a4_p2 = a3_p2 * a4_p2;
+    let a3_p2_a5_p2 = a3_p2 * a5_p2;
+    let a4_a5_p3 = a4 * a5_p3;
+    let a4_p2_a5_p2 = a4_p2 * a5_p2;
+    let a4_p3_a5 = a4_p3 * a5;
+    let a4_p4 = a4_p3 * a4;
+    let a5_p4 = a5_p3 * a5;
+    let a0_a3_a4_a5 = a0_a3_a4 * a5;
+    let a0_a3_a4_p2 = a0_a3 * a4_p2;
+    let a0_a3_a5_p2 = a0_a3 * a5_p2;
+    let a0_a4_a5_p2 = a0_a4 * a5_p2;
+    let a0_a4_p2_a5 = a0_a4_p2 * a5;
+    let a0_a4_p3 = a0 * a4_p3;
+    let a0_a5_p3 = a0 * a5_p3;
+    let a1_a3_a4_a5 = a1_a3_a4 * a5;
+    let a1_a3_a4_p2 = a1_a3 * a4_p2;
+    let a1_a3_a5_p2 = a1_a3 * a5_p2;
+    let a1_a4_a5_p2 = a1_a4 * a5_p2;
+    let a1_a4_p2_a5 = a1_a4_p2 * a5;
+    let a1_a4_p3 = a1 * a4_p3;
+    let a1_a5_p3 = a1 * a5_p3;
+    let a2_a3_a4_a5 = a2_a3_a4 * a5;
+    let a2_a3_a4_p2 = a2_a3 * a4_p2;
+    let a2_a3_a5_p2 = a2_a3 * a5_p2;
+    let a2_a4_a5_p2 = a2_a4 * a5_p2;
+    let a2_a4_p2_a5 = a2_a4_p2 * a5;
+    let a2_a4_p3 = a2 * a4_p3;
+    let a2_a5_p3 = a2 * a5_p3;
+    let a0_a1_a2_a4 = a0_a1_a2 * a4;
+    let a0_a1_a2_a5 = a0_a1_a2 * a5;
+    let a0_a1_p2_a4 = a0_a1_p2 * a4;
+    let a0_a1_p2_a5 = a0_a1_p2 * a5;
+    let a0_a2_p2_a4 = a0_a2_p2 * a4;
+    let a0_a2_p2_a5 = a0_a2_p2 * a5;
+    let a0_a3_p2_a4 = a0_a3_p2 * a4;
+    let a0_a3_p2_a5 = a0_a3_p2 * a5;
+    let a0_p2_a1_a4 = a0_p2_a1 * a4;
+    let a0_p2_a1_a5 = a0_p2_a1 * a5;
+    let a0_p2_a2_a4 = a0_p2_a2 * a4;
+    let a0_p2_a2_a5 = a0_p2_a2 * a5;
+    let a0_p3_a4 = a0_p3 * a4;
+    let a0_p3_a5 = a0_p3 * a5;
+    let a1_a2_p2_a4 = a1_a2_p2 * a4;
+    let a1_a2_p2_a5 = a1_a2_p2 * a5;
+    let a1_a3_p2_a4 = a1_a3_p2 * a4;
+    let a1_a3_p2_a5 = a1_a3_p2 * a5;
+    let a1_p2_a2_a4 = a1_p2_a2 * a4;
+    let a1_p2_a2_a5 = a1_p2_a2 * a5;
+    let a1_p3_a4 = a1_p3 * a4;
+    let a1_p3_a5 = a1_p3 * a5;
+    let a2_a3_p2_a4 = a2_a3_p2 * a4;
+    let a2_a3_p2_a5 = a2_a3_p2 * a5;
+    let a2_p3_a4 = a2_p3 * a4;
+    let a2_p3_a5 = a2_p3 * a5;
+    let a0_a1_a3_a4 = a0_a1_a3 * a4;
+    let a0_a1_a3_a5 = a0_a1_a3 * a5;
+    let a0_a2_a3_a4 = a0_a2_a3 * a4;
+    let a0_a2_a3_a5 = a0_a2_a3 * a5;
+    let a0_p2_a3_a4 = a0_p2_a3 * a4;
+    let a0_p2_a3_a5 = a0_p2_a3 * a5;
+    let a1_a2_a3_a4 = a1_a2_a3 * a4;
+    let a1_a2_a3_a5 = a1_a2_a3 * a5;
+    let a1_p2_a3_a4 = a1_p2_a3 * a4;
+    let a1_p2_a3_a5 = a1_p2_a3 * a5;
+    let a2_p2_a3_a4 = a2_p2_a3 * a4;
+    let a2_p2_a3_a5 = a2_p2_a3 * a5;
+    let a3_p3_a4 = a3_p3 * a4;
+    let a3_p3_a5 = a3_p3 * a5;
+    let a0_a1_a2_p2 = a0_a1 * a2_p2;
+    let a0_a1_a3_p2 = a0_a1 * a3_p2;
+    let a0_a1_p2_a2 = a0_a1_p2 * a2;
+    let a0_a1_p3 = a0 * a1_p3;
+    let a0_a2_a3_p2 = a0_a2 * a3_p2;
+    let a0_a2_p3 = a0 * a2_p3;
+    let a0_p2_a1_a2 = a0_p2_a1 * a2;
+    let a0_p2_a1_p2 = a0_p2 * a1_p2;
+    let a0_p2_a2_p2 = a0_p2 * a2_p2;
+    let a0_p2_a3_p2 = a0_p2 * a3_p2;
+    let a0_p3_a1 = a0_p3 * a1;
+    let a0_p3_a2 = a0_p3 * a2;
+    let a0_p4 = a0_p3 * a0;
+    let a1_a2_a3_p2 = a1_a2 * a3_p2;
+    let a1_a2_p3 = a1 * a2_p3;
+    let a1_p2_a2_p2 = a1_p2 * a2_p2;
+    let a1_p2_a3_p2 = a1_p2 * a3_p2;
+    let a1_p3_a2 = a1_p3 * a2;
+    let a1_p4 = a1_p3 * a1;
+    let a2_p2_a3_p2 = a2_p2 * a3_p2;
+    let a2_p4 = a2_p3 * a2;
+    let a3_p4 = a3_p3 * a3;
+    p1[0] = c[1] * a0 + c[2] * a1 + c[3] * a2;
+    let entry_1 = c[2] * a0 + c[3] * a1 + c[4] * a2;
+    p1[1] = entry_1;
+    p1[6] = entry_1;
+    let entry_2 = c[3] * a0 + c[4] * a1 + c[5] * a2;
+    p1[2] = entry_2;
+    p1[12] = entry_2;
+    let entry_3 = c[3] * a3 + c[6] * a4 + c[7] * a5;
+    p1[3] = entry_3;
+    p1[18] = entry_3;
+    let entry_4 = c[6] * a3 + c[8] * a4 + c[9] * a5;
+    p1[4] = entry_4;
+    p1[24] = entry_4;
+    let entry_5 = c[7] * a3 + c[9] * a4 + c[10] * a5;
+    p1[5] = entry_5;
+    p1[30] = entry_5;
+    p1[7] = c[3] * a0 + c[4] * a1 + c[5] * a2;
+    let entry_6 = c[4] * a0 + c[5] * a1 + c[6] * a2;
+    p1[8] = entry_6;
+    p1[13] = entry_6;
+    let entry_7 = c[6] * a3 + c[11] * a4 + c[12] * a5;
+    p1[9] = entry_7;
+    p1[19] = entry_7;
+    let entry_8 = c[11] * a3 + c[9] * a4 + c[13] * a5;
+    p1[10] = entry_8;
+    p1[25] = entry_8;
+    let entry_9 = c[12] * a3 + c[13] * a4 + c[14] * a5;
+    p1[11] = entry_9;
+    p1[31] = entry_9;
+    p1[14] = c[5] * a0 + c[6] * a1 + c[15] * a2;
+    let entry_10 = c[7] * a3 + c[12] * a4 + c[16] * a5;
+    p1[15] = entry_10;
+    p1[20] = entry_10;
+    let entry_11 = c[12] * a3 + c[17] * a4 + c[18] * a5;
+    p1[16] = entry_11;
+    p1[26] = entry_11;
+    let entry_12 = c[16] * a3 + c[18] * a4 + c[19] * a5;
+    p1[17] = entry_12;
+    p1[32] = entry_12;
+    p1[21] = c[3] * a0 + c[6] * a1 + c[7] * a2;
+    let entry_13 = c[6] * a0 + c[11] * a1 + c[12] * a2;
+    p1[22] = entry_13;
+    p1[27] = entry_13;
+    let entry_14 = c[7] * a0 + c[12] * a1 + c[16] * a2;
+    p1[23] = entry_14;
+    p1[33] = entry_14;
+    p1[28] = c[8] * a0 + c[9] * a1 + c[17] * a2;
+    let entry_15 = c[9] * a0 + c[13] * a1 + c[18] * a2;
+    p1[29] = entry_15;
+    p1[34] = entry_15;
+    p1[35] = c[10] * a0 + c[14] * a1 + c[19] * a2;
+    p2[0] = c[3] * a0_a1 + c[20] * a0_a2 + c[3] * a0_p2 + c[6] * a1_a2 + c[7] * a1_p2
+        + c[21] * a2_p2 + c[7] * a3_a4 + c[22] * a3_a5 + c[7] * a3_p2 + c[23] * a4_a5
+        + c[24] * a4_p2 + c[25] * a5_p2;
+    let entry_16 = c[20] * a0_a1 + c[6] * a0_a2 + c[6] * a0_p2 + c[26] * a1_a2
+        + c[27] * a1_p2 + c[28] * a2_p2 + c[29] * a3_a4 + c[30] * a3_a5 + c[28] * a3_p2
+        + c[31] * a4_a5 + c[32] * a4_p2 + c[33] * a5_p2;
+    p2[1] = entry_16;
+    p2[6] = entry_16;
+    let entry_17 = c[6] * a0_a1 + c[26] * a0_a2 + c[7] * a0_p2 + c[7] * a1_a2
+        + c[21] * a1_p2 + c[34] * a2_p2 + c[30] * a3_a4 + c[35] * a3_a5 + c[36] * a3_p2
+        + c[37] * a4_a5 + c[38] * a4_p2 + c[39] * a5_p2;
+    p2[2] = entry_17;
+    p2[12] = entry_17;
+    let entry_18 = c[20] * a0_a3 + c[7] * a0_a4 + c[22] * a0_a5 + c[7] * a1_a3
+        + c[29] * a1_a4 + c[30] * a1_a5 + c[22] * a2_a3 + c[30] * a2_a4 + c[35] * a2_a5;
+    p2[3] = entry_18;
+    p2[18] = entry_18;
+    let entry_19 = c[7] * a0_a3 + c[40] * a0_a4 + c[23] * a0_a5 + c[29] * a1_a3
+        + c[28] * a1_a4 + c[31] * a1_a5 + c[30] * a2_a3 + c[41] * a2_a4 + c[37] * a2_a5;
+    p2[4] = entry_19;
+    p2[24] = entry_19;
+    let entry_20 = c[22] * a0_a3 + c[23] * a0_a4 + c[42] * a0_a5 + c[30] * a1_a3
+        + c[31] * a1_a4 + c[24] * a1_a5 + c[35] * a2_a3 + c[37] * a2_a4 + c[43] * a2_a5;
+    p2[5] = entry_20;
+    p2[30] = entry_20;
+    p2[7] = c[6] * a0_a1 + c[26] * a0_a2 + c[7] * a0_p2 + c[7] * a1_a2 + c[21] * a1_p2
+        + c[34] * a2_p2 + c[44] * a3_a4 + c[45] * a3_a5 + c[46] * a3_p2 + c[46] * a4_a5
+        + c[47] * a4_p2 + c[48] * a5_p2;
+    let entry_21 = c[26] * a0_a1 + c[7] * a0_a2 + c[27] * a0_p2 + c[49] * a1_a2
+        + c[28] * a1_p2 + c[50] * a2_p2 + c[51] * a3_a4 + c[52] * a3_a5 + c[53] * a3_p2
+        + c[54] * a4_a5 + c[55] * a4_p2 + c[56] * a5_p2;
+    p2[8] = entry_21;
+    p2[13] = entry_21;
+    let entry_22 = c[7] * a0_a3 + c[29] * a0_a4 + c[30] * a0_a5 + c[57] * a1_a3
+        + c[44] * a1_a4 + c[45] * a1_a5 + c[44] * a2_a3 + c[51] * a2_a4 + c[52] * a2_a5;
+    p2[9] = entry_22;
+    p2[19] = entry_22;
+    let entry_23 = c[29] * a0_a3 + c[28] * a0_a4 + c[31] * a0_a5 + c[44] * a1_a3
+        + c[35] * a1_a4 + c[46] * a1_a5 + c[51] * a2_a3 + c[58] * a2_a4 + c[54] * a2_a5;
+    p2[10] = entry_23;
+    p2[25] = entry_23;
+    let entry_24 = c[30] * a0_a3 + c[31] * a0_a4 + c[24] * a0_a5 + c[45] * a1_a3
+        + c[46] * a1_a4 + c[59] * a1_a5 + c[52] * a2_a3 + c[54] * a2_a4 + c[60] * a2_a5;
+    p2[11] = entry_24;
+    p2[31] = entry_24;
+    p2[14] = c[7] * a0_a1 + c[49] * a0_a2 + c[21] * a0_p2 + c[27] * a1_a2 + c[34] * a1_p2
+        + c[36] * a2_p2 + c[61] * a3_a4 + c[62] * a3_a5 + c[63] * a3_p2 + c[64] * a4_a5
+        + c[65] * a4_p2 + c[66] * a5_p2;
+    let entry_25 = c[22] * a0_a3 + c[30] * a0_a4 + c[35] * a0_a5 + c[44] * a1_a3
+        + c[51] * a1_a4 + c[52] * a1_a5 + c[67] * a2_a3 + c[61] * a2_a4 + c[62] * a2_a5;
+    p2[15] = entry_25;
+    p2[20] = entry_25;
+    let entry_26 = c[30] * a0_a3 + c[41] * a0_a4 + c[37] * a0_a5 + c[51] * a1_a3
+        + c[58] * a1_a4 + c[54] * a1_a5 + c[61] * a2_a3 + c[68] * a2_a4 + c[64] * a2_a5;
+    p2[16] = entry_26;
+    p2[26] = entry_26;
+    let entry_27 = c[35] * a0_a3 + c[37] * a0_a4 + c[43] * a0_a5 + c[52] * a1_a3
+        + c[54] * a1_a4 + c[60] * a1_a5 + c[62] * a2_a3 + c[64] * a2_a4 + c[69] * a2_a5;
+    p2[17] = entry_27;
+    p2[32] = entry_27;
+    p2[21] = c[7] * a0_a1 + c[22] * a0_a2 + c[7] * a0_p2 + c[44] * a1_a2 + c[46] * a1_p2
+        + c[63] * a2_p2 + c[3] * a3_a4 + c[20] * a3_a5 + c[3] * a3_p2 + c[70] * a4_a5
+        + c[71] * a4_p2 + c[72] * a5_p2;
+    let entry_28 = c[29] * a0_a1 + c[30] * a0_a2 + c[28] * a0_p2 + c[51] * a1_a2
+        + c[53] * a1_p2 + c[73] * a2_p2 + c[74] * a3_a4 + c[70] * a3_a5 + c[6] * a3_p2
+        + c[75] * a4_a5 + c[9] * a4_p2 + c[76] * a5_p2;
+    p2[22] = entry_28;
+    p2[27] = entry_28;
+    let entry_29 = c[30] * a0_a1 + c[35] * a0_a2 + c[36] * a0_p2 + c[52] * a1_a2
+        + c[77] * a1_p2 + c[78] * a2_p2 + c[70] * a3_a4 + c[79] * a3_a5 + c[7] * a3_p2
+        + c[80] * a4_a5 + c[81] * a4_p2 + c[19] * a5_p2;
+    p2[23] = entry_29;
+    p2[33] = entry_29;
+    p2[28] = c[28] * a0_a1 + c[41] * a0_a2 + c[24] * a0_p2 + c[58] * a1_a2
+        + c[47] * a1_p2 + c[65] * a2_p2 + c[82] * a3_a4 + c[75] * a3_a5 + c[71] * a3_p2
+        + c[83] * a4_a5 + c[10] * a4_p2 + c[84] * a5_p2;
+    let entry_30 = c[31] * a0_a1 + c[37] * a0_a2 + c[85] * a0_p2 + c[54] * a1_a2
+        + c[86] * a1_p2 + c[87] * a2_p2 + c[75] * a3_a4 + c[80] * a3_a5 + c[88] * a3_p2
+        + c[89] * a4_a5 + c[14] * a4_p2 + c[90] * a5_p2;
+    p2[29] = entry_30;
+    p2[34] = entry_30;
+    p2[35] = c[24] * a0_a1 + c[43] * a0_a2 + c[25] * a0_p2 + c[60] * a1_a2
+        + c[48] * a1_p2 + c[66] * a2_p2 + c[80] * a3_a4 + c[91] * a3_a5 + c[72] * a3_p2
+        + c[92] * a4_a5 + c[84] * a4_p2 + c[93] * a5_p2;
+    p3[0] = c[94] * a0_a4_a5 + c[95] * a0_a4_p2 + c[96] * a0_a5_p2 + c[97] * a1_a3_a4
+        + c[97] * a1_a3_a5 + c[98] * a1_a4_a5 + c[99] * a1_a4_p2 + c[100] * a1_a5_p2
+        + c[97] * a2_a3_a4 + c[101] * a2_a3_a5 + c[102] * a2_a4_a5 + c[103] * a2_a4_p2
+        + c[104] * a2_a5_p2;
+    let entry_31 = c[97] * a0_a3_a4 + c[97] * a0_a3_a5 + c[98] * a0_a4_a5
+        + c[99] * a0_a4_p2 + c[100] * a0_a5_p2 + c[97] * a1_a3_a4 + c[101] * a1_a3_a5
+        + c[102] * a1_a4_a5 + c[103] * a1_a4_p2 + c[104] * a1_a5_p2 + c[97] * a2_a3_a4
+        + c[105] * a2_a3_a5 + c[106] * a2_a4_a5 + c[105] * a2_a4_p2 + c[95] * a2_a5_p2;
+    p3[1] = entry_31;
+    p3[6] = entry_31;
+    let entry_32 = c[97] * a0_a3_a4 + c[101] * a0_a3_a5 + c[102] * a0_a4_a5
+        + c[103] * a0_a4_p2 + c[104] * a0_a5_p2 + c[97] * a1_a3_a4 + c[105] * a1_a3_a5
+        + c[106] * a1_a4_a5 + c[105] * a1_a4_p2 + c[95] * a1_a5_p2 + c[97] * a2_a3_a4
+        + c[107] * a2_a3_a5 + c[96] * a2_a4_a5 + c[108] * a2_a4_p2 + c[109] * a2_a5_p2;
+    p3[2] = entry_32;
+    p3[12] = entry_32;
+    let entry_33 = c[97] * a0_a1_a4 + c[97] * a0_a1_a5 + c[97] * a0_a2_a4
+        + c[101] * a0_a2_a5 + c[97] * a1_a2_a4 + c[105] * a1_a2_a5 + c[110] * a1_p2_a4
+        + c[111] * a1_p2_a5 + c[110] * a2_p2_a4 + c[112] * a2_p2_a5 + c[99] * a3_a4_a5
+        + c[97] * a3_a4_p2 + c[101] * a3_a5_p2 + c[99] * a4_a5_p2 + c[103] * a4_p2_a5
+        + c[110] * a4_p3 + c[112] * a5_p3;
+    p3[3] = entry_33;
+    p3[18] = entry_33;
+    let sum_34 = c[97] * a0_a1_a3 + c[96] * a0_a1_a4 + c[98] * a0_a1_a5
+        + c[97] * a0_a2_a3 + c[113] * a0_a2_a4 + c[102] * a0_a2_a5 + c[95] * a0_p2_a4
+        + c[95] * a0_p2_a5 + c[97] * a1_a2_a3 + c[95] * a1_a2_a4 + c[106] * a1_a2_a5
+        + c[110] * a1_p2_a3 + c[103] * a1_p2_a4 + c[114] * a1_p2_a5 + c[110] * a2_p2_a3
+        + c[108] * a2_p2_a4 + c[99] * a2_p2_a5 + c[113] * a3_a4_a5 + c[105] * a3_a4_p2
+        + c[99] * a3_a5_p2 + c[97] * a3_p2_a4 + c[97] * a3_p2_a5 + c[115] * a4_a5_p2
+        + c[114] * a4_p2_a5;
+    let sum_35 = c[111] * a4_p3 + c[97] * a5_p3;
+    let entry_36 = sum_34 + sum_35;
+    p3[4] = entry_36;
+    p3[24] = entry_36;
+    let sum_37 = c[97] * a0_a1_a3 + c[98] * a0_a1_a4 + c[116] * a0_a1_a5
+        + c[101] * a0_a2_a3 + c[102] * a0_a2_a4 + c[117] * a0_a2_a5 + c[95] * a0_p2_a4
+        + c[96] * a0_p2_a5 + c[105] * a1_a2_a3 + c[106] * a1_a2_a4 + c[94] * a1_a2_a5
+        + c[111] * a1_p2_a3 + c[114] * a1_p2_a4 + c[104] * a1_p2_a5 + c[112] * a2_p2_a3
+        + c[99] * a2_p2_a4 + c[109] * a2_p2_a5 + c[96] * a3_a4_a5 + c[103] * a3_a4_p2
+        + c[118] * a3_a5_p2 + c[97] * a3_p2_a4 + c[101] * a3_p2_a5 + c[95] * a4_a5_p2
+        + c[115] * a4_p2_a5;
+    let sum_38 = c[119] * a4_p3 + c[120] * a5_p3;
+    let entry_39 = sum_37 + sum_38;
+    p3[5] = entry_39;
+    p3[30] = entry_39;
+    p3[7] = c[97] * a0_a3_a4 + c[101] * a0_a3_a5 + c[102] * a0_a4_a5 + c[103] * a0_a4_p2
+        + c[104] * a0_a5_p2 + c[97] * a1_a3_a4 + c[105] * a1_a3_a5 + c[106] * a1_a4_a5
+        + c[105] * a1_a4_p2 + c[95] * a1_a5_p2 + c[97] * a2_a3_a4 + c[107] * a2_a3_a5
+        + c[96] * a2_a4_a5 + c[108] * a2_a4_p2 + c[109] * a2_a5_p2;
+    let entry_40 = c[97] * a0_a3_a4 + c[105] * a0_a3_a5 + c[106] * a0_a4_a5
+        + c[105] * a0_a4_p2 + c[95] * a0_a5_p2 + c[97] * a1_a3_a4 + c[107] * a1_a3_a5
+        + c[96] * a1_a4_a5 + c[108] * a1_a4_p2 + c[109] * a1_a5_p2 + c[97] * a2_a3_a4
+        + c[103] * a2_a3_a5 + c[121] * a2_a4_a5 + c[101] * a2_a4_p2 + c[122] * a2_a5_p2;
+    p3[8] = entry_40;
+    p3[13] = entry_40;
+    let entry_41 = c[97] * a0_a1_a4 + c[101] * a0_a1_a5 + c[97] * a0_a2_a4
+        + c[105] * a0_a2_a5 + c[110] * a0_p2_a4 + c[110] * a0_p2_a5 + c[97] * a1_a2_a4
+        + c[107] * a1_a2_a5 + c[110] * a1_p2_a4 + c[119] * a1_p2_a5 + c[110] * a2_p2_a4
+        + c[123] * a2_p2_a5 + c[124] * a3_a4_a5 + c[99] * a3_a4_p2 + c[125] * a3_a5_p2
+        + c[105] * a3_p2_a4 + c[105] * a3_p2_a5 + c[126] * a4_a5_p2 + c[122] * a4_p2_a5
+        + c[123] * a4_p3 + c[127] * a5_p3;
+    p3[9] = entry_41;
+    p3[19] = entry_41;
+    let sum_42 = c[97] * a0_a1_a3 + c[113] * a0_a1_a4 + c[102] * a0_a1_a5
+        + c[97] * a0_a2_a3 + c[95] * a0_a2_a4 + c[106] * a0_a2_a5 + c[110] * a0_p2_a3
+        + c[99] * a0_p2_a4 + c[125] * a0_p2_a5 + c[97] * a1_a2_a3 + c[128] * a1_a2_a4
+        + c[96] * a1_a2_a5 + c[110] * a1_p2_a3 + c[105] * a1_p2_a4 + c[129] * a1_p2_a5
+        + c[110] * a2_p2_a3 + c[101] * a2_p2_a4 + c[130] * a2_p2_a5 + c[131] * a3_a4_a5
+        + c[125] * a3_a4_p2 + c[126] * a3_a5_p2 + c[99] * a3_p2_a4 + c[132] * a3_p2_a5
+        + c[110] * a3_p3;
+    let sum_43 = c[133] * a4_a5_p2 + c[134] * a4_p2_a5 + c[97] * a4_p3 + c[135] * a5_p3;
+    let entry_44 = sum_42 + sum_43;
+    p3[10] = entry_44;
+    p3[25] = entry_44;
+    let sum_45 = c[101] * a0_a1_a3 + c[102] * a0_a1_a4 + c[117] * a0_a1_a5
+        + c[105] * a0_a2_a3 + c[106] * a0_a2_a4 + c[94] * a0_a2_a5 + c[110] * a0_p2_a3
+        + c[125] * a0_p2_a4 + c[100] * a0_p2_a5 + c[107] * a1_a2_a3 + c[96] * a1_a2_a4
+        + c[136] * a1_a2_a5 + c[119] * a1_p2_a3 + c[129] * a1_p2_a4 + c[95] * a1_p2_a5
+        + c[123] * a2_p2_a3 + c[130] * a2_p2_a4 + c[122] * a2_p2_a5 + c[137] * a3_a4_a5
+        + c[122] * a3_a4_p2 + c[100] * a3_a5_p2 + c[132] * a3_p2_a4 + c[125] * a3_p2_a5
+        + c[110] * a3_p3;
+    let sum_46 = c[138] * a4_a5_p2 + c[133] * a4_p2_a5 + c[139] * a4_p3 + c[105] * a5_p3;
+    let entry_47 = sum_45 + sum_46;
+    p3[11] = entry_47;
+    p3[31] = entry_47;
+    p3[14] = c[97] * a0_a3_a4 + c[107] * a0_a3_a5 + c[96] * a0_a4_a5 + c[108] * a0_a4_p2
+        + c[109] * a0_a5_p2 + c[97] * a1_a3_a4 + c[103] * a1_a3_a5 + c[121] * a1_a4_a5
+        + c[101] * a1_a4_p2 + c[122] * a1_a5_p2 + c[97] * a2_a3_a4 + c[140] * a2_a3_a5
+        + c[141] * a2_a4_a5 + c[142] * a2_a4_p2 + c[143] * a2_a5_p2;
+    let entry_48 = c[97] * a0_a1_a4 + c[105] * a0_a1_a5 + c[97] * a0_a2_a4
+        + c[107] * a0_a2_a5 + c[110] * a0_p2_a4 + c[111] * a0_p2_a5 + c[97] * a1_a2_a4
+        + c[103] * a1_a2_a5 + c[110] * a1_p2_a4 + c[112] * a1_p2_a5 + c[110] * a2_p2_a4
+        + c[144] * a2_p2_a5 + c[131] * a3_a4_a5 + c[145] * a3_a4_p2 + c[104] * a3_a5_p2
+        + c[105] * a3_p2_a4 + c[99] * a3_p2_a5 + c[146] * a4_a5_p2 + c[147] * a4_p2_a5
+        + c[97] * a4_p3 + c[148] * a5_p3;
+    p3[15] = entry_48;
+    p3[20] = entry_48;
+    let sum_49 = c[97] * a0_a1_a3 + c[95] * a0_a1_a4 + c[106] * a0_a1_a5
+        + c[97] * a0_a2_a3 + c[128] * a0_a2_a4 + c[96] * a0_a2_a5 + c[110] * a0_p2_a3
+        + c[103] * a0_p2_a4 + c[114] * a0_p2_a5 + c[97] * a1_a2_a3 + c[143] * a1_a2_a4
+        + c[121] * a1_a2_a5 + c[110] * a1_p2_a3 + c[108] * a1_p2_a4 + c[99] * a1_p2_a5
+        + c[110] * a2_p2_a3 + c[142] * a2_p2_a4 + c[149] * a2_p2_a5 + c[150] * a3_a4_a5
+        + c[95] * a3_a4_p2 + c[146] * a3_a5_p2 + c[145] * a3_p2_a4 + c[122] * a3_p2_a5
+        + c[110] * a3_p3;
+    let sum_50 = c[151] * a4_a5_p2 + c[96] * a4_p2_a5 + c[152] * a4_p3 + c[153] * a5_p3;
+    let entry_51 = sum_49 + sum_50;
+    p3[16] = entry_51;
+    p3[26] = entry_51;
+    let sum_52 = c[105] * a0_a1_a3 + c[106] * a0_a1_a4 + c[94] * a0_a1_a5
+        + c[107] * a0_a2_a3 + c[96] * a0_a2_a4 + c[136] * a0_a2_a5 + c[111] * a0_p2_a3
+        + c[114] * a0_p2_a4 + c[104] * a0_p2_a5 + c[103] * a1_a2_a3 + c[121] * a1_a2_a4
+        + c[131] * a1_a2_a5 + c[112] * a1_p2_a3 + c[99] * a1_p2_a4 + c[109] * a1_p2_a5
+        + c[144] * a2_p2_a3 + c[149] * a2_p2_a4 + c[143] * a2_p2_a5 + c[154] * a3_a4_a5
+        + c[147] * a3_a4_p2 + c[155] * a3_a5_p2 + c[122] * a3_p2_a4 + c[104] * a3_p2_a5
+        + c[111] * a3_p3;
+    let sum_53 = c[156] * a4_a5_p2 + c[151] * a4_p2_a5 + c[101] * a4_p3 + c[157] * a5_p3;
+    let entry_54 = sum_52 + sum_53;
+    p3[17] = entry_54;
+    p3[32] = entry_54;
+    p3[21] = c[99] * a0_a4_a5 + c[97] * a0_a4_p2 + c[101] * a0_a5_p2 + c[95] * a1_a3_a4
+        + c[95] * a1_a3_a5 + c[124] * a1_a4_a5 + c[99] * a1_a4_p2 + c[125] * a1_a5_p2
+        + c[95] * a2_a3_a4 + c[96] * a2_a3_a5 + c[131] * a2_a4_a5 + c[145] * a2_a4_p2
+        + c[104] * a2_a5_p2;
+    let sum_55 = c[97] * a0_a1_a2 + c[110] * a0_a1_p2 + c[110] * a0_a2_p2
+        + c[99] * a0_a3_a4 + c[99] * a0_a3_a5 + c[113] * a0_a4_a5 + c[105] * a0_a4_p2
+        + c[99] * a0_a5_p2 + c[110] * a0_p2_a1 + c[110] * a0_p2_a2 + c[110] * a1_a2_p2
+        + c[96] * a1_a3_a4 + c[124] * a1_a3_a5 + c[105] * a1_a3_p2 + c[131] * a1_a4_a5
+        + c[125] * a1_a4_p2 + c[126] * a1_a5_p2 + c[110] * a1_p2_a2 + c[158] * a1_p3
+        + c[159] * a2_a3_a4 + c[131] * a2_a3_a5 + c[105] * a2_a3_p2 + c[150] * a2_a4_a5
+        + c[95] * a2_a4_p2;
+    let sum_56 = c[146] * a2_a5_p2 + c[158] * a2_p3;
+    let entry_57 = sum_55 + sum_56;
+    p3[22] = entry_57;
+    p3[27] = entry_57;
+    let sum_58 = c[105] * a0_a1_a2 + c[111] * a0_a1_p2 + c[112] * a0_a2_p2
+        + c[99] * a0_a3_a4 + c[143] * a0_a3_a5 + c[96] * a0_a4_a5 + c[103] * a0_a4_p2
+        + c[118] * a0_a5_p2 + c[110] * a0_p2_a1 + c[111] * a0_p2_a2 + c[123] * a1_a2_p2
+        + c[124] * a1_a3_a4 + c[98] * a1_a3_a5 + c[105] * a1_a3_p2 + c[137] * a1_a4_a5
+        + c[122] * a1_a4_p2 + c[100] * a1_a5_p2 + c[112] * a1_p2_a2 + c[160] * a1_p3
+        + c[131] * a2_a3_a4 + c[117] * a2_a3_a5 + c[99] * a2_a3_p2 + c[154] * a2_a4_a5
+        + c[147] * a2_a4_p2;
+    let sum_59 = c[155] * a2_a5_p2 + c[161] * a2_p3;
+    let entry_60 = sum_58 + sum_59;
+    p3[23] = entry_60;
+    p3[33] = entry_60;
+    let sum_61 = c[95] * a0_a1_a2 + c[103] * a0_a1_p2 + c[108] * a0_a2_p2
+        + c[95] * a0_a3_a4 + c[113] * a0_a3_a5 + c[97] * a0_a3_p2 + c[102] * a0_a4_a5
+        + c[99] * a0_a4_p2 + c[115] * a0_a5_p2 + c[99] * a0_p2_a1 + c[103] * a0_p2_a2
+        + c[97] * a0_p3 + c[101] * a1_a2_p2 + c[98] * a1_a3_a4 + c[131] * a1_a3_a5
+        + c[99] * a1_a3_p2 + c[162] * a1_a4_a5 + c[95] * a1_a4_p2 + c[133] * a1_a5_p2
+        + c[108] * a1_p2_a2 + c[110] * a1_p3 + c[94] * a2_a3_a4 + c[150] * a2_a3_a5
+        + c[145] * a2_a3_p2;
+    let sum_62 = c[163] * a2_a4_a5 + c[164] * a2_a4_p2 + c[151] * a2_a5_p2
+        + c[165] * a2_p3;
+    p3[28] = sum_61 + sum_62;
+    let sum_63 = c[106] * a0_a1_a2 + c[114] * a0_a1_p2 + c[99] * a0_a2_p2
+        + c[113] * a0_a3_a4 + c[96] * a0_a3_a5 + c[97] * a0_a3_p2 + c[166] * a0_a4_a5
+        + c[114] * a0_a4_p2 + c[95] * a0_a5_p2 + c[125] * a0_p2_a1 + c[114] * a0_p2_a2
+        + c[97] * a0_p3 + c[130] * a1_a2_p2 + c[131] * a1_a3_a4 + c[137] * a1_a3_a5
+        + c[132] * a1_a3_p2 + c[167] * a1_a4_a5 + c[134] * a1_a4_p2 + c[138] * a1_a5_p2
+        + c[99] * a1_p2_a2 + c[168] * a1_p3 + c[150] * a2_a3_a4 + c[154] * a2_a3_a5
+        + c[122] * a2_a3_p2;
+    let sum_64 = c[169] * a2_a4_a5 + c[96] * a2_a4_p2 + c[156] * a2_a5_p2
+        + c[170] * a2_p3;
+    let entry_65 = sum_63 + sum_64;
+    p3[29] = entry_65;
+    p3[34] = entry_65;
+    let sum_66 = c[94] * a0_a1_a2 + c[104] * a0_a1_p2 + c[109] * a0_a2_p2
+        + c[96] * a0_a3_a4 + c[171] * a0_a3_a5 + c[101] * a0_a3_p2 + c[94] * a0_a4_a5
+        + c[115] * a0_a4_p2 + c[172] * a0_a5_p2 + c[100] * a0_p2_a1 + c[104] * a0_p2_a2
+        + c[101] * a0_p3 + c[122] * a1_a2_p2 + c[137] * a1_a3_a4 + c[116] * a1_a3_a5
+        + c[125] * a1_a3_p2 + c[173] * a1_a4_a5 + c[133] * a1_a4_p2 + c[102] * a1_a5_p2
+        + c[109] * a1_p2_a2 + c[97] * a1_p3 + c[154] * a2_a3_a4 + c[174] * a2_a3_a5
+        + c[104] * a2_a3_p2;
+    let sum_67 = c[175] * a2_a4_a5 + c[151] * a2_a4_p2 + c[176] * a2_a5_p2
+        + c[177] * a2_p3;
+    p3[35] = sum_66 + sum_67;
+    let sum_68 = c[117] * a0_a1_a4_a5 + c[118] * a0_a1_a4_p2 + c[171] * a0_a1_a5_p2
+        + c[171] * a0_a2_a4_a5 + c[107] * a0_a2_a4_p2 + c[178] * a0_a2_a5_p2
+        + c[171] * a0_p2_a4_a5 + c[118] * a0_p2_a4_p2 + c[104] * a0_p2_a5_p2
+        + c[178] * a1_a2_a4_a5 + c[152] * a1_a2_a4_p2 + c[104] * a1_a2_a5_p2
+        + c[118] * a1_p2_a4_a5 + c[112] * a1_p2_a4_p2 + c[179] * a1_p2_a5_p2
+        + c[107] * a2_p2_a4_a5 + c[180] * a2_p2_a4_p2 + c[181] * a2_p2_a5_p2
+        + c[104] * a3_a4_a5_p2 + c[143] * a3_a4_p2_a5 + c[112] * a3_a4_p3
+        + c[182] * a3_a5_p3 + c[107] * a3_p2_a4_a5 + c[112] * a3_p2_a4_p2;
+    let sum_69 = c[183] * a3_p2_a5_p2 + c[107] * a4_a5_p3 + c[184] * a4_p2_a5_p2
+        + c[152] * a4_p3_a5 + c[185] * a4_p4 + c[186] * a5_p4;
+    p4[0] = sum_68 + sum_69;
+    let sum_70 = c[171] * a0_a1_a4_a5 + c[107] * a0_a1_a4_p2 + c[178] * a0_a1_a5_p2
+        + c[178] * a0_a2_a4_a5 + c[152] * a0_a2_a4_p2 + c[104] * a0_a2_a5_p2
+        + c[104] * a0_p2_a4_a5 + c[152] * a0_p2_a4_p2 + c[118] * a0_p2_a5_p2
+        + c[104] * a1_a2_a4_a5 + c[187] * a1_a2_a4_p2 + c[188] * a1_a2_a5_p2
+        + c[179] * a1_p2_a4_a5 + c[189] * a1_p2_a4_p2 + c[107] * a1_p2_a5_p2
+        + c[181] * a2_p2_a4_a5 + c[190] * a2_p2_a4_p2 + c[152] * a2_p2_a5_p2
+        + c[191] * a3_a4_a5_p2 + c[99] * a3_a4_p2_a5 + c[192] * a3_a4_p3
+        + c[183] * a3_a5_p3 + c[183] * a3_p2_a4_a5 + c[190] * a3_p2_a4_p2;
+    let sum_71 = c[112] * a3_p2_a5_p2 + c[181] * a4_a5_p3 + c[193] * a4_p2_a5_p2
+        + c[187] * a4_p3_a5 + c[194] * a4_p4 + c[190] * a5_p4;
+    let entry_72 = sum_70 + sum_71;
+    p4[1] = entry_72;
+    p4[6] = entry_72;
+    let sum_73 = c[178] * a0_a1_a4_a5 + c[152] * a0_a1_a4_p2 + c[104] * a0_a1_a5_p2
+        + c[104] * a0_a2_a4_a5 + c[187] * a0_a2_a4_p2 + c[188] * a0_a2_a5_p2
+        + c[118] * a0_p2_a4_a5 + c[112] * a0_p2_a4_p2 + c[179] * a0_p2_a5_p2
+        + c[188] * a1_a2_a4_a5 + c[112] * a1_a2_a4_p2 + c[118] * a1_a2_a5_p2
+        + c[107] * a1_p2_a4_a5 + c[180] * a1_p2_a4_p2 + c[181] * a1_p2_a5_p2
+        + c[152] * a2_p2_a4_a5 + c[195] * a2_p2_a4_p2 + c[183] * a2_p2_a5_p2
+        + c[196] * a3_a4_a5_p2 + c[107] * a3_a4_p2_a5 + c[190] * a3_a4_p3
+        + c[197] * a3_a5_p3 + c[112] * a3_p2_a4_a5 + c[185] * a3_p2_a4_p2;
+    let sum_74 = c[198] * a3_p2_a5_p2 + c[152] * a4_a5_p3 + c[199] * a4_p2_a5_p2
+        + c[112] * a4_p3_a5 + c[200] * a4_p4 + c[201] * a5_p4;
+    let entry_75 = sum_73 + sum_74;
+    p4[2] = entry_75;
+    p4[12] = entry_75;
+    let entry_76 = c[104] * a0_a3_a4_a5 + c[107] * a0_a3_a4_p2 + c[196] * a0_a3_a5_p2
+        + c[104] * a0_a4_a5_p2 + c[143] * a0_a4_p2_a5 + c[112] * a0_a4_p3
+        + c[182] * a0_a5_p3 + c[196] * a1_a3_a4_a5 + c[112] * a1_a3_a4_p2
+        + c[107] * a1_a3_a5_p2 + c[191] * a1_a4_a5_p2 + c[99] * a1_a4_p2_a5
+        + c[192] * a1_a4_p3 + c[183] * a1_a5_p3 + c[107] * a2_a3_a4_a5
+        + c[192] * a2_a3_a4_p2 + c[182] * a2_a3_a5_p2 + c[196] * a2_a4_a5_p2
+        + c[107] * a2_a4_p2_a5 + c[190] * a2_a4_p3 + c[197] * a2_a5_p3;
+    p4[3] = entry_76;
+    p4[18] = entry_76;
+    let sum_77 = c[118] * a0_a1_a2_a4 + c[178] * a0_a1_a2_a5 + c[107] * a0_a1_p2_a4
+        + c[118] * a0_a1_p2_a5 + c[187] * a0_a2_p2_a4 + c[107] * a0_a2_p2_a5
+        + c[176] * a0_a3_a4_a5 + c[118] * a0_a3_a4_p2 + c[104] * a0_a3_a5_p2
+        + c[107] * a0_a3_p2_a4 + c[107] * a0_a3_p2_a5 + c[202] * a0_a4_a5_p2
+        + c[164] * a0_a4_p2_a5 + c[183] * a0_a4_p3 + c[107] * a0_a5_p3
+        + c[118] * a0_p2_a1_a4 + c[104] * a0_p2_a1_a5 + c[107] * a0_p2_a2_a4
+        + c[118] * a0_p2_a2_a5 + c[107] * a0_p3_a4 + c[107] * a0_p3_a5
+        + c[112] * a1_a2_p2_a4 + c[181] * a1_a2_p2_a5 + c[96] * a1_a3_a4_a5;
+    let sum_78 = c[107] * a1_a3_a4_p2 + c[191] * a1_a3_a5_p2 + c[112] * a1_a3_p2_a4
+        + c[183] * a1_a3_p2_a5 + c[203] * a1_a4_a5_p2 + c[204] * a1_a4_p2_a5
+        + c[112] * a1_a4_p3 + c[181] * a1_a5_p3 + c[187] * a1_p2_a2_a4
+        + c[107] * a1_p2_a2_a5 + c[190] * a1_p3_a4 + c[198] * a1_p3_a5
+        + c[104] * a2_a3_a4_a5 + c[152] * a2_a3_a4_p2 + c[196] * a2_a3_a5_p2
+        + c[192] * a2_a3_p2_a4 + c[112] * a2_a3_p2_a5 + c[205] * a2_a4_a5_p2
+        + c[118] * a2_a4_p2_a5 + c[198] * a2_a4_p3 + c[152] * a2_a5_p3
+        + c[206] * a2_p3_a4 + c[190] * a2_p3_a5;
+    let entry_79 = sum_77 + sum_78;
+    p4[4] = entry_79;
+    p4[24] = entry_79;
+    let sum_80 = c[178] * a0_a1_a2_a4 + c[117] * a0_a1_a2_a5 + c[118] * a0_a1_p2_a4
+        + c[178] * a0_a1_p2_a5 + c[107] * a0_a2_p2_a4 + c[188] * a0_a2_p2_a5
+        + c[117] * a0_a3_a4_a5 + c[143] * a0_a3_a4_p2 + c[178] * a0_a3_a5_p2
+        + c[107] * a0_a3_p2_a4 + c[196] * a0_a3_p2_a5 + c[171] * a0_a4_a5_p2
+        + c[202] * a0_a4_p2_a5 + c[152] * a0_a4_p3 + c[207] * a0_a5_p3
+        + c[104] * a0_p2_a1_a4 + c[171] * a0_p2_a1_a5 + c[118] * a0_p2_a2_a4
+        + c[178] * a0_p2_a2_a5 + c[107] * a0_p3_a4 + c[196] * a0_p3_a5
+        + c[181] * a1_a2_p2_a4 + c[118] * a1_a2_p2_a5 + c[208] * a1_a3_a4_a5;
+    let sum_81 = c[99] * a1_a3_a4_p2 + c[104] * a1_a3_a5_p2 + c[183] * a1_a3_p2_a4
+        + c[107] * a1_a3_p2_a5 + c[209] * a1_a4_a5_p2 + c[203] * a1_a4_p2_a5
+        + c[187] * a1_a4_p3 + c[107] * a1_a5_p3 + c[107] * a1_p2_a2_a4
+        + c[188] * a1_p2_a2_a5 + c[198] * a1_p3_a4 + c[183] * a1_p3_a5
+        + c[210] * a2_a3_a4_a5 + c[107] * a2_a3_a4_p2 + c[188] * a2_a3_a5_p2
+        + c[112] * a2_a3_p2_a4 + c[182] * a2_a3_p2_a5 + c[164] * a2_a4_a5_p2
+        + c[205] * a2_a4_p2_a5 + c[112] * a2_a4_p3 + c[211] * a2_a5_p3
+        + c[190] * a2_p3_a4 + c[212] * a2_p3_a5;
+    let entry_82 = sum_80 + sum_81;
+    p4[5] = entry_82;
+    p4[30] = entry_82;
+    let sum_83 = c[178] * a0_a1_a4_a5 + c[152] * a0_a1_a4_p2 + c[104] * a0_a1_a5_p2
+        + c[104] * a0_a2_a4_a5 + c[187] * a0_a2_a4_p2 + c[188] * a0_a2_a5_p2
+        + c[118] * a0_p2_a4_a5 + c[112] * a0_p2_a4_p2 + c[179] * a0_p2_a5_p2
+        + c[188] * a1_a2_a4_a5 + c[112] * a1_a2_a4_p2 + c[118] * a1_a2_a5_p2
+        + c[107] * a1_p2_a4_a5 + c[180] * a1_p2_a4_p2 + c[181] * a1_p2_a5_p2
+        + c[152] * a2_p2_a4_a5 + c[195] * a2_p2_a4_p2 + c[183] * a2_p2_a5_p2
+        + c[196] * a3_a4_a5_p2 + c[107] * a3_a4_p2_a5 + c[190] * a3_a4_p3
+        + c[197] * a3_a5_p3 + c[112] * a3_p2_a4_a5 + c[185] * a3_p2_a4_p2;
+    let sum_84 = c[198] * a3_p2_a5_p2 + c[152] * a4_a5_p3 + c[199] * a4_p2_a5_p2
+        + c[112] * a4_p3_a5 + c[200] * a4_p4 + c[201] * a5_p4;
+    p4[7] = sum_83 + sum_84;
+    let sum_85 = c[104] * a0_a1_a4_a5 + c[187] * a0_a1_a4_p2 + c[188] * a0_a1_a5_p2
+        + c[188] * a0_a2_a4_a5 + c[112] * a0_a2_a4_p2 + c[118] * a0_a2_a5_p2
+        + c[179] * a0_p2_a4_a5 + c[189] * a0_p2_a4_p2 + c[107] * a0_p2_a5_p2
+        + c[118] * a1_a2_a4_a5 + c[213] * a1_a2_a4_p2 + c[196] * a1_a2_a5_p2
+        + c[181] * a1_p2_a4_a5 + c[190] * a1_p2_a4_p2 + c[152] * a1_p2_a5_p2
+        + c[183] * a2_p2_a4_a5 + c[214] * a2_p2_a4_p2 + c[187] * a2_p2_a5_p2
+        + c[207] * a3_a4_a5_p2 + c[101] * a3_a4_p2_a5 + c[215] * a3_a4_p3
+        + c[112] * a3_a5_p3 + c[198] * a3_p2_a4_a5 + c[194] * a3_p2_a4_p2;
+    let sum_86 = c[192] * a3_p2_a5_p2 + c[183] * a4_a5_p3 + c[216] * a4_p2_a5_p2
+        + c[213] * a4_p3_a5 + c[217] * a4_p4 + c[215] * a5_p4;
+    let entry_87 = sum_85 + sum_86;
+    p4[8] = entry_87;
+    p4[13] = entry_87;
+    let entry_88 = c[196] * a0_a3_a4_a5 + c[112] * a0_a3_a4_p2 + c[107] * a0_a3_a5_p2
+        + c[191] * a0_a4_a5_p2 + c[99] * a0_a4_p2_a5 + c[192] * a0_a4_p3
+        + c[183] * a0_a5_p3 + c[107] * a1_a3_a4_a5 + c[192] * a1_a3_a4_p2
+        + c[182] * a1_a3_a5_p2 + c[196] * a1_a4_a5_p2 + c[107] * a1_a4_p2_a5
+        + c[190] * a1_a4_p3 + c[197] * a1_a5_p3 + c[182] * a2_a3_a4_a5
+        + c[190] * a2_a3_a4_p2 + c[183] * a2_a3_a5_p2 + c[207] * a2_a4_a5_p2
+        + c[101] * a2_a4_p2_a5 + c[215] * a2_a4_p3 + c[112] * a2_a5_p3;
+    p4[9] = entry_88;
+    p4[19] = entry_88;
+    let sum_89 = c[179] * a0_a1_a2_a4 + c[104] * a0_a1_a2_a5 + c[152] * a0_a1_p2_a4
+        + c[179] * a0_a1_p2_a5 + c[112] * a0_a2_p2_a4 + c[181] * a0_a2_p2_a5
+        + c[96] * a0_a3_a4_a5 + c[107] * a0_a3_a4_p2 + c[191] * a0_a3_a5_p2
+        + c[112] * a0_a3_p2_a4 + c[183] * a0_a3_p2_a5 + c[203] * a0_a4_a5_p2
+        + c[204] * a0_a4_p2_a5 + c[112] * a0_a4_p3 + c[181] * a0_a5_p3
+        + c[107] * a0_p2_a1_a4 + c[118] * a0_p2_a1_a5 + c[152] * a0_p2_a2_a4
+        + c[179] * a0_p2_a2_a5 + c[112] * a0_p3_a4 + c[183] * a0_p3_a5
+        + c[213] * a1_a2_p2_a4 + c[152] * a1_a2_p2_a5 + c[104] * a1_a3_a4_a5;
+    let sum_90 = c[152] * a1_a3_a4_p2 + c[196] * a1_a3_a5_p2 + c[192] * a1_a3_p2_a4
+        + c[112] * a1_a3_p2_a5 + c[205] * a1_a4_a5_p2 + c[118] * a1_a4_p2_a5
+        + c[198] * a1_a4_p3 + c[152] * a1_a5_p3 + c[112] * a1_p2_a2_a4
+        + c[181] * a1_p2_a2_a5 + c[215] * a1_p3_a4 + c[192] * a1_p3_a5
+        + c[143] * a2_a3_a4_a5 + c[187] * a2_a3_a4_p2 + c[207] * a2_a3_a5_p2
+        + c[190] * a2_a3_p2_a4 + c[198] * a2_a3_p2_a5 + c[115] * a2_a4_a5_p2
+        + c[218] * a2_a4_p2_a5 + c[192] * a2_a4_p3 + c[183] * a2_a5_p3
+        + c[194] * a2_p3_a4 + c[201] * a2_p3_a5;
+    let entry_91 = sum_89 + sum_90;
+    p4[10] = entry_91;
+    p4[25] = entry_91;
+    let sum_92 = c[104] * a0_a1_a2_a4 + c[219] * a0_a1_a2_a5 + c[179] * a0_a1_p2_a4
+        + c[104] * a0_a1_p2_a5 + c[181] * a0_a2_p2_a4 + c[118] * a0_a2_p2_a5
+        + c[208] * a0_a3_a4_a5 + c[99] * a0_a3_a4_p2 + c[104] * a0_a3_a5_p2
+        + c[183] * a0_a3_p2_a4 + c[107] * a0_a3_p2_a5 + c[209] * a0_a4_a5_p2
+        + c[203] * a0_a4_p2_a5 + c[187] * a0_a4_p3 + c[107] * a0_a5_p3
+        + c[118] * a0_p2_a1_a4 + c[178] * a0_p2_a1_a5 + c[179] * a0_p2_a2_a4
+        + c[104] * a0_p2_a2_a5 + c[183] * a0_p3_a4 + c[107] * a0_p3_a5
+        + c[152] * a1_a2_p2_a4 + c[196] * a1_a2_p2_a5 + c[210] * a1_a3_a4_a5;
+    let sum_93 = c[107] * a1_a3_a4_p2 + c[188] * a1_a3_a5_p2 + c[112] * a1_a3_p2_a4
+        + c[182] * a1_a3_p2_a5 + c[164] * a1_a4_a5_p2 + c[205] * a1_a4_p2_a5
+        + c[112] * a1_a4_p3 + c[211] * a1_a5_p3 + c[181] * a1_p2_a2_a4
+        + c[118] * a1_p2_a2_a5 + c[192] * a1_p3_a4 + c[197] * a1_p3_a5
+        + c[220] * a2_a3_a4_a5 + c[101] * a2_a3_a4_p2 + c[118] * a2_a3_a5_p2
+        + c[198] * a2_a3_p2_a4 + c[183] * a2_a3_p2_a5 + c[104] * a2_a4_a5_p2
+        + c[115] * a2_a4_p2_a5 + c[213] * a2_a4_p3 + c[182] * a2_a5_p3
+        + c[201] * a2_p3_a4 + c[198] * a2_p3_a5;
+    let entry_94 = sum_92 + sum_93;
+    p4[11] = entry_94;
+    p4[31] = entry_94;
+    let sum_95 = c[188] * a0_a1_a4_a5 + c[112] * a0_a1_a4_p2 + c[118] * a0_a1_a5_p2
+        + c[118] * a0_a2_a4_a5 + c[213] * a0_a2_a4_p2 + c[196] * a0_a2_a5_p2
+        + c[107] * a0_p2_a4_a5 + c[180] * a0_p2_a4_p2 + c[181] * a0_p2_a5_p2
+        + c[196] * a1_a2_a4_a5 + c[189] * a1_a2_a4_p2 + c[179] * a1_a2_a5_p2
+        + c[152] * a1_p2_a4_a5 + c[195] * a1_p2_a4_p2 + c[183] * a1_p2_a5_p2
+        + c[187] * a2_p2_a4_a5 + c[185] * a2_p2_a4_p2 + c[221] * a2_p2_a5_p2
+        + c[107] * a3_a4_a5_p2 + c[120] * a3_a4_p2_a5 + c[185] * a3_a4_p3
+        + c[212] * a3_a5_p3 + c[192] * a3_p2_a4_a5 + c[200] * a3_p2_a4_p2;
+    let sum_96 = c[186] * a3_p2_a5_p2 + c[187] * a4_a5_p3 + c[222] * a4_p2_a5_p2
+        + c[189] * a4_p3_a5 + c[223] * a4_p4 + c[224] * a5_p4;
+    p4[14] = sum_95 + sum_96;
+    let entry_97 = c[107] * a0_a3_a4_a5 + c[192] * a0_a3_a4_p2 + c[182] * a0_a3_a5_p2
+        + c[196] * a0_a4_a5_p2 + c[107] * a0_a4_p2_a5 + c[190] * a0_a4_p3
+        + c[197] * a0_a5_p3 + c[182] * a1_a3_a4_a5 + c[190] * a1_a3_a4_p2
+        + c[183] * a1_a3_a5_p2 + c[207] * a1_a4_a5_p2 + c[101] * a1_a4_p2_a5
+        + c[215] * a1_a4_p3 + c[112] * a1_a5_p3 + c[183] * a2_a3_a4_a5
+        + c[215] * a2_a3_a4_p2 + c[197] * a2_a3_a5_p2 + c[107] * a2_a4_a5_p2
+        + c[120] * a2_a4_p2_a5 + c[185] * a2_a4_p3 + c[212] * a2_a5_p3;
+    p4[15] = entry_97;
+    p4[20] = entry_97;
+    let sum_98 = c[107] * a0_a1_a2_a4 + c[188] * a0_a1_a2_a5 + c[187] * a0_a1_p2_a4
+        + c[107] * a0_a1_p2_a5 + c[213] * a0_a2_p2_a4 + c[152] * a0_a2_p2_a5
+        + c[104] * a0_a3_a4_a5 + c[152] * a0_a3_a4_p2 + c[196] * a0_a3_a5_p2
+        + c[192] * a0_a3_p2_a4 + c[112] * a0_a3_p2_a5 + c[205] * a0_a4_a5_p2
+        + c[118] * a0_a4_p2_a5 + c[198] * a0_a4_p3 + c[152] * a0_a5_p3
+        + c[152] * a0_p2_a1_a4 + c[179] * a0_p2_a1_a5 + c[187] * a0_p2_a2_a4
+        + c[107] * a0_p2_a2_a5 + c[192] * a0_p3_a4 + c[112] * a0_p3_a5
+        + c[189] * a1_a2_p2_a4 + c[183] * a1_a2_p2_a5 + c[143] * a1_a3_a4_a5;
+    let sum_99 = c[187] * a1_a3_a4_p2 + c[207] * a1_a3_a5_p2 + c[190] * a1_a3_p2_a4
+        + c[198] * a1_a3_p2_a5 + c[115] * a1_a4_a5_p2 + c[218] * a1_a4_p2_a5
+        + c[192] * a1_a4_p3 + c[183] * a1_a5_p3 + c[213] * a1_p2_a2_a4
+        + c[152] * a1_p2_a2_a5 + c[185] * a1_p3_a4 + c[186] * a1_p3_a5
+        + c[225] * a2_a3_a4_a5 + c[112] * a2_a3_a4_p2 + c[107] * a2_a3_a5_p2
+        + c[215] * a2_a3_p2_a4 + c[192] * a2_a3_p2_a5 + c[226] * a2_a4_a5_p2
+        + c[227] * a2_a4_p2_a5 + c[186] * a2_a4_p3 + c[187] * a2_a5_p3
+        + c[228] * a2_p3_a4 + c[215] * a2_p3_a5;
+    let entry_100 = sum_98 + sum_99;
+    p4[16] = entry_100;
+    p4[26] = entry_100;
+    let sum_101 = c[188] * a0_a1_a2_a4 + c[171] * a0_a1_a2_a5 + c[107] * a0_a1_p2_a4
+        + c[188] * a0_a1_p2_a5 + c[152] * a0_a2_p2_a4 + c[196] * a0_a2_p2_a5
+        + c[210] * a0_a3_a4_a5 + c[107] * a0_a3_a4_p2 + c[188] * a0_a3_a5_p2
+        + c[112] * a0_a3_p2_a4 + c[182] * a0_a3_p2_a5 + c[164] * a0_a4_a5_p2
+        + c[205] * a0_a4_p2_a5 + c[112] * a0_a4_p3 + c[211] * a0_a5_p3
+        + c[179] * a0_p2_a1_a4 + c[104] * a0_p2_a1_a5 + c[107] * a0_p2_a2_a4
+        + c[188] * a0_p2_a2_a5 + c[112] * a0_p3_a4 + c[182] * a0_p3_a5
+        + c[183] * a1_a2_p2_a4 + c[179] * a1_a2_p2_a5 + c[220] * a1_a3_a4_a5;
+    let sum_102 = c[101] * a1_a3_a4_p2 + c[118] * a1_a3_a5_p2 + c[198] * a1_a3_p2_a4
+        + c[183] * a1_a3_p2_a5 + c[104] * a1_a4_a5_p2 + c[115] * a1_a4_p2_a5
+        + c[213] * a1_a4_p3 + c[182] * a1_a5_p3 + c[152] * a1_p2_a2_a4
+        + c[196] * a1_p2_a2_a5 + c[186] * a1_p3_a4 + c[112] * a1_p3_a5
+        + c[104] * a2_a3_a4_a5 + c[120] * a2_a3_a4_p2 + c[196] * a2_a3_a5_p2
+        + c[192] * a2_a3_p2_a4 + c[197] * a2_a3_p2_a5 + c[204] * a2_a4_a5_p2
+        + c[226] * a2_a4_p2_a5 + c[189] * a2_a4_p3 + c[229] * a2_a5_p3
+        + c[215] * a2_p3_a4 + c[230] * a2_p3_a5;
+    let entry_103 = sum_101 + sum_102;
+    p4[17] = entry_103;
+    p4[32] = entry_103;
+    let sum_104 = c[196] * a0_a1_a4_a5 + c[112] * a0_a1_a4_p2 + c[107] * a0_a1_a5_p2
+        + c[107] * a0_a2_a4_a5 + c[192] * a0_a2_a4_p2 + c[182] * a0_a2_a5_p2
+        + c[107] * a0_p2_a4_a5 + c[112] * a0_p2_a4_p2 + c[183] * a0_p2_a5_p2
+        + c[182] * a1_a2_a4_a5 + c[190] * a1_a2_a4_p2 + c[183] * a1_a2_a5_p2
+        + c[112] * a1_p2_a4_a5 + c[185] * a1_p2_a4_p2 + c[198] * a1_p2_a5_p2
+        + c[192] * a2_p2_a4_a5 + c[200] * a2_p2_a4_p2 + c[186] * a2_p2_a5_p2
+        + c[231] * a3_a4_a5_p2 + c[163] * a3_a4_p2_a5 + c[118] * a3_a4_p3
+        + c[178] * a3_a5_p3 + c[171] * a3_p2_a4_a5 + c[118] * a3_p2_a4_p2;
+    let sum_105 = c[104] * a3_p2_a5_p2 + c[171] * a4_a5_p3 + c[232] * a4_p2_a5_p2
+        + c[164] * a4_p3_a5 + c[112] * a4_p4 + c[181] * a5_p4;
+    p4[21] = sum_104 + sum_105;
+    let sum_106 = c[107] * a0_a1_a3_a4 + c[196] * a0_a1_a3_a5 + c[96] * a0_a1_a4_a5
+        + c[107] * a0_a1_a4_p2 + c[191] * a0_a1_a5_p2 + c[183] * a0_a2_a3_a4
+        + c[107] * a0_a2_a3_a5 + c[104] * a0_a2_a4_a5 + c[152] * a0_a2_a4_p2
+        + c[196] * a0_a2_a5_p2 + c[107] * a0_p2_a3_a4 + c[107] * a0_p2_a3_a5
+        + c[143] * a0_p2_a4_a5 + c[152] * a0_p2_a4_p2 + c[107] * a0_p2_a5_p2
+        + c[112] * a1_a2_a3_a4 + c[182] * a1_a2_a3_a5 + c[143] * a1_a2_a4_a5
+        + c[187] * a1_a2_a4_p2 + c[207] * a1_a2_a5_p2 + c[192] * a1_p2_a3_a4
+        + c[112] * a1_p2_a3_a5 + c[107] * a1_p2_a4_a5 + c[189] * a1_p2_a4_p2;
+    let sum_107 = c[183] * a1_p2_a5_p2 + c[215] * a2_p2_a3_a4 + c[192] * a2_p2_a3_a5
+        + c[120] * a2_p2_a4_a5 + c[190] * a2_p2_a4_p2 + c[112] * a2_p2_a5_p2
+        + c[233] * a3_a4_a5_p2 + c[234] * a3_a4_p2_a5 + c[104] * a3_a4_p3
+        + c[171] * a3_a5_p3 + c[163] * a3_p2_a4_a5 + c[164] * a3_p2_a4_p2
+        + c[171] * a3_p2_a5_p2 + c[107] * a3_p3_a4 + c[107] * a3_p3_a5
+        + c[136] * a4_a5_p3 + c[235] * a4_p2_a5_p2 + c[236] * a4_p3_a5 + c[97] * a4_p4
+        + c[107] * a5_p4;
+    let entry_108 = sum_106 + sum_107;
+    p4[22] = entry_108;
+    p4[27] = entry_108;
+    let sum_109 = c[196] * a0_a1_a3_a4 + c[104] * a0_a1_a3_a5 + c[208] * a0_a1_a4_a5
+        + c[99] * a0_a1_a4_p2 + c[104] * a0_a1_a5_p2 + c[107] * a0_a2_a3_a4
+        + c[191] * a0_a2_a3_a5 + c[210] * a0_a2_a4_a5 + c[107] * a0_a2_a4_p2
+        + c[188] * a0_a2_a5_p2 + c[107] * a0_p2_a3_a4 + c[196] * a0_p2_a3_a5
+        + c[104] * a0_p2_a4_a5 + c[101] * a0_p2_a4_p2 + c[179] * a0_p2_a5_p2
+        + c[182] * a1_a2_a3_a4 + c[196] * a1_a2_a3_a5 + c[220] * a1_a2_a4_a5
+        + c[101] * a1_a2_a4_p2 + c[118] * a1_a2_a5_p2 + c[112] * a1_p2_a3_a4
+        + c[182] * a1_p2_a3_a5 + c[196] * a1_p2_a4_a5 + c[112] * a1_p2_a4_p2;
+    let sum_110 = c[181] * a1_p2_a5_p2 + c[192] * a2_p2_a3_a4 + c[197] * a2_p2_a3_a5
+        + c[107] * a2_p2_a4_a5 + c[237] * a2_p2_a4_p2 + c[183] * a2_p2_a5_p2
+        + c[238] * a3_a4_a5_p2 + c[233] * a3_a4_p2_a5 + c[164] * a3_a4_p3
+        + c[219] * a3_a5_p3 + c[231] * a3_p2_a4_a5 + c[96] * a3_p2_a4_p2
+        + c[239] * a3_p2_a5_p2 + c[107] * a3_p3_a4 + c[196] * a3_p3_a5
+        + c[117] * a4_a5_p3 + c[174] * a4_p2_a5_p2 + c[240] * a4_p3_a5 + c[241] * a4_p4
+        + c[157] * a5_p4;
+    let entry_111 = sum_109 + sum_110;
+    p4[23] = entry_111;
+    p4[33] = entry_111;
+    let sum_112 = c[112] * a0_a1_a2_p2 + c[104] * a0_a1_a3_a4 + c[96] * a0_a1_a3_a5
+        + c[112] * a0_a1_a3_p2 + c[239] * a0_a1_a4_a5 + c[118] * a0_a1_a4_p2
+        + c[203] * a0_a1_a5_p2 + c[187] * a0_a1_p2_a2 + c[190] * a0_a1_p3
+        + c[118] * a0_a2_a3_a4 + c[104] * a0_a2_a3_a5 + c[192] * a0_a2_a3_p2
+        + c[171] * a0_a2_a4_a5 + c[179] * a0_a2_a4_p2 + c[205] * a0_a2_a5_p2
+        + c[206] * a0_a2_p3 + c[152] * a0_p2_a1_a2 + c[112] * a0_p2_a1_p2
+        + c[180] * a0_p2_a2_p2 + c[118] * a0_p2_a3_a4 + c[143] * a0_p2_a3_a5
+        + c[112] * a0_p2_a3_p2 + c[164] * a0_p2_a4_a5 + c[107] * a0_p2_a4_p2;
+    let sum_113 = c[184] * a0_p2_a5_p2 + c[112] * a0_p3_a1 + c[192] * a0_p3_a2
+        + c[190] * a0_p4 + c[179] * a1_a2_a3_a4 + c[143] * a1_a2_a3_a5
+        + c[190] * a1_a2_a3_p2 + c[209] * a1_a2_a4_a5 + c[107] * a1_a2_a4_p2
+        + c[115] * a1_a2_a5_p2 + c[194] * a1_a2_p3 + c[195] * a1_p2_a2_p2
+        + c[152] * a1_p2_a3_a4 + c[107] * a1_p2_a3_a5 + c[185] * a1_p2_a3_p2
+        + c[118] * a1_p2_a4_a5 + c[187] * a1_p2_a4_p2 + c[199] * a1_p2_a5_p2
+        + c[185] * a1_p3_a2 + c[242] * a1_p4 + c[112] * a2_p2_a3_a4
+        + c[120] * a2_p2_a3_a5 + c[200] * a2_p2_a3_p2 + c[227] * a2_p2_a4_a5;
+    let sum_114 = c[213] * a2_p2_a4_p2 + c[222] * a2_p2_a5_p2 + c[243] * a2_p4
+        + c[244] * a3_a4_a5_p2 + c[245] * a3_a4_p2_a5 + c[96] * a3_a4_p3
+        + c[136] * a3_a5_p3 + c[234] * a3_p2_a4_a5 + c[171] * a3_p2_a4_p2
+        + c[232] * a3_p2_a5_p2 + c[118] * a3_p3_a4 + c[143] * a3_p3_a5 + c[190] * a3_p4
+        + c[162] * a4_a5_p3 + c[246] * a4_p2_a5_p2 + c[176] * a4_p3_a5 + c[152] * a4_p4
+        + c[247] * a5_p4;
+    p4[28] = sum_112 + sum_113 + sum_114;
+    let sum_115 = c[181] * a0_a1_a2_p2 + c[96] * a0_a1_a3_a4 + c[208] * a0_a1_a3_a5
+        + c[183] * a0_a1_a3_p2 + c[248] * a0_a1_a4_a5 + c[204] * a0_a1_a4_p2
+        + c[209] * a0_a1_a5_p2 + c[107] * a0_a1_p2_a2 + c[198] * a0_a1_p3
+        + c[104] * a0_a2_a3_a4 + c[210] * a0_a2_a3_a5 + c[112] * a0_a2_a3_p2
+        + c[249] * a0_a2_a4_a5 + c[118] * a0_a2_a4_p2 + c[164] * a0_a2_a5_p2
+        + c[190] * a0_a2_p3 + c[179] * a0_p2_a1_a2 + c[152] * a0_p2_a1_p2
+        + c[112] * a0_p2_a2_p2 + c[143] * a0_p2_a3_a4 + c[104] * a0_p2_a3_a5
+        + c[112] * a0_p2_a3_p2 + c[202] * a0_p2_a4_a5 + c[227] * a0_p2_a4_p2;
+    let sum_116 = c[118] * a0_p2_a5_p2 + c[183] * a0_p3_a1 + c[112] * a0_p3_a2
+        + c[190] * a0_p4 + c[143] * a1_a2_a3_a4 + c[220] * a1_a2_a3_a5
+        + c[198] * a1_a2_a3_p2 + c[166] * a1_a2_a4_a5 + c[218] * a1_a2_a4_p2
+        + c[104] * a1_a2_a5_p2 + c[201] * a1_a2_p3 + c[189] * a1_p2_a2_p2
+        + c[107] * a1_p2_a3_a4 + c[196] * a1_p2_a3_a5 + c[190] * a1_p2_a3_p2
+        + c[205] * a1_p2_a4_a5 + c[152] * a1_p2_a4_p2 + c[227] * a1_p2_a5_p2
+        + c[186] * a1_p3_a2 + c[217] * a1_p4 + c[120] * a2_p2_a3_a4
+        + c[107] * a2_p2_a3_a5 + c[185] * a2_p2_a3_p2 + c[226] * a2_p2_a4_a5;
+    let sum_117 = c[250] * a2_p2_a4_p2 + c[251] * a2_p2_a5_p2 + c[242] * a2_p4
+        + c[252] * a3_a4_a5_p2 + c[244] * a3_a4_p2_a5 + c[236] * a3_a4_p3
+        + c[117] * a3_a5_p3 + c[233] * a3_p2_a4_a5 + c[253] * a3_p2_a4_p2
+        + c[254] * a3_p2_a5_p2 + c[143] * a3_p3_a4 + c[104] * a3_p3_a5 + c[190] * a3_p4
+        + c[255] * a4_a5_p3 + c[256] * a4_p2_a5_p2 + c[249] * a4_p3_a5 + c[101] * a4_p4
+        + c[99] * a5_p4;
+    let entry_118 = sum_115 + sum_116 + sum_117;
+    p4[29] = entry_118;
+    p4[34] = entry_118;
+    let sum_119 = c[118] * a0_a1_a2_p2 + c[208] * a0_a1_a3_a4 + c[117] * a0_a1_a3_a5
+        + c[107] * a0_a1_a3_p2 + c[257] * a0_a1_a4_a5 + c[203] * a0_a1_a4_p2
+        + c[171] * a0_a1_a5_p2 + c[188] * a0_a1_p2_a2 + c[183] * a0_a1_p3
+        + c[210] * a0_a2_a3_a4 + c[219] * a0_a2_a3_a5 + c[182] * a0_a2_a3_p2
+        + c[254] * a0_a2_a4_a5 + c[205] * a0_a2_a4_p2 + c[210] * a0_a2_a5_p2
+        + c[212] * a0_a2_p3 + c[104] * a0_p2_a1_a2 + c[179] * a0_p2_a1_p2
+        + c[181] * a0_p2_a2_p2 + c[104] * a0_p2_a3_a4 + c[178] * a0_p2_a3_a5
+        + c[183] * a0_p2_a3_p2 + c[171] * a0_p2_a4_a5 + c[184] * a0_p2_a4_p2;
+    let sum_120 = c[188] * a0_p2_a5_p2 + c[107] * a0_p3_a1 + c[182] * a0_p3_a2
+        + c[192] * a0_p4 + c[220] * a1_a2_a3_a4 + c[171] * a1_a2_a3_a5
+        + c[183] * a1_a2_a3_p2 + c[117] * a1_a2_a4_a5 + c[115] * a1_a2_a4_p2
+        + c[178] * a1_a2_a5_p2 + c[198] * a1_a2_p3 + c[183] * a1_p2_a2_p2
+        + c[196] * a1_p2_a3_a4 + c[188] * a1_p2_a3_a5 + c[198] * a1_p2_a3_p2
+        + c[164] * a1_p2_a4_a5 + c[199] * a1_p2_a4_p2 + c[196] * a1_p2_a5_p2
+        + c[112] * a1_p3_a2 + c[206] * a1_p4 + c[107] * a2_p2_a3_a4
+        + c[196] * a2_p2_a3_a5 + c[186] * a2_p2_a3_p2 + c[204] * a2_p2_a4_a5;
+    let sum_121 = c[222] * a2_p2_a4_p2 + c[258] * a2_p2_a5_p2 + c[259] * a2_p4
+        + c[260] * a3_a4_a5_p2 + c[252] * a3_a4_p2_a5 + c[240] * a3_a4_p3
+        + c[261] * a3_a5_p3 + c[238] * a3_p2_a4_a5 + c[232] * a3_p2_a4_p2
+        + c[257] * a3_p2_a5_p2 + c[104] * a3_p3_a4 + c[178] * a3_p3_a5 + c[192] * a3_p4
+        + c[163] * a4_a5_p3 + c[262] * a4_p2_a5_p2 + c[162] * a4_p3_a5 + c[199] * a4_p4
+        + c[263] * a5_p4;
+    p4[35] = sum_119 + sum_120 + sum_121;
+    let s_0_0 = p1[0] + p2[0] + p3[0] + p4[0];
+    let h_0_0 = 2.0 * s_0_0 + p2[0] + 2.0 * p3[0] + 3.0 * p4[0];
+    let s_0_1 = p1[1] + p2[1] + p3[1] + p4[1];
+    let h_0_1 = 2.0 * s_0_1 + p2[1] + 2.0 * p3[1] + 3.0 * p4[1];
+    let s_0_2 = p1[2] + p2[2] + p3[2] + p4[2];
+    let h_0_2 = 2.0 * s_0_2 + p2[2] + 2.0 * p3[2] + 3.0 * p4[2];
+    let s_0_3 = p1[3] + p2[3] + p3[3] + p4[3];
+    let h_0_3 = 2.0 * s_0_3 + p2[3] + 2.0 * p3[3] + 3.0 * p4[3];
+    let s_0_4 = p1[4] + p2[4] + p3[4] + p4[4];
+    let h_0_4 = 2.0 * s_0_4 + p2[4] + 2.0 * p3[4] + 3.0 * p4[4];
+    let s_0_5 = p1[5] + p2[5] + p3[5] + p4[5];
+    let h_0_5 = 2.0 * s_0_5 + p2[5] + 2.0 * p3[5] + 3.0 * p4[5];
+    let s_1_1 = p1[7] + p2[7] + p3[7] + p4[7];
+    let h_1_1 = 2.0 * s_1_1 + p2[7] + 2.0 * p3[7] + 3.0 * p4[7];
+    let s_1_2 = p1[8] + p2[8] + p3[8] + p4[8];
+    let h_1_2 = 2.0 * s_1_2 + p2[8] + 2.0 * p3[8] + 3.0 * p4[8];
+    let s_1_3 = p1[9] + p2[9] + p3[9] + p4[9];
+    let h_1_3 = 2.0 * s_1_3 + p2[9] + 2.0 * p3[9] + 3.0 * p4[9];
+    let s_1_4 = p1[10] + p2[10] + p3[10] + p4[10];
+    let h_1_4 = 2.0 * s_1_4 + p2[10] + 2.0 * p3[10] + 3.0 * p4[10];
+    let s_1_5 = p1[11] + p2[11] + p3[11] + p4[11];
+    let h_1_5 = 2.0 * s_1_5 + p2[11] + 2.0 * p3[11] + 3.0 * p4[11];
+    let s_2_2 = p1[14] + p2[14] + p3[14] + p4[14];
+    let h_2_2 = 2.0 * s_2_2 + p2[14] + 2.0 * p3[14] + 3.0 * p4[14];
+    let s_2_3 = p1[15] + p2[15] + p3[15] + p4[15];
+    let h_2_3 = 2.0 * s_2_3 + p2[15] + 2.0 * p3[15] + 3.0 * p4[15];
+    let s_2_4 = p1[16] + p2[16] + p3[16] + p4[16];
+    let h_2_4 = 2.0 * s_2_4 + p2[16] + 2.0 * p3[16] + 3.0 * p4[16];
+    let s_2_5 = p1[17] + p2[17] + p3[17] + p4[17];
+    let h_2_5 = 2.0 * s_2_5 + p2[17] + 2.0 * p3[17] + 3.0 * p4[17];
+    let s_3_3 = p1[21] + p2[21] + p3[21] + p4[21];
+    let h_3_3 = 2.0 * s_3_3 + p2[21] + 2.0 * p3[21] + 3.0 * p4[21];
+    let s_3_4 = p1[22] + p2[22] + p3[22] + p4[22];
+    let h_3_4 = 2.0 * s_3_4 + p2[22] + 2.0 * p3[22] + 3.0 * p4[22];
+    let s_3_5 = p1[23] + p2[23] + p3[23] + p4[23];
+    let h_3_5 = 2.0 * s_3_5 + p2[23] + 2.0 * p3[23] + 3.0 * p4[23];
+    let s_4_4 = p1[28] + p2[28] + p3[28] + p4[28];
+    let h_4_4 = 2.0 * s_4_4 + p2[28] + 2.0 * p3[28] + 3.0 * p4[28];
+    let s_4_5 = p1[29] + p2[29] + p3[29] + p4[29];
+    let h_4_5 = 2.0 * s_4_5 + p2[29] + 2.0 * p3[29] + 3.0 * p4[29];
+    let s_5_5 = p1[35] + p2[35] + p3[35] + p4[35];
+    let h_5_5 = 2.0 * s_5_5 + p2[35] + 2.0 * p3[35] + 3.0 * p4[35];
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3 + s_0_4 * a_q4
+        + s_0_5 * a_q5;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3 + s_1_4 * a_q4
+        + s_1_5 * a_q5;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3 + s_2_4 * a_q4
+        + s_2_5 * a_q5;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3 + s_3_4 * a_q4
+        + s_3_5 * a_q5;
+    let g_4 = s_0_4 * a_q0 + s_1_4 * a_q1 + s_2_4 * a_q2 + s_3_4 * a_q3 + s_4_4 * a_q4
+        + s_4_5 * a_q5;
+    let g_5 = s_0_5 * a_q0 + s_1_5 * a_q1 + s_2_5 * a_q2 + s_3_5 * a_q3 + s_4_5 * a_q4
+        + s_5_5 * a_q5;
+    r[0] += c[0] * g_1 - c[0] * g_2;
+    r[1] += g_0 - 4.0 * g_1 + 3.0 * g_2;
+    r[2] += c[0] * g_4 - c[0] * g_5;
+    r[3] += g_3 - 4.0 * g_4 + 3.0 * g_5;
+    r[4] += -c[0] * g_1 + c[0] * g_2;
+    r[5] += -2.0 * g_1 + 3.0 * g_2;
+    r[6] += -c[0] * g_4 + c[0] * g_5;
+    r[7] += -2.0 * g_4 + 3.0 * g_5;
+    let hj_0_0 = c[0] * h_0_1 - c[0] * h_0_2;
+    let hj_0_1 = h_0_0 - 4.0 * h_0_1 + 3.0 * h_0_2;
+    let hj_0_2 = c[0] * h_0_4 - c[0] * h_0_5;
+    let hj_0_3 = h_0_3 - 4.0 * h_0_4 + 3.0 * h_0_5;
+    let hj_0_4 = -c[0] * h_0_1 + c[0] * h_0_2;
+    let hj_0_5 = -2.0 * h_0_1 + 3.0 * h_0_2;
+    let hj_0_6 = -c[0] * h_0_4 + c[0] * h_0_5;
+    let hj_0_7 = -2.0 * h_0_4 + 3.0 * h_0_5;
+    let hj_1_0 = c[0] * h_1_1 - c[0] * h_1_2;
+    let hj_1_1 = h_0_1 - 4.0 * h_1_1 + 3.0 * h_1_2;
+    let hj_1_2 = c[0] * h_1_4 - c[0] * h_1_5;
+    let hj_1_3 = h_1_3 - 4.0 * h_1_4 + 3.0 * h_1_5;
+    let hj_1_4 = -c[0] * h_1_1 + c[0] * h_1_2;
+    let hj_1_5 = -2.0 * h_1_1 + 3.0 * h_1_2;
+    let hj_1_6 = -c[0] * h_1_4 + c[0] * h_1_5;
+    let hj_1_7 = -2.0 * h_1_4 + 3.0 * h_1_5;
+    let hj_2_0 = c[0] * h_1_2 - c[0] * h_2_2;
+    let hj_2_1 = h_0_2 - 4.0 * h_1_2 + 3.0 * h_2_2;
+    let hj_2_2 = c[0] * h_2_4 - c[0] * h_2_5;
+    let hj_2_3 = h_2_3 - 4.0 * h_2_4 + 3.0 * h_2_5;
+    let hj_2_4 = -c[0] * h_1_2 + c[0] * h_2_2;
+    let hj_2_5 = -2.0 * h_1_2 + 3.0 * h_2_2;
+    let hj_2_6 = -c[0] * h_2_4 + c[0] * h_2_5;
+    let hj_2_7 = -2.0 * h_2_4 + 3.0 * h_2_5;
+    let hj_3_0 = c[0] * h_1_3 - c[0] * h_2_3;
+    let hj_3_1 = h_0_3 - 4.0 * h_1_3 + 3.0 * h_2_3;
+    let hj_3_2 = c[0] * h_3_4 - c[0] * h_3_5;
+    let hj_3_3 = h_3_3 - 4.0 * h_3_4 + 3.0 * h_3_5;
+    let hj_3_4 = -c[0] * h_1_3 + c[0] * h_2_3;
+    let hj_3_5 = -2.0 * h_1_3 + 3.0 * h_2_3;
+    let hj_3_6 = -c[0] * h_3_4 + c[0] * h_3_5;
+    let hj_3_7 = -2.0 * h_3_4 + 3.0 * h_3_5;
+    let hj_4_0 = c[0] * h_1_4 - c[0] * h_2_4;
+    let hj_4_1 = h_0_4 - 4.0 * h_1_4 + 3.0 * h_2_4;
+    let hj_4_2 = c[0] * h_4_4 - c[0] * h_4_5;
+    let hj_4_3 = h_3_4 - 4.0 * h_4_4 + 3.0 * h_4_5;
+    let hj_4_4 = -c[0] * h_1_4 + c[0] * h_2_4;
+    let hj_4_5 = -2.0 * h_1_4 + 3.0 * h_2_4;
+    let hj_4_6 = -c[0] * h_4_4 + c[0] * h_4_5;
+    let hj_4_7 = -2.0 * h_4_4 + 3.0 * h_4_5;
+    let hj_5_0 = c[0] * h_1_5 - c[0] * h_2_5;
+    let hj_5_1 = h_0_5 - 4.0 * h_1_5 + 3.0 * h_2_5;
+    let hj_5_2 = c[0] * h_4_5 - c[0] * h_5_5;
+    let hj_5_3 = h_3_5 - 4.0 * h_4_5 + 3.0 * h_5_5;
+    let hj_5_4 = -c[0] * h_1_5 + c[0] * h_2_5;
+    let hj_5_5 = -2.0 * h_1_5 + 3.0 * h_2_5;
+    let hj_5_6 = -c[0] * h_4_5 + c[0] * h_5_5;
+    let hj_5_7 = -2.0 * h_4_5 + 3.0 * h_5_5;
+    k[0] += c[0] * hj_1_0 - c[0] * hj_2_0;
+    let k_0_1 = c[0] * hj_1_1 - c[0] * hj_2_1;
+    k[1] += k_0_1;
+    k[8] += k_0_1;
+    let k_0_2 = c[0] * hj_1_2 - c[0] * hj_2_2;
+    k[2] += k_0_2;
+    k[16] += k_0_2;
+    let k_0_3 = c[0] * hj_1_3 - c[0] * hj_2_3;
+    k[3] += k_0_3;
+    k[24] += k_0_3;
+    let k_0_4 = c[0] * hj_1_4 - c[0] * hj_2_4;
+    k[4] += k_0_4;
+    k[32] += k_0_4;
+    let k_0_5 = c[0] * hj_1_5 - c[0] * hj_2_5;
+    k[5] += k_0_5;
+    k[40] += k_0_5;
+    let k_0_6 = c[0] * hj_1_6 - c[0] * hj_2_6;
+    k[6] += k_0_6;
+    k[48] += k_0_6;
+    let k_0_7 = c[0] * hj_1_7 - c[0] * hj_2_7;
+    k[7] += k_0_7;
+    k[56] += k_0_7;
+    k[9] += hj_0_1 - 4.0 * hj_1_1 + 3.0 * hj_2_1;
+    let k_1_2 = hj_0_2 - 4.0 * hj_1_2 + 3.0 * hj_2_2;
+    k[10] += k_1_2;
+    k[17] += k_1_2;
+    let k_1_3 = hj_0_3 - 4.0 * hj_1_3 + 3.0 * hj_2_3;
+    k[11] += k_1_3;
+    k[25] += k_1_3;
+    let k_1_4 = hj_0_4 - 4.0 * hj_1_4 + 3.0 * hj_2_4;
+    k[12] += k_1_4;
+    k[33] += k_1_4;
+    let k_1_5 = hj_0_5 - 4.0 * hj_1_5 + 3.0 * hj_2_5;
+    k[13] += k_1_5;
+    k[41] += k_1_5;
+    let k_1_6 = hj_0_6 - 4.0 * hj_1_6 + 3.0 * hj_2_6;
+    k[14] += k_1_6;
+    k[49] += k_1_6;
+    let k_1_7 = hj_0_7 - 4.0 * hj_1_7 + 3.0 * hj_2_7;
+    k[15] += k_1_7;
+    k[57] += k_1_7;
+    k[18] += c[0] * hj_4_2 - c[0] * hj_5_2;
+    let k_2_3 = c[0] * hj_4_3 - c[0] * hj_5_3;
+    k[19] += k_2_3;
+    k[26] += k_2_3;
+    let k_2_4 = c[0] * hj_4_4 - c[0] * hj_5_4;
+    k[20] += k_2_4;
+    k[34] += k_2_4;
+    let k_2_5 = c[0] * hj_4_5 - c[0] * hj_5_5;
+    k[21] += k_2_5;
+    k[42] += k_2_5;
+    let k_2_6 = c[0] * hj_4_6 - c[0] * hj_5_6;
+    k[22] += k_2_6;
+    k[50] += k_2_6;
+    let k_2_7 = c[0] * hj_4_7 - c[0] * hj_5_7;
+    k[23] += k_2_7;
+    k[58] += k_2_7;
+    k[27] += hj_3_3 - 4.0 * hj_4_3 + 3.0 * hj_5_3;
+    let k_3_4 = hj_3_4 - 4.0 * hj_4_4 + 3.0 * hj_5_4;
+    k[28] += k_3_4;
+    k[35] += k_3_4;
+    let k_3_5 = hj_3_5 - 4.0 * hj_4_5 + 3.0 * hj_5_5;
+    k[29] += k_3_5;
+    k[43] += k_3_5;
+    let k_3_6 = hj_3_6 - 4.0 * hj_4_6 + 3.0 * hj_5_6;
+    k[30] += k_3_6;
+    k[51] += k_3_6;
+    let k_3_7 = hj_3_7 - 4.0 * hj_4_7 + 3.0 * hj_5_7;
+    k[31] += k_3_7;
+    k[59] += k_3_7;
+    k[36] += -c[0] * hj_1_4 + c[0] * hj_2_4;
+    let k_4_5 = -c[0] * hj_1_5 + c[0] * hj_2_5;
+    k[37] += k_4_5;
+    k[44] += k_4_5;
+    let k_4_6 = -c[0] * hj_1_6 + c[0] * hj_2_6;
+    k[38] += k_4_6;
+    k[52] += k_4_6;
+    let k_4_7 = -c[0] * hj_1_7 + c[0] * hj_2_7;
+    k[39] += k_4_7;
+    k[60] += k_4_7;
+    k[45] += -2.0 * hj_1_5 + 3.0 * hj_2_5;
+    let k_5_6 = -2.0 * hj_1_6 + 3.0 * hj_2_6;
+    k[46] += k_5_6;
+    k[53] += k_5_6;
+    let k_5_7 = -2.0 * hj_1_7 + 3.0 * hj_2_7;
+    k[47] += k_5_7;
+    k[61] += k_5_7;
+    k[54] += -c[0] * hj_4_6 + c[0] * hj_5_6;
+    let k_6_7 = -c[0] * hj_4_7 + c[0] * hj_5_7;
+    k[55] += k_6_7;
+    k[62] += k_6_7;
+    k[63] += -2.0 * hj_4_7 + 3.0 * hj_5_7;
+}
+/// Adds the strain residual beyond linear r_nl(q) = Jᵀ g_nl(a) from coefficients prepared by `prepare_o6`, without its tangent, small-strain measures, model order 6.
+pub fn nonlinear_residual_prepared_o6(c: &[f64], q: &[f64], r: &mut [f64]) {
+    assert_eq!(c.len(), 394, "c must hold 394 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    let a_q0 = q[1];
+    let a_q1 = c[0] * q[0] - 4.0 * q[1] - c[0] * q[4] - 2.0 * q[5];
+    let a_q2 = -c[0] * q[0] + 3.0 * q[1] + c[0] * q[4] + 3.0 * q[5];
+    let a_q3 = q[3];
+    let a_q4 = c[0] * q[2] - 4.0 * q[3] - c[0] * q[6] - 2.0 * q[7];
+    let a_q5 = -c[0] * q[2] + 3.0 * q[3] + c[0] * q[6] + 3.0 * q[7];
+    let mut g = [0.0; 6];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a0_a1 = a0 * a1;
+    let a2 = a_q2;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a4 = a_q4;
+    let a5 = a_q5;
+    let a0_a1_a2_a4 = a0_a1_a2 * a4;
+    let a0_a1_a2_a4_a5 = a0_a1_a2_a4 * a5;
+    let a4_p2 = a4 * a4;
+    let a0_a1_a2_a4_p2 = a0_a1_a2 * a4_p2;
+    let a5_p2 = a5 * a5;
+    let a0_a1_a2_a5_p2 = a0_a1_a2 * a5_p2;
+    let a3 = a_q3;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a0_a1_a3_a4 = a0_a1_a3 * a4;
+    let a0_a1_a3_a5 = a0_a1_a3 * a5;
+    let a0_a1_a4 = a0_a1 * a4;
+    let a0_a1_a4_a5 = a0_a1_a4 * a5;
+    let a0_a1_a4_p2 = a0_a1 * a4_p2;
+    let a0_a1_a5_p2 = a0_a1 * a5_p2;
+    let a1_p2 = a1 * a1;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a0_a1_p2_a4 = a0_a1_p2 * a4;
+    let a0_a1_p2_a4_a5 = a0_a1_p2_a4 * a5;
+    let a0_a1_p2_a4_p2 = a0_a1_p2 * a4_p2;
+    let a0_a1_p2_a5_p2 = a0_a1_p2 * a5_p2;
+    let a0_a2 = a0 * a2;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a0_a2_a3_a4 = a0_a2_a3 * a4;
+    let a0_a2_a3_a5 = a0_a2_a3 * a5;
+    let a0_a2_a4 = a0_a2 * a4;
+    let a0_a2_a4_a5 = a0_a2_a4 * a5;
+    let a0_a2_a4_p2 = a0_a2 * a4_p2;
+    let a0_a2_a5_p2 = a0_a2 * a5_p2;
+    let a2_p2 = a2 * a2;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a0_a2_p2_a4 = a0_a2_p2 * a4;
+    let a0_a2_p2_a4_a5 = a0_a2_p2_a4 * a5;
+    let a0_a2_p2_a4_p2 = a0_a2_p2 * a4_p2;
+    let a0_a2_p2_a5_p2 = a0_a2_p2 * a5_p2;
+    let a0_a3 = a0 * a3;
+    let a0_a3_a4 = a0_a3 * a4;
+    let a0_a3_a4_a5_p2 = a0_a3_a4 * a5_p2;
+    let a0_a3_a4_p2 = a0_a3 * a4_p2;
+    let a0_a3_a4_p2_a5 = a0_a3_a4_p2 * a5;
+    let a4_p3 = a4_p2 * a4;
+    let a0_a3_a4_p3 = a0_a3 * a4_p3;
+    let a0_a3_a5 = a0_a3 * a5;
+    let a5_p3 = a5_p2 * a5;
+    let a0_a3_a5_p3 = a0_a3 * a5_p3;
+    let a3_p2 = a3 * a3;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a0_a3_p2_a4 = a0_a3_p2 * a4;
+    let a0_a3_p2_a4_a5 = a0_a3_p2_a4 * a5;
+    let a0_a3_p2_a4_p2 = a0_a3_p2 * a4_p2;
+    let a0_a3_p2_a5_p2 = a0_a3_p2 * a5_p2;
+    let a0_a4 = a0 * a4;
+    let a0_a4_a5 = a0_a4 * a5;
+    let a0_a4_a5_p3 = a0_a4 * a5_p3;
+    let a0_a4_p2 = a0 * a4_p2;
+    let a0_a4_p2_a5_p2 = a0_a4_p2 * a5_p2;
+    let a0_a4_p3 = a0 * a4_p3;
+    let a0_a4_p3_a5 = a0_a4_p3 * a5;
+    let a4_p4 = a4_p3 * a4;
+    let a0_a4_p4 = a0 * a4_p4;
+    let a0_a5_p2 = a0 * a5_p2;
+    let a5_p4 = a5_p3 * a5;
+    let a0_a5_p4 = a0 * a5_p4;
+    let a0_p2 = a0 * a0;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a1_a4 = a0_p2_a1 * a4;
+    let a0_p2_a1_a4_a5 = a0_p2_a1_a4 * a5;
+    let a0_p2_a1_a4_p2 = a0_p2_a1 * a4_p2;
+    let a0_p2_a1_a5_p2 = a0_p2_a1 * a5_p2;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a0_p2_a2_a4 = a0_p2_a2 * a4;
+    let a0_p2_a2_a4_a5 = a0_p2_a2_a4 * a5;
+    let a0_p2_a2_a4_p2 = a0_p2_a2 * a4_p2;
+    let a0_p2_a2_a5_p2 = a0_p2_a2 * a5_p2;
+    let a0_p2_a4 = a0_p2 * a4;
+    let a0_p2_a4_a5 = a0_p2_a4 * a5;
+    let a0_p2_a4_p2 = a0_p2 * a4_p2;
+    let a0_p2_a5_p2 = a0_p2 * a5_p2;
+    let a0_p3 = a0_p2 * a0;
+    let a0_p3_a4 = a0_p3 * a4;
+    let a0_p3_a4_a5 = a0_p3_a4 * a5;
+    let a0_p3_a4_p2 = a0_p3 * a4_p2;
+    let a0_p3_a5_p2 = a0_p3 * a5_p2;
+    let a1_a2 = a1 * a2;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_a2_a3_a4 = a1_a2_a3 * a4;
+    let a1_a2_a3_a5 = a1_a2_a3 * a5;
+    let a1_a2_a4 = a1_a2 * a4;
+    let a1_a2_a4_a5 = a1_a2_a4 * a5;
+    let a1_a2_a4_p2 = a1_a2 * a4_p2;
+    let a1_a2_a5_p2 = a1_a2 * a5_p2;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a2_p2_a4 = a1_a2_p2 * a4;
+    let a1_a2_p2_a4_a5 = a1_a2_p2_a4 * a5;
+    let a1_a2_p2_a4_p2 = a1_a2_p2 * a4_p2;
+    let a1_a2_p2_a5_p2 = a1_a2_p2 * a5_p2;
+    let a1_a3 = a1 * a3;
+    let a1_a3_a4 = a1_a3 * a4;
+    let a1_a3_a4_a5_p2 = a1_a3_a4 * a5_p2;
+    let a1_a3_a4_p2 = a1_a3 * a4_p2;
+    let a1_a3_a4_p2_a5 = a1_a3_a4_p2 * a5;
+    let a1_a3_a4_p3 = a1_a3 * a4_p3;
+    let a1_a3_a5 = a1_a3 * a5;
+    let a1_a3_a5_p3 = a1_a3 * a5_p3;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_a3_p2_a4 = a1_a3_p2 * a4;
+    let a1_a3_p2_a4_a5 = a1_a3_p2_a4 * a5;
+    let a1_a3_p2_a4_p2 = a1_a3_p2 * a4_p2;
+    let a1_a3_p2_a5_p2 = a1_a3_p2 * a5_p2;
+    let a1_a4 = a1 * a4;
+    let a1_a4_a5 = a1_a4 * a5;
+    let a1_a4_a5_p3 = a1_a4 * a5_p3;
+    let a1_a4_p2 = a1 * a4_p2;
+    let a1_a4_p2_a5_p2 = a1_a4_p2 * a5_p2;
+    let a1_a4_p3 = a1 * a4_p3;
+    let a1_a4_p3_a5 = a1_a4_p3 * a5;
+    let a1_a4_p4 = a1 * a4_p4;
+    let a1_a5_p2 = a1 * a5_p2;
+    let a1_a5_p4 = a1 * a5_p4;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p2_a2_a4 = a1_p2_a2 * a4;
+    let a1_p2_a2_a4_a5 = a1_p2_a2_a4 * a5;
+    let a1_p2_a2_a4_p2 = a1_p2_a2 * a4_p2;
+    let a1_p2_a2_a5_p2 = a1_p2_a2 * a5_p2;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a1_p2_a3_a4 = a1_p2_a3 * a4;
+    let a1_p2_a3_a5 = a1_p2_a3 * a5;
+    let a1_p2_a4 = a1_p2 * a4;
+    let a1_p2_a4_a5 = a1_p2_a4 * a5;
+    let a1_p2_a4_p2 = a1_p2 * a4_p2;
+    let a1_p2_a5_p2 = a1_p2 * a5_p2;
+    let a1_p3 = a1_p2 * a1;
+    let a1_p3_a4 = a1_p3 * a4;
+    let a1_p3_a4_a5 = a1_p3_a4 * a5;
+    let a1_p3_a4_p2 = a1_p3 * a4_p2;
+    let a1_p3_a5_p2 = a1_p3 * a5_p2;
+    let a2_a3 = a2 * a3;
+    let a2_a3_a4 = a2_a3 * a4;
+    let a2_a3_a4_a5_p2 = a2_a3_a4 * a5_p2;
+    let a2_a3_a4_p2 = a2_a3 * a4_p2;
+    let a2_a3_a4_p2_a5 = a2_a3_a4_p2 * a5;
+    let a2_a3_a4_p3 = a2_a3 * a4_p3;
+    let a2_a3_a5 = a2_a3 * a5;
+    let a2_a3_a5_p3 = a2_a3 * a5_p3;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_a3_p2_a4 = a2_a3_p2 * a4;
+    let a2_a3_p2_a4_a5 = a2_a3_p2_a4 * a5;
+    let a2_a3_p2_a4_p2 = a2_a3_p2 * a4_p2;
+    let a2_a3_p2_a5_p2 = a2_a3_p2 * a5_p2;
+    let a2_a4 = a2 * a4;
+    let a2_a4_a5 = a2_a4 * a5;
+    let a2_a4_a5_p3 = a2_a4 * a5_p3;
+    let a2_a4_p2 = a2 * a4_p2;
+    let a2_a4_p2_a5_p2 = a2_a4_p2 * a5_p2;
+    let a2_a4_p3 = a2 * a4_p3;
+    let a2_a4_p3_a5 = a2_a4_p3 * a5;
+    let a2_a4_p4 = a2 * a4_p4;
+    let a2_a5_p2 = a2 * a5_p2;
+    let a2_a5_p4 = a2 * a5_p4;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a2_p2_a3_a4 = a2_p2_a3 * a4;
+    let a2_p2_a3_a5 = a2_p2_a3 * a5;
+    let a2_p2_a4 = a2_p2 * a4;
+    let a2_p2_a4_a5 = a2_p2_a4 * a5;
+    let a2_p2_a4_p2 = a2_p2 * a4_p2;
+    let a2_p2_a5_p2 = a2_p2 * a5_p2;
+    let a2_p3 = a2_p2 * a2;
+    let a2_p3_a4 = a2_p3 * a4;
+    let a2_p3_a4_a5 = a2_p3_a4 * a5;
+    let a2_p3_a4_p2 = a2_p3 * a4_p2;
+    let a2_p3_a5_p2 = a2_p3 * a5_p2;
+    let a3_a4 = a3 * a4;
+    let a3_a4_a5_p2 = a3_a4 * a5_p2;
+    let a3_a4_p2 = a3 * a4_p2;
+    let a3_a4_p2_a5 = a3_a4_p2 * a5;
+    let a3_a4_p3 = a3 * a4_p3;
+    let a3_a5 = a3 * a5;
+    let a3_a5_p3 = a3 * a5_p3;
+    let a3_p2_a4 = a3_p2 * a4;
+    let a3_p2_a4_a5 = a3_p2_a4 * a5;
+    let a3_p2_a4_p2 = a3_p2 * a4_p2;
+    let a3_p2_a5_p2 = a3_p2 * a5_p2;
+    let a4_a5 = a4 * a5;
+    let a4_a5_p3 = a4 * a5_p3;
+    let a4_p2_a5_p2 = a4_p2 * a5_p2;
+    let a4_p3_a5 = a4_p3 * a5;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a0_p2_a3_a4 = a0_p2_a3 * a4;
+    let a0_p2_a3_a5 = a0_p2_a3 * a5;
+    let a3_p3 = a3_p2 * a3;
+    let a3_p3_a4 = a3_p3 * a4;
+    let a3_p3_a5 = a3_p3 * a5;
+    let a0_a1_a2_a5 = a0_a1_a2 * a5;
+    let a0_a1_a3_a4_a5 = a0_a1_a3_a4 * a5;
+    let a0_a1_a3_a4_p2 = a0_a1_a3 * a4_p2;
+    let a0_a1_a3_a5_p2 = a0_a1_a3 * a5_p2;
+    let a0_a1_a4_a5_p2 = a0_a1_a4 * a5_p2;
+    let a0_a1_a4_p2_a5 = a0_a1_a4_p2 * a5;
+    let a0_a1_a4_p3 = a0_a1 * a4_p3;
+    let a0_a1_a5 = a0_a1 * a5;
+    let a0_a1_a5_p3 = a0_a1 * a5_p3;
+    let a0_a1_p2_a5 = a0_a1_p2 * a5;
+    let a0_a2_a3_a4_a5 = a0_a2_a3_a4 * a5;
+    let a0_a2_a3_a4_p2 = a0_a2_a3 * a4_p2;
+    let a0_a2_a3_a5_p2 = a0_a2_a3 * a5_p2;
+    let a0_a2_a4_a5_p2 = a0_a2_a4 * a5_p2;
+    let a0_a2_a4_p2_a5 = a0_a2_a4_p2 * a5;
+    let a0_a2_a4_p3 = a0_a2 * a4_p3;
+    let a0_a2_a5 = a0_a2 * a5;
+    let a0_a2_a5_p3 = a0_a2 * a5_p3;
+    let a0_a2_p2_a5 = a0_a2_p2 * a5;
+    let a0_a3_a4_a5 = a0_a3_a4 * a5;
+    let a0_a3_a5_p2 = a0_a3 * a5_p2;
+    let a0_a4_a5_p2 = a0_a4 * a5_p2;
+    let a0_a4_p2_a5 = a0_a4_p2 * a5;
+    let a0_a5 = a0 * a5;
+    let a0_a5_p3 = a0 * a5_p3;
+    let a0_p2_a1_a5 = a0_p2_a1 * a5;
+    let a0_p2_a2_a5 = a0_p2_a2 * a5;
+    let a0_p2_a3_a4_a5 = a0_p2_a3_a4 * a5;
+    let a0_p2_a3_a4_p2 = a0_p2_a3 * a4_p2;
+    let a0_p2_a3_a5_p2 = a0_p2_a3 * a5_p2;
+    let a0_p2_a4_a5_p2 = a0_p2_a4 * a5_p2;
+    let a0_p2_a4_p2_a5 = a0_p2_a4_p2 * a5;
+    let a0_p2_a4_p3 = a0_p2 * a4_p3;
+    let a0_p2_a5 = a0_p2 * a5;
+    let a0_p2_a5_p3 = a0_p2 * a5_p3;
+    let a1_a2_a3_a4_a5 = a1_a2_a3_a4 * a5;
+    let a1_a2_a3_a4_p2 = a1_a2_a3 * a4_p2;
+    let a1_a2_a3_a5_p2 = a1_a2_a3 * a5_p2;
+    let a1_a2_a4_a5_p2 = a1_a2_a4 * a5_p2;
+    let a1_a2_a4_p2_a5 = a1_a2_a4_p2 * a5;
+    let a1_a2_a4_p3 = a1_a2 * a4_p3;
+    let a1_a2_a5 = a1_a2 * a5;
+    let a1_a2_a5_p3 = a1_a2 * a5_p3;
+    let a1_a2_p2_a5 = a1_a2_p2 * a5;
+    let a1_a3_a4_a5 = a1_a3_a4 * a5;
+    let a1_a3_a5_p2 = a1_a3 * a5_p2;
+    let a1_a3_p2_a5 = a1_a3_p2 * a5;
+    let a1_a4_a5_p2 = a1_a4 * a5_p2;
+    let a1_a4_p2_a5 = a1_a4_p2 * a5;
+    let a1_a5 = a1 * a5;
+    let a1_a5_p3 = a1 * a5_p3;
+    let a1_p2_a2_a5 = a1_p2_a2 * a5;
+    let a1_p2_a3_a4_a5 = a1_p2_a3_a4 * a5;
+    let a1_p2_a3_a4_p2 = a1_p2_a3 * a4_p2;
+    let a1_p2_a3_a5_p2 = a1_p2_a3 * a5_p2;
+    let a1_p2_a4_a5_p2 = a1_p2_a4 * a5_p2;
+    let a1_p2_a4_p2_a5 = a1_p2_a4_p2 * a5;
+    let a1_p2_a4_p3 = a1_p2 * a4_p3;
+    let a1_p2_a5 = a1_p2 * a5;
+    let a1_p2_a5_p3 = a1_p2 * a5_p3;
+    let a1_p3_a5 = a1_p3 * a5;
+    let a2_a3_a4_a5 = a2_a3_a4 * a5;
+    let a2_a3_a5_p2 = a2_a3 * a5_p2;
+    let a2_a3_p2_a5 = a2_a3_p2 * a5;
+    let a2_a4_a5_p2 = a2_a4 * a5_p2;
+    let a2_a4_p2_a5 = a2_a4_p2 * a5;
+    let a2_a5 = a2 * a5;
+    let a2_a5_p3 = a2 * a5_p3;
+    let a2_p2_a3_a4_a5 = a2_p2_a3_a4 * a5;
+    let a2_p2_a3_a4_p2 = a2_p2_a3 * a4_p2;
+    let a2_p2_a3_a5_p2 = a2_p2_a3 * a5_p2;
+    let a2_p2_a4_a5_p2 = a2_p2_a4 * a5_p2;
+    let a2_p2_a4_p2_a5 = a2_p2_a4_p2 * a5;
+    let a2_p2_a4_p3 = a2_p2 * a4_p3;
+    let a2_p2_a5 = a2_p2 * a5;
+    let a2_p2_a5_p3 = a2_p2 * a5_p3;
+    let a2_p3_a5 = a2_p3 * a5;
+    let a3_a4_a5 = a3_a4 * a5;
+    let a3_a4_a5_p3 = a3_a4 * a5_p3;
+    let a3_a4_p2_a5_p2 = a3_a4_p2 * a5_p2;
+    let a3_a4_p3_a5 = a3_a4_p3 * a5;
+    let a3_a4_p4 = a3 * a4_p4;
+    let a3_a5_p2 = a3 * a5_p2;
+    let a3_a5_p4 = a3 * a5_p4;
+    let a3_p2_a4_a5_p2 = a3_p2_a4 * a5_p2;
+    let a3_p2_a4_p2_a5 = a3_p2_a4_p2 * a5;
+    let a3_p2_a4_p3 = a3_p2 * a4_p3;
+    let a3_p2_a5 = a3_p2 * a5;
+    let a3_p2_a5_p3 = a3_p2 * a5_p3;
+    let a3_p3_a4_a5 = a3_p3_a4 * a5;
+    let a3_p3_a4_p2 = a3_p3 * a4_p2;
+    let a3_p3_a5_p2 = a3_p3 * a5_p2;
+    let a4_a5_p2 = a4 * a5_p2;
+    let a4_a5_p4 = a4 * a5_p4;
+    let a4_p2_a5 = a4_p2 * a5;
+    let a4_p2_a5_p3 = a4_p2 * a5_p3;
+    let a4_p3_a5_p2 = a4_p3 * a5_p2;
+    let a4_p4_a5 = a4_p4 * a5;
+    let a4_p5 = a4_p4 * a4;
+    let a5_p5 = a5_p4 * a5;
+    let a0_a1_a2_a3 = a0_a1_a2 * a3;
+    let a0_a1_a2_p2 = a0_a1 * a2_p2;
+    let a0_a1_a2_p2_a4 = a0_a1_a2_p2 * a4;
+    let a0_a1_a2_p2_a5 = a0_a1_a2_p2 * a5;
+    let a0_a1_a3_p2 = a0_a1 * a3_p2;
+    let a0_a1_a3_p2_a4 = a0_a1_a3_p2 * a4;
+    let a0_a1_a3_p2_a5 = a0_a1_a3_p2 * a5;
+    let a0_a1_p2_a2 = a0_a1_p2 * a2;
+    let a0_a1_p2_a2_a4 = a0_a1_p2_a2 * a4;
+    let a0_a1_p2_a2_a5 = a0_a1_p2_a2 * a5;
+    let a0_a1_p2_a3 = a0_a1_p2 * a3;
+    let a0_a1_p3 = a0 * a1_p3;
+    let a0_a1_p3_a4 = a0_a1_p3 * a4;
+    let a0_a1_p3_a5 = a0_a1_p3 * a5;
+    let a0_a2_a3_p2 = a0_a2 * a3_p2;
+    let a0_a2_a3_p2_a4 = a0_a2_a3_p2 * a4;
+    let a0_a2_a3_p2_a5 = a0_a2_a3_p2 * a5;
+    let a0_a2_p2_a3 = a0_a2_p2 * a3;
+    let a0_a2_p3 = a0 * a2_p3;
+    let a0_a2_p3_a4 = a0_a2_p3 * a4;
+    let a0_a2_p3_a5 = a0_a2_p3 * a5;
+    let a0_a3_p2_a5 = a0_a3_p2 * a5;
+    let a0_p2_a1_a2 = a0_p2_a1 * a2;
+    let a0_p2_a1_a2_a4 = a0_p2_a1_a2 * a4;
+    let a0_p2_a1_a2_a5 = a0_p2_a1_a2 * a5;
+    let a0_p2_a1_a3 = a0_p2_a1 * a3;
+    let a0_p2_a1_p2 = a0_p2 * a1_p2;
+    let a0_p2_a1_p2_a4 = a0_p2_a1_p2 * a4;
+    let a0_p2_a1_p2_a5 = a0_p2_a1_p2 * a5;
+    let a0_p2_a2_a3 = a0_p2_a2 * a3;
+    let a0_p2_a2_p2 = a0_p2 * a2_p2;
+    let a0_p2_a2_p2_a4 = a0_p2_a2_p2 * a4;
+    let a0_p2_a2_p2_a5 = a0_p2_a2_p2 * a5;
+    let a0_p2_a3_p2 = a0_p2 * a3_p2;
+    let a0_p2_a3_p2_a4 = a0_p2_a3_p2 * a4;
+    let a0_p2_a3_p2_a5 = a0_p2_a3_p2 * a5;
+    let a0_p3_a1 = a0_p3 * a1;
+    let a0_p3_a1_a4 = a0_p3_a1 * a4;
+    let a0_p3_a1_a5 = a0_p3_a1 * a5;
+    let a0_p3_a2 = a0_p3 * a2;
+    let a0_p3_a2_a4 = a0_p3_a2 * a4;
+    let a0_p3_a2_a5 = a0_p3_a2 * a5;
+    let a0_p3_a5 = a0_p3 * a5;
+    let a0_p4 = a0_p3 * a0;
+    let a0_p4_a4 = a0_p4 * a4;
+    let a0_p4_a5 = a0_p4 * a5;
+    let a1_a2_a3_p2 = a1_a2 * a3_p2;
+    let a1_a2_a3_p2_a4 = a1_a2_a3_p2 * a4;
+    let a1_a2_a3_p2_a5 = a1_a2_a3_p2 * a5;
+    let a1_a2_p2_a3 = a1_a2_p2 * a3;
+    let a1_a2_p3 = a1 * a2_p3;
+    let a1_a2_p3_a4 = a1_a2_p3 * a4;
+    let a1_a2_p3_a5 = a1_a2_p3 * a5;
+    let a1_a3_p3 = a1 * a3_p3;
+    let a1_p2_a2_a3 = a1_p2_a2 * a3;
+    let a1_p2_a2_p2 = a1_p2 * a2_p2;
+    let a1_p2_a2_p2_a4 = a1_p2_a2_p2 * a4;
+    let a1_p2_a2_p2_a5 = a1_p2_a2_p2 * a5;
+    let a1_p2_a3_p2 = a1_p2 * a3_p2;
+    let a1_p2_a3_p2_a4 = a1_p2_a3_p2 * a4;
+    let a1_p2_a3_p2_a5 = a1_p2_a3_p2 * a5;
+    let a1_p3_a2 = a1_p3 * a2;
+    let a1_p3_a2_a4 = a1_p3_a2 * a4;
+    let a1_p3_a2_a5 = a1_p3_a2 * a5;
+    let a1_p3_a3 = a1_p3 * a3;
+    let a1_p4 = a1_p3 * a1;
+    let a1_p4_a4 = a1_p4 * a4;
+    let a1_p4_a5 = a1_p4 * a5;
+    let a2_a3_p3 = a2 * a3_p3;
+    let a2_p2_a3_p2 = a2_p2 * a3_p2;
+    let a2_p2_a3_p2_a4 = a2_p2_a3_p2 * a4;
+    let a2_p2_a3_p2_a5 = a2_p2_a3_p2 * a5;
+    let a2_p3_a3 = a2_p3 * a3;
+    let a2_p4 = a2_p3 * a2;
+    let a2_p4_a4 = a2_p4 * a4;
+    let a2_p4_a5 = a2_p4 * a5;
+    let a3_p4 = a3_p3 * a3;
+    let a3_p4_a4 = a3_p4 * a4;
+    let a3_p4_a5 = a3_p4 * a5;
+    let sum_1 = c[1] * a0_a1 + c[2] * a0_a1_a2 + c[260] * a0_a1_a2_a4_a5
+        + c[94] * a0_a1_a2_a4_p2 + c[264] * a0_a1_a2_a5_p2 + c[96] * a0_a1_a3_a4
+        + c[96] * a0_a1_a3_a5 + c[265] * a0_a1_a4_a5 + c[163] * a0_a1_a4_p2
+        + c[266] * a0_a1_a5_p2 + c[3] * a0_a1_p2 + c[267] * a0_a1_p2_a4_a5
+        + c[96] * a0_a1_p2_a4_p2 + c[231] * a0_a1_p2_a5_p2 + c[268] * a0_a2
+        + c[96] * a0_a2_a3_a4 + c[176] * a0_a2_a3_a5 + c[269] * a0_a2_a4_a5
+        + c[270] * a0_a2_a4_p2 + c[271] * a0_a2_a5_p2 + c[5] * a0_a2_p2
+        + c[163] * a0_a2_p2_a4_a5 + c[118] * a0_a2_p2_a4_p2 + c[272] * a0_a2_p2_a5_p2;
+    let sum_2 = c[3] * a0_a3_a4 + c[264] * a0_a3_a4_a5_p2 + c[273] * a0_a3_a4_p2_a5
+        + c[96] * a0_a3_a4_p3 + c[20] * a0_a3_a5 + c[117] * a0_a3_a5_p3 + c[3] * a0_a3_p2
+        + c[163] * a0_a3_p2_a4_a5 + c[96] * a0_a3_p2_a4_p2 + c[176] * a0_a3_p2_a5_p2
+        + c[82] * a0_a4_a5 + c[163] * a0_a4_a5_p3 + c[8] * a0_a4_p2
+        + c[274] * a0_a4_p2_a5_p2 + c[94] * a0_a4_p3_a5 + c[101] * a0_a4_p4
+        + c[10] * a0_a5_p2 + c[225] * a0_a5_p4 + c[1] * a0_p2 + c[2] * a0_p2_a1
+        + c[264] * a0_p2_a1_a4_a5 + c[94] * a0_p2_a1_a4_p2 + c[267] * a0_p2_a1_a5_p2
+        + c[3] * a0_p2_a2;
+    let sum_3 = c[267] * a0_p2_a2_a4_a5 + c[96] * a0_p2_a2_a4_p2
+        + c[231] * a0_p2_a2_a5_p2 + c[267] * a0_p2_a4_a5 + c[94] * a0_p2_a4_p2
+        + c[163] * a0_p2_a5_p2 + c[3] * a0_p3 + c[163] * a0_p3_a4_a5
+        + c[96] * a0_p3_a4_p2 + c[176] * a0_p3_a5_p2 + c[2] * a1_a2 + c[96] * a1_a2_a3_a4
+        + c[94] * a1_a2_a3_a5 + c[275] * a1_a2_a4_a5 + c[94] * a1_a2_a4_p2
+        + c[267] * a1_a2_a5_p2 + c[6] * a1_a2_p2 + c[272] * a1_a2_p2_a4_a5
+        + c[99] * a1_a2_p2_a4_p2 + c[94] * a1_a2_p2_a5_p2 + c[276] * a1_a3_a4
+        + c[271] * a1_a3_a4_a5_p2 + c[277] * a1_a3_a4_p2_a5 + c[143] * a1_a3_a4_p3;
+    let sum_4 = c[278] * a1_a3_a5 + c[176] * a1_a3_a5_p3 + c[6] * a1_a3_p2
+        + c[176] * a1_a3_p2_a4_a5 + c[99] * a1_a3_p2_a4_p2 + c[96] * a1_a3_p2_a5_p2
+        + c[279] * a1_a4_a5 + c[272] * a1_a4_a5_p3 + c[27] * a1_a4_p2
+        + c[280] * a1_a4_p2_a5_p2 + c[171] * a1_a4_p3_a5 + c[97] * a1_a4_p4
+        + c[281] * a1_a5_p2 + c[99] * a1_a5_p4 + c[3] * a1_p2 + c[5] * a1_p2_a2
+        + c[163] * a1_p2_a2_a4_a5 + c[118] * a1_p2_a2_a4_p2 + c[272] * a1_p2_a2_a5_p2
+        + c[99] * a1_p2_a3_a4 + c[143] * a1_p2_a3_a5 + c[282] * a1_p2_a4_a5
+        + c[113] * a1_p2_a4_p2 + c[117] * a1_p2_a5_p2;
+    let sum_5 = c[27] * a1_p3 + c[104] * a1_p3_a4_a5 + c[97] * a1_p3_a4_p2
+        + c[143] * a1_p3_a5_p2 + c[278] * a2_a3_a4 + c[283] * a2_a3_a4_a5_p2
+        + c[163] * a2_a3_a4_p2_a5 + c[99] * a2_a3_a4_p3 + c[284] * a2_a3_a5
+        + c[285] * a2_a3_a5_p3 + c[7] * a2_a3_p2 + c[96] * a2_a3_p2_a4_a5
+        + c[101] * a2_a3_p2_a4_p2 + c[104] * a2_a3_p2_a5_p2 + c[286] * a2_a4_a5
+        + c[94] * a2_a4_a5_p3 + c[287] * a2_a4_p2 + c[288] * a2_a4_p2_a5_p2
+        + c[96] * a2_a4_p3_a5 + c[112] * a2_a4_p4 + c[34] * a2_a5_p2 + c[157] * a2_a5_p4
+        + c[5] * a2_p2 + c[99] * a2_p2_a3_a4;
+    let sum_6 = c[104] * a2_p2_a3_a5 + c[163] * a2_p2_a4_a5 + c[128] * a2_p2_a4_p2
+        + c[136] * a2_p2_a5_p2 + c[34] * a2_p3 + c[99] * a2_p3_a4_a5
+        + c[237] * a2_p3_a4_p2 + c[157] * a2_p3_a5_p2 + c[3] * a3_a4
+        + c[163] * a3_a4_a5_p2 + c[270] * a3_a4_p2_a5 + c[99] * a3_a4_p3 + c[20] * a3_a5
+        + c[104] * a3_a5_p3 + c[3] * a3_p2 + c[96] * a3_p2_a4_a5 + c[99] * a3_p2_a4_p2
+        + c[143] * a3_p2_a5_p2 + c[82] * a4_a5 + c[96] * a4_a5_p3 + c[8] * a4_p2
+        + c[166] * a4_p2_a5_p2 + c[95] * a4_p3_a5 + c[111] * a4_p4;
+    let sum_7 = c[10] * a5_p2 + c[120] * a5_p4;
+    g[0] = sum_1 + sum_2 + sum_3 + sum_4 + sum_5 + sum_6 + sum_7;
+    let sum_8 = c[268] * a0_a1 + c[289] * a0_a1_a2 + c[264] * a0_a1_a2_a4_a5
+        + c[171] * a0_a1_a2_a4_p2 + c[290] * a0_a1_a2_a5_p2 + c[96] * a0_a1_a3_a4
+        + c[176] * a0_a1_a3_a5 + c[269] * a0_a1_a4_a5 + c[270] * a0_a1_a4_p2
+        + c[271] * a0_a1_a5_p2 + c[4] * a0_a1_p2 + c[231] * a0_a1_p2_a4_a5
+        + c[95] * a0_a1_p2_a4_p2 + c[163] * a0_a1_p2_a5_p2 + c[2] * a0_a2
+        + c[96] * a0_a2_a3_a4 + c[94] * a0_a2_a3_a5 + c[275] * a0_a2_a4_a5
+        + c[94] * a0_a2_a4_p2 + c[267] * a0_a2_a5_p2 + c[6] * a0_a2_p2
+        + c[272] * a0_a2_p2_a4_a5 + c[99] * a0_a2_p2_a4_p2 + c[94] * a0_a2_p2_a5_p2;
+    let sum_9 = c[276] * a0_a3_a4 + c[271] * a0_a3_a4_a5_p2 + c[277] * a0_a3_a4_p2_a5
+        + c[143] * a0_a3_a4_p3 + c[278] * a0_a3_a5 + c[176] * a0_a3_a5_p3
+        + c[6] * a0_a3_p2 + c[176] * a0_a3_p2_a4_a5 + c[99] * a0_a3_p2_a4_p2
+        + c[96] * a0_a3_p2_a5_p2 + c[279] * a0_a4_a5 + c[272] * a0_a4_a5_p3
+        + c[27] * a0_a4_p2 + c[280] * a0_a4_p2_a5_p2 + c[171] * a0_a4_p3_a5
+        + c[97] * a0_a4_p4 + c[281] * a0_a5_p2 + c[99] * a0_a5_p4 + c[2] * a0_p2
+        + c[3] * a0_p2_a1 + c[267] * a0_p2_a1_a4_a5 + c[96] * a0_p2_a1_a4_p2
+        + c[231] * a0_p2_a1_a5_p2 + c[4] * a0_p2_a2;
+    let sum_10 = c[231] * a0_p2_a2_a4_a5 + c[95] * a0_p2_a2_a4_p2
+        + c[163] * a0_p2_a2_a5_p2 + c[99] * a0_p2_a3_a4 + c[99] * a0_p2_a3_a5
+        + c[277] * a0_p2_a4_a5 + c[96] * a0_p2_a4_p2 + c[116] * a0_p2_a5_p2
+        + c[6] * a0_p3 + c[176] * a0_p3_a4_a5 + c[99] * a0_p3_a4_p2 + c[96] * a0_p3_a5_p2
+        + c[289] * a1_a2 + c[96] * a1_a2_a3_a4 + c[117] * a1_a2_a3_a5
+        + c[264] * a1_a2_a4_a5 + c[291] * a1_a2_a4_p2 + c[292] * a1_a2_a5_p2
+        + c[15] * a1_a2_p2 + c[94] * a1_a2_p2_a4_a5 + c[140] * a1_a2_p2_a4_p2
+        + c[176] * a1_a2_p2_a5_p2 + c[293] * a1_a3_a4 + c[283] * a1_a3_a4_a5_p2;
+    let sum_11 = c[163] * a1_a3_a4_p2_a5 + c[99] * a1_a3_a4_p3 + c[294] * a1_a3_a5
+        + c[285] * a1_a3_a5_p3 + c[295] * a1_a3_p2 + c[96] * a1_a3_p2_a4_a5
+        + c[101] * a1_a3_p2_a4_p2 + c[104] * a1_a3_p2_a5_p2 + c[295] * a1_a4_a5
+        + c[94] * a1_a4_a5_p3 + c[296] * a1_a4_p2 + c[288] * a1_a4_p2_a5_p2
+        + c[96] * a1_a4_p3_a5 + c[112] * a1_a4_p4 + c[297] * a1_a5_p2 + c[157] * a1_a5_p4
+        + c[4] * a1_p2 + c[6] * a1_p2_a2 + c[272] * a1_p2_a2_a4_a5
+        + c[99] * a1_p2_a2_a4_p2 + c[94] * a1_p2_a2_a5_p2 + c[99] * a1_p2_a3_a4
+        + c[95] * a1_p2_a3_a5 + c[298] * a1_p2_a4_a5;
+    let sum_12 = c[95] * a1_p2_a4_p2 + c[94] * a1_p2_a5_p2 + c[21] * a1_p3
+        + c[143] * a1_p3_a4_a5 + c[112] * a1_p3_a4_p2 + c[225] * a1_p3_a5_p2
+        + c[299] * a2_a3_a4 + c[300] * a2_a3_a4_a5_p2 + c[270] * a2_a3_a4_p2_a5
+        + c[107] * a2_a3_a4_p3 + c[301] * a2_a3_a5 + c[96] * a2_a3_a5_p3
+        + c[302] * a2_a3_p2 + c[104] * a2_a3_p2_a4_a5 + c[97] * a2_a3_p2_a4_p2
+        + c[143] * a2_a3_p2_a5_p2 + c[303] * a2_a4_a5 + c[176] * a2_a4_a5_p3
+        + c[304] * a2_a4_p2 + c[305] * a2_a4_p2_a5_p2 + c[172] * a2_a4_p3_a5
+        + c[111] * a2_a4_p4 + c[306] * a2_a5_p2 + c[107] * a2_a5_p4;
+    let sum_13 = c[6] * a2_p2 + c[99] * a2_p2_a3_a4 + c[113] * a2_p2_a3_a5
+        + c[307] * a2_p2_a4_a5 + c[143] * a2_p2_a4_p2 + c[131] * a2_p2_a5_p2
+        + c[50] * a2_p3 + c[157] * a2_p3_a4_a5 + c[110] * a2_p3_a4_p2
+        + c[107] * a2_p3_a5_p2 + c[308] * a3_a4 + c[309] * a3_a4_a5_p2
+        + c[310] * a3_a4_p2_a5 + c[113] * a3_a4_p3 + c[311] * a3_a5 + c[159] * a3_a5_p3
+        + c[6] * a3_p2 + c[280] * a3_p2_a4_a5 + c[96] * a3_p2_a4_p2 + c[98] * a3_p2_a5_p2
+        + c[99] * a3_p3_a4 + c[99] * a3_p3_a5 + c[312] * a4_a5 + c[313] * a4_a5_p3;
+    let sum_14 = c[9] * a4_p2 + c[167] * a4_p2_a5_p2 + c[314] * a4_p3_a5 + c[97] * a4_p4
+        + c[14] * a5_p2 + c[105] * a5_p4;
+    g[1] = sum_8 + sum_9 + sum_10 + sum_11 + sum_12 + sum_13 + sum_14;
+    let sum_15 = c[2] * a0_a1 + c[3] * a0_a1_a2 + c[290] * a0_a1_a2_a4_a5
+        + c[96] * a0_a1_a2_a4_p2 + c[267] * a0_a1_a2_a5_p2 + c[96] * a0_a1_a3_a4
+        + c[94] * a0_a1_a3_a5 + c[275] * a0_a1_a4_a5 + c[94] * a0_a1_a4_p2
+        + c[267] * a0_a1_a5_p2 + c[5] * a0_a1_p2 + c[163] * a0_a1_p2_a4_a5
+        + c[118] * a0_a1_p2_a4_p2 + c[272] * a0_a1_p2_a5_p2 + c[289] * a0_a2
+        + c[96] * a0_a2_a3_a4 + c[117] * a0_a2_a3_a5 + c[264] * a0_a2_a4_a5
+        + c[291] * a0_a2_a4_p2 + c[292] * a0_a2_a5_p2 + c[15] * a0_a2_p2
+        + c[94] * a0_a2_p2_a4_a5 + c[140] * a0_a2_p2_a4_p2 + c[176] * a0_a2_p2_a5_p2;
+    let sum_16 = c[278] * a0_a3_a4 + c[283] * a0_a3_a4_a5_p2 + c[163] * a0_a3_a4_p2_a5
+        + c[99] * a0_a3_a4_p3 + c[284] * a0_a3_a5 + c[285] * a0_a3_a5_p3
+        + c[7] * a0_a3_p2 + c[96] * a0_a3_p2_a4_a5 + c[101] * a0_a3_p2_a4_p2
+        + c[104] * a0_a3_p2_a5_p2 + c[286] * a0_a4_a5 + c[94] * a0_a4_a5_p3
+        + c[287] * a0_a4_p2 + c[288] * a0_a4_p2_a5_p2 + c[96] * a0_a4_p3_a5
+        + c[112] * a0_a4_p4 + c[34] * a0_a5_p2 + c[157] * a0_a5_p4 + c[3] * a0_p2
+        + c[4] * a0_p2_a1 + c[231] * a0_p2_a1_a4_a5 + c[95] * a0_p2_a1_a4_p2
+        + c[163] * a0_p2_a1_a5_p2 + c[5] * a0_p2_a2;
+    let sum_17 = c[163] * a0_p2_a2_a4_a5 + c[118] * a0_p2_a2_a4_p2
+        + c[272] * a0_p2_a2_a5_p2 + c[99] * a0_p2_a3_a4 + c[143] * a0_p2_a3_a5
+        + c[282] * a0_p2_a4_a5 + c[113] * a0_p2_a4_p2 + c[117] * a0_p2_a5_p2
+        + c[7] * a0_p3 + c[96] * a0_p3_a4_a5 + c[101] * a0_p3_a4_p2
+        + c[104] * a0_p3_a5_p2 + c[3] * a1_a2 + c[96] * a1_a2_a3_a4
+        + c[270] * a1_a2_a3_a5 + c[315] * a1_a2_a4_a5 + c[176] * a1_a2_a4_p2
+        + c[310] * a1_a2_a5_p2 + c[316] * a1_a2_p2 + c[176] * a1_a2_p2_a4_a5
+        + c[105] * a1_a2_p2_a4_p2 + c[171] * a1_a2_p2_a5_p2 + c[299] * a1_a3_a4
+        + c[300] * a1_a3_a4_a5_p2;
+    let sum_18 = c[270] * a1_a3_a4_p2_a5 + c[107] * a1_a3_a4_p3 + c[301] * a1_a3_a5
+        + c[96] * a1_a3_a5_p3 + c[302] * a1_a3_p2 + c[104] * a1_a3_p2_a4_a5
+        + c[97] * a1_a3_p2_a4_p2 + c[143] * a1_a3_p2_a5_p2 + c[303] * a1_a4_a5
+        + c[176] * a1_a4_a5_p3 + c[304] * a1_a4_p2 + c[305] * a1_a4_p2_a5_p2
+        + c[172] * a1_a4_p3_a5 + c[111] * a1_a4_p4 + c[306] * a1_a5_p2
+        + c[107] * a1_a5_p4 + c[5] * a1_p2 + c[15] * a1_p2_a2 + c[94] * a1_p2_a2_a4_a5
+        + c[140] * a1_p2_a2_a4_p2 + c[176] * a1_p2_a2_a5_p2 + c[99] * a1_p2_a3_a4
+        + c[104] * a1_p2_a3_a5 + c[163] * a1_p2_a4_a5;
+    let sum_19 = c[128] * a1_p2_a4_p2 + c[136] * a1_p2_a5_p2 + c[28] * a1_p3
+        + c[225] * a1_p3_a4_a5 + c[111] * a1_p3_a4_p2 + c[99] * a1_p3_a5_p2
+        + c[317] * a2_a3_a4 + c[163] * a2_a3_a4_a5_p2 + c[136] * a2_a3_a4_p2_a5
+        + c[101] * a2_a3_a4_p3 + c[318] * a2_a3_a5 + c[319] * a2_a3_a5_p3
+        + c[320] * a2_a3_p2 + c[143] * a2_a3_p2_a4_a5 + c[112] * a2_a3_p2_a4_p2
+        + c[225] * a2_a3_p2_a5_p2 + c[321] * a2_a4_a5 + c[171] * a2_a4_a5_p3
+        + c[322] * a2_a4_p2 + c[323] * a2_a4_p2_a5_p2 + c[95] * a2_a4_p3_a5
+        + c[237] * a2_a4_p4 + c[324] * a2_a5_p2 + c[325] * a2_a5_p4;
+    let sum_20 = c[15] * a2_p2 + c[99] * a2_p2_a3_a4 + c[172] * a2_p2_a3_a5
+        + c[326] * a2_p2_a4_a5 + c[327] * a2_p2_a4_p2 + c[176] * a2_p2_a5_p2
+        + c[36] * a2_p3 + c[107] * a2_p3_a4_a5 + c[328] * a2_p3_a4_p2
+        + c[325] * a2_p3_a5_p2 + c[311] * a3_a4 + c[329] * a3_a4_a5_p2
+        + c[330] * a3_a4_p2_a5 + c[96] * a3_a4_p3 + c[331] * a3_a5 + c[136] * a3_a5_p3
+        + c[7] * a3_p2 + c[310] * a3_p2_a4_a5 + c[159] * a3_p2_a4_p2
+        + c[117] * a3_p2_a5_p2 + c[99] * a3_p3_a4 + c[143] * a3_p3_a5 + c[332] * a4_a5
+        + c[305] * a4_a5_p3;
+    let sum_21 = c[17] * a4_p2 + c[169] * a4_p2_a5_p2 + c[176] * a4_p3_a5
+        + c[152] * a4_p4 + c[19] * a5_p2 + c[157] * a5_p4;
+    g[2] = sum_15 + sum_16 + sum_17 + sum_18 + sum_19 + sum_20 + sum_21;
+    let sum_22 = c[96] * a0_a1_a2_a4 + c[94] * a0_a1_a2_a5 + c[3] * a0_a1_a3
+        + c[283] * a0_a1_a3_a4_a5 + c[96] * a0_a1_a3_a4_p2 + c[163] * a0_a1_a3_a5_p2
+        + c[276] * a0_a1_a4 + c[271] * a0_a1_a4_a5_p2 + c[277] * a0_a1_a4_p2_a5
+        + c[143] * a0_a1_a4_p3 + c[278] * a0_a1_a5 + c[176] * a0_a1_a5_p3
+        + c[99] * a0_a1_p2_a4 + c[143] * a0_a1_p2_a5 + c[20] * a0_a2_a3
+        + c[163] * a0_a2_a3_a4_a5 + c[143] * a0_a2_a3_a4_p2 + c[117] * a0_a2_a3_a5_p2
+        + c[278] * a0_a2_a4 + c[283] * a0_a2_a4_a5_p2 + c[163] * a0_a2_a4_p2_a5
+        + c[99] * a0_a2_a4_p3 + c[284] * a0_a2_a5 + c[285] * a0_a2_a5_p3;
+    let sum_23 = c[99] * a0_a2_p2_a4 + c[104] * a0_a2_p2_a5 + c[268] * a0_a3
+        + c[163] * a0_a3_a4_a5 + c[96] * a0_a3_a4_p2 + c[176] * a0_a3_a5_p2
+        + c[3] * a0_a4 + c[163] * a0_a4_a5_p2 + c[270] * a0_a4_p2_a5 + c[99] * a0_a4_p3
+        + c[20] * a0_a5 + c[104] * a0_a5_p3 + c[99] * a0_p2_a1_a4 + c[99] * a0_p2_a1_a5
+        + c[99] * a0_p2_a2_a4 + c[143] * a0_p2_a2_a5 + c[3] * a0_p2_a3
+        + c[163] * a0_p2_a3_a4_a5 + c[96] * a0_p2_a3_a4_p2 + c[176] * a0_p2_a3_a5_p2
+        + c[6] * a0_p2_a4 + c[163] * a0_p2_a4_a5_p2 + c[270] * a0_p2_a4_p2_a5
+        + c[99] * a0_p2_a4_p3;
+    let sum_24 = c[7] * a0_p2_a5 + c[104] * a0_p2_a5_p3 + c[293] * a1_a2_a3
+        + c[117] * a1_a2_a3_a4_a5 + c[99] * a1_a2_a3_a4_p2 + c[176] * a1_a2_a3_a5_p2
+        + c[299] * a1_a2_a4 + c[300] * a1_a2_a4_a5_p2 + c[270] * a1_a2_a4_p2_a5
+        + c[107] * a1_a2_a4_p3 + c[301] * a1_a2_a5 + c[96] * a1_a2_a5_p3
+        + c[99] * a1_a2_p2_a4 + c[113] * a1_a2_p2_a5 + c[3] * a1_a3
+        + c[333] * a1_a3_a4_a5 + c[163] * a1_a3_a4_p2 + c[277] * a1_a3_a5_p2
+        + c[94] * a1_a3_p2_a4 + c[94] * a1_a3_p2_a5 + c[308] * a1_a4
+        + c[309] * a1_a4_a5_p2 + c[310] * a1_a4_p2_a5 + c[113] * a1_a4_p3;
+    let sum_25 = c[311] * a1_a5 + c[159] * a1_a5_p3 + c[99] * a1_p2_a2_a4
+        + c[104] * a1_p2_a2_a5 + c[295] * a1_p2_a3 + c[96] * a1_p2_a3_a4_a5
+        + c[101] * a1_p2_a3_a4_p2 + c[104] * a1_p2_a3_a5_p2 + c[302] * a1_p2_a4
+        + c[176] * a1_p2_a4_a5_p2 + c[96] * a1_p2_a4_p2_a5 + c[97] * a1_p2_a4_p3
+        + c[334] * a1_p2_a5 + c[225] * a1_p2_a5_p3 + c[111] * a1_p3_a4 + c[97] * a1_p3_a5
+        + c[20] * a2_a3 + c[335] * a2_a3_a4_a5 + c[336] * a2_a3_a4_p2
+        + c[271] * a2_a3_a5_p2 + c[94] * a2_a3_p2_a4 + c[163] * a2_a3_p2_a5
+        + c[311] * a2_a4 + c[329] * a2_a4_a5_p2;
+    let sum_26 = c[330] * a2_a4_p2_a5 + c[96] * a2_a4_p3 + c[331] * a2_a5
+        + c[136] * a2_a5_p3 + c[320] * a2_p2_a3 + c[143] * a2_p2_a3_a4_a5
+        + c[112] * a2_p2_a3_a4_p2 + c[225] * a2_p2_a3_a5_p2 + c[337] * a2_p2_a4
+        + c[96] * a2_p2_a4_a5_p2 + c[109] * a2_p2_a4_p2_a5 + c[111] * a2_p2_a4_p3
+        + c[338] * a2_p2_a5 + c[157] * a2_p2_a5_p3 + c[111] * a2_p3_a4
+        + c[120] * a2_p3_a5 + c[339] * a3_a4_a5 + c[340] * a3_a4_a5_p3
+        + c[341] * a3_a4_p2 + c[342] * a3_a4_p2_a5_p2 + c[269] * a3_a4_p3_a5
+        + c[96] * a3_a4_p4 + c[343] * a3_a5_p2 + c[272] * a3_a5_p4;
+    let sum_27 = c[2] * a3_p2_a4 + c[340] * a3_p2_a4_a5_p2 + c[265] * a3_p2_a4_p2_a5
+        + c[94] * a3_p2_a4_p3 + c[3] * a3_p2_a5 + c[231] * a3_p2_a5_p3 + c[3] * a3_p3
+        + c[163] * a3_p3_a4_a5 + c[96] * a3_p3_a4_p2 + c[176] * a3_p3_a5_p2
+        + c[344] * a4_a5_p2 + c[163] * a4_a5_p4 + c[345] * a4_p2_a5
+        + c[346] * a4_p2_a5_p3 + c[9] * a4_p3 + c[347] * a4_p3_a5_p2 + c[291] * a4_p4_a5
+        + c[97] * a4_p5 + c[19] * a5_p3 + c[157] * a5_p5;
+    g[3] = sum_22 + sum_23 + sum_24 + sum_25 + sum_26 + sum_27;
+    let sum_28 = c[96] * a0_a1_a2_a3 + c[267] * a0_a1_a2_a4 + c[275] * a0_a1_a2_a5
+        + c[96] * a0_a1_a2_p2_a4 + c[272] * a0_a1_a2_p2_a5 + c[276] * a0_a1_a3
+        + c[265] * a0_a1_a3_a4_a5 + c[163] * a0_a1_a3_a4_p2 + c[271] * a0_a1_a3_a5_p2
+        + c[96] * a0_a1_a3_p2_a4 + c[176] * a0_a1_a3_p2_a5 + c[6] * a0_a1_a4
+        + c[333] * a0_a1_a4_a5_p2 + c[238] * a0_a1_a4_p2_a5 + c[96] * a0_a1_a4_p3
+        + c[279] * a0_a1_a5 + c[272] * a0_a1_a5_p3 + c[171] * a0_a1_p2_a2_a4
+        + c[163] * a0_a1_p2_a2_a5 + c[99] * a0_a1_p2_a3 + c[270] * a0_a1_p2_a4
+        + c[282] * a0_a1_p2_a5 + c[99] * a0_a1_p3_a4 + c[104] * a0_a1_p3_a5;
+    let sum_29 = c[278] * a0_a2_a3 + c[264] * a0_a2_a3_a4_a5 + c[94] * a0_a2_a3_a4_p2
+        + c[283] * a0_a2_a3_a5_p2 + c[143] * a0_a2_a3_p2_a4 + c[96] * a0_a2_a3_p2_a5
+        + c[348] * a0_a2_a4 + c[349] * a0_a2_a4_a5_p2 + c[267] * a0_a2_a4_p2_a5
+        + c[104] * a0_a2_a4_p3 + c[286] * a0_a2_a5 + c[94] * a0_a2_a5_p3
+        + c[99] * a0_a2_p2_a3 + c[291] * a0_a2_p2_a4 + c[163] * a0_a2_p2_a5
+        + c[120] * a0_a2_p3_a4 + c[99] * a0_a2_p3_a5 + c[3] * a0_a3
+        + c[273] * a0_a3_a4_a5 + c[94] * a0_a3_a4_p2 + c[163] * a0_a3_a5_p2
+        + c[96] * a0_a3_p2_a4 + c[96] * a0_a3_p2_a5 + c[350] * a0_a4;
+    let sum_30 = c[274] * a0_a4_a5_p2 + c[282] * a0_a4_p2_a5 + c[143] * a0_a4_p3
+        + c[82] * a0_a5 + c[96] * a0_a5_p3 + c[94] * a0_p2_a1_a2_a4
+        + c[231] * a0_p2_a1_a2_a5 + c[99] * a0_p2_a1_a3 + c[163] * a0_p2_a1_a4
+        + c[277] * a0_p2_a1_a5 + c[96] * a0_p2_a1_p2_a4 + c[94] * a0_p2_a1_p2_a5
+        + c[99] * a0_p2_a2_a3 + c[270] * a0_p2_a2_a4 + c[282] * a0_p2_a2_a5
+        + c[118] * a0_p2_a2_p2_a4 + c[96] * a0_p2_a2_p2_a5 + c[6] * a0_p2_a3
+        + c[273] * a0_p2_a3_a4_a5 + c[94] * a0_p2_a3_a4_p2 + c[163] * a0_p2_a3_a5_p2
+        + c[96] * a0_p2_a3_p2_a4 + c[96] * a0_p2_a3_p2_a5 + c[8] * a0_p2_a4;
+    let sum_31 = c[274] * a0_p2_a4_a5_p2 + c[282] * a0_p2_a4_p2_a5 + c[143] * a0_p2_a4_p3
+        + c[9] * a0_p2_a5 + c[96] * a0_p2_a5_p3 + c[96] * a0_p3_a1_a4
+        + c[176] * a0_p3_a1_a5 + c[143] * a0_p3_a2_a4 + c[96] * a0_p3_a2_a5
+        + c[96] * a0_p3_a4 + c[96] * a0_p3_a5 + c[99] * a0_p4_a4 + c[99] * a0_p4_a5
+        + c[299] * a1_a2_a3 + c[273] * a1_a2_a3_a4_a5 + c[171] * a1_a2_a3_a4_p2
+        + c[300] * a1_a2_a3_a5_p2 + c[99] * a1_a2_a3_p2_a4 + c[104] * a1_a2_a3_p2_a5
+        + c[351] * a1_a2_a4 + c[352] * a1_a2_a4_a5_p2 + c[353] * a1_a2_a4_p2_a5
+        + c[143] * a1_a2_a4_p3 + c[303] * a1_a2_a5;
+    let sum_32 = c[176] * a1_a2_a5_p3 + c[99] * a1_a2_p2_a3 + c[176] * a1_a2_p2_a4
+        + c[307] * a1_a2_p2_a5 + c[97] * a1_a2_p3_a4 + c[157] * a1_a2_p3_a5
+        + c[308] * a1_a3 + c[335] * a1_a3_a4_a5 + c[277] * a1_a3_a4_p2
+        + c[309] * a1_a3_a5_p2 + c[163] * a1_a3_p2_a4 + c[280] * a1_a3_p2_a5
+        + c[99] * a1_a3_p3 + c[82] * a1_a4 + c[354] * a1_a4_a5_p2 + c[355] * a1_a4_p2_a5
+        + c[96] * a1_a4_p3 + c[312] * a1_a5 + c[313] * a1_a5_p3 + c[99] * a1_p2_a2_a3
+        + c[291] * a1_p2_a2_a4 + c[163] * a1_p2_a2_a5 + c[140] * a1_p2_a2_p2_a4
+        + c[95] * a1_p2_a2_p2_a5;
+    let sum_33 = c[302] * a1_p2_a3 + c[163] * a1_p2_a3_a4_a5 + c[95] * a1_p2_a3_a4_p2
+        + c[176] * a1_p2_a3_a5_p2 + c[101] * a1_p2_a3_p2_a4 + c[99] * a1_p2_a3_p2_a5
+        + c[296] * a1_p2_a4 + c[288] * a1_p2_a4_a5_p2 + c[94] * a1_p2_a4_p2_a5
+        + c[107] * a1_p2_a4_p3 + c[356] * a1_p2_a5 + c[95] * a1_p2_a5_p3
+        + c[101] * a1_p3_a2_a4 + c[225] * a1_p3_a2_a5 + c[111] * a1_p3_a3
+        + c[99] * a1_p3_a4 + c[128] * a1_p3_a5 + c[190] * a1_p4_a4 + c[111] * a1_p4_a5
+        + c[311] * a2_a3 + c[357] * a2_a3_a4_a5 + c[267] * a2_a3_a4_p2
+        + c[329] * a2_a3_a5_p2 + c[336] * a2_a3_p2_a4;
+    let sum_34 = c[310] * a2_a3_p2_a5 + c[99] * a2_a3_p3 + c[358] * a2_a4
+        + c[359] * a2_a4_a5_p2 + c[264] * a2_a4_p2_a5 + c[171] * a2_a4_p3
+        + c[332] * a2_a5 + c[305] * a2_a5_p3 + c[337] * a2_p2_a3
+        + c[136] * a2_p2_a3_a4_a5 + c[99] * a2_p2_a3_a4_p2 + c[96] * a2_p2_a3_a5_p2
+        + c[112] * a2_p2_a3_p2_a4 + c[101] * a2_p2_a3_p2_a5 + c[322] * a2_p2_a4
+        + c[323] * a2_p2_a4_a5_p2 + c[102] * a2_p2_a4_p2_a5 + c[120] * a2_p2_a4_p3
+        + c[360] * a2_p2_a5 + c[118] * a2_p2_a5_p3 + c[111] * a2_p3_a3
+        + c[140] * a2_p3_a4 + c[125] * a2_p3_a5 + c[361] * a2_p4_a4;
+    let sum_35 = c[190] * a2_p4_a5 + c[362] * a3_a4_a5 + c[363] * a3_a4_a5_p3
+        + c[364] * a3_a4_p2 + c[365] * a3_a4_p2_a5_p2 + c[366] * a3_a4_p3_a5
+        + c[98] * a3_a4_p4 + c[344] * a3_a5_p2 + c[163] * a3_a5_p4 + c[341] * a3_p2_a4
+        + c[342] * a3_p2_a4_a5_p2 + c[367] * a3_p2_a4_p2_a5 + c[163] * a3_p2_a4_p3
+        + c[368] * a3_p2_a5 + c[267] * a3_p2_a5_p3 + c[6] * a3_p3 + c[273] * a3_p3_a4_a5
+        + c[94] * a3_p3_a4_p2 + c[163] * a3_p3_a5_p2 + c[99] * a3_p4_a4
+        + c[99] * a3_p4_a5 + c[369] * a4_a5_p2 + c[370] * a4_a5_p4 + c[371] * a4_p2_a5;
+    let sum_36 = c[372] * a4_p2_a5_p3 + c[10] * a4_p3 + c[349] * a4_p3_a5_p2
+        + c[270] * a4_p4_a5 + c[152] * a4_p5 + c[90] * a5_p3 + c[99] * a5_p5;
+    g[4] = sum_28 + sum_29 + sum_30 + sum_31 + sum_32 + sum_33 + sum_34 + sum_35
+        + sum_36;
+    let sum_37 = c[94] * a0_a1_a2_a3 + c[275] * a0_a1_a2_a4 + c[340] * a0_a1_a2_a5
+        + c[272] * a0_a1_a2_p2_a4 + c[267] * a0_a1_a2_p2_a5 + c[278] * a0_a1_a3
+        + c[373] * a0_a1_a3_a4_a5 + c[277] * a0_a1_a3_a4_p2 + c[264] * a0_a1_a3_a5_p2
+        + c[176] * a0_a1_a3_p2_a4 + c[163] * a0_a1_a3_p2_a5 + c[279] * a0_a1_a4
+        + c[374] * a0_a1_a4_a5_p2 + c[333] * a0_a1_a4_p2_a5 + c[171] * a0_a1_a4_p3
+        + c[8] * a0_a1_a5 + c[163] * a0_a1_a5_p3 + c[163] * a0_a1_p2_a2_a4
+        + c[290] * a0_a1_p2_a2_a5 + c[143] * a0_a1_p2_a3 + c[282] * a0_a1_p2_a4
+        + c[271] * a0_a1_p2_a5 + c[104] * a0_a1_p3_a4 + c[176] * a0_a1_p3_a5;
+    let sum_38 = c[284] * a0_a2_a3 + c[375] * a0_a2_a3_a4_a5 + c[163] * a0_a2_a3_a4_p2
+        + c[290] * a0_a2_a3_a5_p2 + c[96] * a0_a2_a3_p2_a4 + c[117] * a0_a2_a3_p2_a5
+        + c[286] * a0_a2_a4 + c[269] * a0_a2_a4_a5_p2 + c[349] * a0_a2_a4_p2_a5
+        + c[96] * a0_a2_a4_p3 + c[49] * a0_a2_a5 + c[261] * a0_a2_a5_p3
+        + c[104] * a0_a2_p2_a3 + c[163] * a0_a2_p2_a4 + c[292] * a0_a2_p2_a5
+        + c[99] * a0_a2_p3_a4 + c[319] * a0_a2_p3_a5 + c[20] * a0_a3
+        + c[264] * a0_a3_a4_a5 + c[270] * a0_a3_a4_p2 + c[231] * a0_a3_a5_p2
+        + c[96] * a0_a3_p2_a4 + c[176] * a0_a3_p2_a5 + c[82] * a0_a4;
+    let sum_39 = c[267] * a0_a4_a5_p2 + c[274] * a0_a4_p2_a5 + c[95] * a0_a4_p3
+        + c[376] * a0_a5 + c[285] * a0_a5_p3 + c[231] * a0_p2_a1_a2_a4
+        + c[264] * a0_p2_a1_a2_a5 + c[99] * a0_p2_a1_a3 + c[277] * a0_p2_a1_a4
+        + c[266] * a0_p2_a1_a5 + c[94] * a0_p2_a1_p2_a4 + c[231] * a0_p2_a1_p2_a5
+        + c[143] * a0_p2_a2_a3 + c[282] * a0_p2_a2_a4 + c[271] * a0_p2_a2_a5
+        + c[96] * a0_p2_a2_p2_a4 + c[272] * a0_p2_a2_p2_a5 + c[7] * a0_p2_a3
+        + c[264] * a0_p2_a3_a4_a5 + c[270] * a0_p2_a3_a4_p2 + c[231] * a0_p2_a3_a5_p2
+        + c[96] * a0_p2_a3_p2_a4 + c[176] * a0_p2_a3_p2_a5 + c[9] * a0_p2_a4;
+    let sum_40 = c[267] * a0_p2_a4_a5_p2 + c[274] * a0_p2_a4_p2_a5 + c[95] * a0_p2_a4_p3
+        + c[10] * a0_p2_a5 + c[285] * a0_p2_a5_p3 + c[176] * a0_p3_a1_a4
+        + c[163] * a0_p3_a1_a5 + c[96] * a0_p3_a2_a4 + c[117] * a0_p3_a2_a5
+        + c[96] * a0_p3_a4 + c[176] * a0_p3_a5 + c[99] * a0_p4_a4 + c[143] * a0_p4_a5
+        + c[301] * a1_a2_a3 + c[377] * a1_a2_a3_a4_a5 + c[270] * a1_a2_a3_a4_p2
+        + c[267] * a1_a2_a3_a5_p2 + c[104] * a1_a2_a3_p2_a4 + c[176] * a1_a2_a3_p2_a5
+        + c[303] * a1_a2_a4 + c[264] * a1_a2_a4_a5_p2 + c[352] * a1_a2_a4_p2_a5
+        + c[172] * a1_a2_a4_p3 + c[378] * a1_a2_a5;
+    let sum_41 = c[117] * a1_a2_a5_p3 + c[113] * a1_a2_p2_a3 + c[307] * a1_a2_p2_a4
+        + c[310] * a1_a2_p2_a5 + c[157] * a1_a2_p3_a4 + c[104] * a1_a2_p3_a5
+        + c[311] * a1_a3 + c[379] * a1_a3_a4_a5 + c[310] * a1_a3_a4_p2
+        + c[266] * a1_a3_a5_p2 + c[280] * a1_a3_p2_a4 + c[277] * a1_a3_p2_a5
+        + c[99] * a1_a3_p3 + c[312] * a1_a4 + c[380] * a1_a4_a5_p2 + c[354] * a1_a4_p2_a5
+        + c[314] * a1_a4_p3 + c[83] * a1_a5 + c[94] * a1_a5_p3 + c[104] * a1_p2_a2_a3
+        + c[163] * a1_p2_a2_a4 + c[292] * a1_p2_a2_a5 + c[95] * a1_p2_a2_p2_a4
+        + c[176] * a1_p2_a2_p2_a5;
+    let sum_42 = c[334] * a1_p2_a3 + c[283] * a1_p2_a3_a4_a5 + c[96] * a1_p2_a3_a4_p2
+        + c[272] * a1_p2_a3_a5_p2 + c[99] * a1_p2_a3_p2_a4 + c[104] * a1_p2_a3_p2_a5
+        + c[356] * a1_p2_a4 + c[282] * a1_p2_a4_a5_p2 + c[288] * a1_p2_a4_p2_a5
+        + c[99] * a1_p2_a4_p3 + c[297] * a1_p2_a5 + c[319] * a1_p2_a5_p3
+        + c[225] * a1_p3_a2_a4 + c[96] * a1_p3_a2_a5 + c[97] * a1_p3_a3
+        + c[128] * a1_p3_a4 + c[96] * a1_p3_a5 + c[111] * a1_p4_a4 + c[120] * a1_p4_a5
+        + c[331] * a2_a3 + c[381] * a2_a3_a4_a5 + c[330] * a2_a3_a4_p2
+        + c[252] * a2_a3_a5_p2 + c[310] * a2_a3_p2_a4;
+    let sum_43 = c[271] * a2_a3_p2_a5 + c[143] * a2_a3_p3 + c[332] * a2_a4
+        + c[382] * a2_a4_a5_p2 + c[359] * a2_a4_p2_a5 + c[176] * a2_a4_p3 + c[91] * a2_a5
+        + c[261] * a2_a5_p3 + c[338] * a2_p2_a3 + c[163] * a2_p2_a3_a4_a5
+        + c[109] * a2_p2_a3_a4_p2 + c[176] * a2_p2_a3_a5_p2 + c[101] * a2_p2_a3_p2_a4
+        + c[225] * a2_p2_a3_p2_a5 + c[360] * a2_p2_a4 + c[254] * a2_p2_a4_a5_p2
+        + c[323] * a2_p2_a4_p2_a5 + c[105] * a2_p2_a4_p3 + c[324] * a2_p2_a5
+        + c[383] * a2_p2_a5_p3 + c[120] * a2_p3_a3 + c[125] * a2_p3_a4
+        + c[319] * a2_p3_a5 + c[190] * a2_p4_a4;
+    let sum_44 = c[384] * a2_p4_a5 + c[385] * a3_a4_a5 + c[386] * a3_a4_a5_p3
+        + c[345] * a3_a4_p2 + c[387] * a3_a4_p2_a5_p2 + c[388] * a3_a4_p3_a5
+        + c[291] * a3_a4_p4 + c[389] * a3_a5_p2 + c[390] * a3_a5_p4 + c[368] * a3_p2_a4
+        + c[391] * a3_p2_a4_a5_p2 + c[342] * a3_p2_a4_p2_a5 + c[282] * a3_p2_a4_p3
+        + c[343] * a3_p2_a5 + c[290] * a3_p2_a5_p3 + c[7] * a3_p3 + c[264] * a3_p3_a4_a5
+        + c[270] * a3_p3_a4_p2 + c[231] * a3_p3_a5_p2 + c[99] * a3_p4_a4
+        + c[143] * a3_p4_a5 + c[392] * a4_a5_p2 + c[277] * a4_a5_p4 + c[369] * a4_p2_a5;
+    let sum_45 = c[393] * a4_p2_a5_p3 + c[14] * a4_p3 + c[372] * a4_p3_a5_p2
+        + c[288] * a4_p4_a5 + c[101] * a4_p5 + c[93] * a5_p3 + c[263] * a5_p5;
+    g[5] = sum_37 + sum_38 + sum_39 + sum_40 + sum_41 + sum_42 + sum_43 + sum_44
+        + sum_45;
+    r[0] += c[0] * g[1] - c[0] * g[2];
+    r[1] += g[0] - 4.0 * g[1] + 3.0 * g[2];
+    r[2] += c[0] * g[4] - c[0] * g[5];
+    r[3] += g[3] - 4.0 * g[4] + 3.0 * g[5];
+    r[4] += -c[0] * g[1] + c[0] * g[2];
+    r[5] += -2.0 * g[1] + 3.0 * g[2];
+    r[6] += -c[0] * g[4] + c[0] * g[5];
+    r[7] += -2.0 * g[4] + 3.0 * g[5];
 }
 /// Strain energy of the uncoupled (each field alone) terms, small-strain measures, model order 3.
 pub fn energy_o3_c0(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {

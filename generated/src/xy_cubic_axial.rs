@@ -6838,6 +6838,27 @@ impl<S: StrainModel> BeamElement for XyCubicAxial<S> {
     fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 {
         S::strain_energy(e, q)
     }
+    const STRAIN_COEFFICIENTS: usize = S::STRAIN_COEFFICIENTS;
+    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
+        S::prepare_strain(e, c)
+    }
+    fn strain_nonlinear_prepared(
+        e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+        k: &mut [f64],
+    ) {
+        S::strain_nonlinear_prepared(e, c, q, r, k)
+    }
+    fn strain_nonlinear_residual_prepared(
+        e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+    ) {
+        S::strain_nonlinear_residual_prepared(e, c, q, r)
+    }
     const COUPLING_GROUPS: u8 = S::COUPLING_GROUPS;
     fn strain_nonlinear_coupled(
         e: &ElementInputs,
@@ -7004,6 +7025,27 @@ impl StrainModel for SmallStrainO3 {
     fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
         strain_energy_flow_small_strain_o3(e, q, out)
     }
+    const STRAIN_COEFFICIENTS: usize = crate::strain_cubic_axial_small_strain::COEFFICIENTS_O3;
+    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
+        crate::strain_cubic_axial_small_strain::prepare_o3(e, e.section.eiz, c)
+    }
+    fn strain_nonlinear_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+        k: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_prepared_o3(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_residual_prepared_o3(c, q, r)
+    }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(
         e: &ElementInputs,
@@ -7054,6 +7096,27 @@ impl StrainModel for SmallStrainO4 {
     }
     fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
         strain_energy_flow_small_strain_o4(e, q, out)
+    }
+    const STRAIN_COEFFICIENTS: usize = crate::strain_cubic_axial_small_strain::COEFFICIENTS_O4;
+    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
+        crate::strain_cubic_axial_small_strain::prepare_o4(e, e.section.eiz, c)
+    }
+    fn strain_nonlinear_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+        k: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_prepared_o4(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_residual_prepared_o4(c, q, r)
     }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(
@@ -7106,6 +7169,27 @@ impl StrainModel for SmallStrainO6 {
     fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
         strain_energy_flow_small_strain_o6(e, q, out)
     }
+    const STRAIN_COEFFICIENTS: usize = crate::strain_cubic_axial_small_strain::COEFFICIENTS_O6;
+    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
+        crate::strain_cubic_axial_small_strain::prepare_o6(e, e.section.eiz, c)
+    }
+    fn strain_nonlinear_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+        k: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_prepared_o6(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_residual_prepared_o6(c, q, r)
+    }
 }
 /// Variant: xy fields, cubic-axial element: per node [u, u_x, v, v_x], 8 unknowns, small-strain measures (kinematic order p = 3), model order N = 6.
 pub type XyCubicAxialSmallStrainO6 = XyCubicAxial<SmallStrainO6>;
@@ -7149,6 +7233,27 @@ impl StrainModel for SecondOrderO3 {
     }
     fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
         strain_energy_flow_second_order_o3(e, q, out)
+    }
+    const STRAIN_COEFFICIENTS: usize = crate::strain_cubic_axial_second_order::COEFFICIENTS_O3;
+    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
+        crate::strain_cubic_axial_second_order::prepare_o3(e, e.section.eiz, c)
+    }
+    fn strain_nonlinear_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+        k: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_second_order::nonlinear_prepared_o3(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_second_order::nonlinear_residual_prepared_o3(c, q, r)
     }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(
@@ -7200,6 +7305,27 @@ impl StrainModel for SecondOrderO4 {
     }
     fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
         strain_energy_flow_second_order_o4(e, q, out)
+    }
+    const STRAIN_COEFFICIENTS: usize = crate::strain_cubic_axial_second_order::COEFFICIENTS_O4;
+    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
+        crate::strain_cubic_axial_second_order::prepare_o4(e, e.section.eiz, c)
+    }
+    fn strain_nonlinear_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+        k: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_second_order::nonlinear_prepared_o4(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_prepared(
+        _e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+    ) {
+        crate::strain_cubic_axial_second_order::nonlinear_residual_prepared_o4(c, q, r)
     }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(

@@ -33802,6 +33802,27 @@ impl<S: StrainModel> BeamElement for XyzCubicAxial<S> {
     fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 {
         S::strain_energy(e, q)
     }
+    const STRAIN_COEFFICIENTS: usize = S::STRAIN_COEFFICIENTS;
+    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
+        S::prepare_strain(e, c)
+    }
+    fn strain_nonlinear_prepared(
+        e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+        k: &mut [f64],
+    ) {
+        S::strain_nonlinear_prepared(e, c, q, r, k)
+    }
+    fn strain_nonlinear_residual_prepared(
+        e: &ElementInputs,
+        c: &[f64],
+        q: &[f64],
+        r: &mut [f64],
+    ) {
+        S::strain_nonlinear_residual_prepared(e, c, q, r)
+    }
     const COUPLING_GROUPS: u8 = S::COUPLING_GROUPS;
     fn strain_nonlinear_coupled(
         e: &ElementInputs,

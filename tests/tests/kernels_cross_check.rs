@@ -177,6 +177,82 @@ fn strain_tangents_are_symmetric() {
     });
 }
 
+/// The prepared strain kernels (coefficients from `prepare_strain` at the
+/// element's length and section, the Hessian by degree and the gradient
+/// from it) against the ordinary ones to round-off, and against the
+/// run-time quadrature: with no motion, no gravity, no flow and q̇ = q̈ = 0
+/// the quadrature's residual is `K q + r_nl(q)` and its tangent
+/// `K + ∂r_nl/∂q`. Every nonlinear planar variant has prepared kernels.
+#[test]
+fn prepared_strain_kernels_equal_the_ordinary_ones_and_the_quadrature() {
+    each_variant(|v, rng| {
+        let (n, count) = with_variant!(v.fields, v.element, v.kinematics, v.order, K => (K::NDOF, K::STRAIN_COEFFICIENTS)).unwrap();
+        if v.order == 2 {
+            return;
+        }
+        assert!(count > 0, "{}: no prepared strain kernels", v.name);
+        for _ in 0..10 {
+            let mut e = random_inputs(rng);
+            e.motion = Motion::default();
+            e.flow = Flow::default();
+            let q = rng.vec(n, state_amplitude(v));
+            let zero = vec![0.0; n];
+            let mut c = vec![f64::NAN; count];
+            let (mut r, mut k, mut rp, mut kp, mut rr, mut rrp, mut k_lin) = (
+                vec![0.0; n],
+                vec![0.0; n * n],
+                vec![0.0; n],
+                vec![0.0; n * n],
+                vec![0.0; n],
+                vec![0.0; n],
+                vec![0.0; n * n],
+            );
+            // The prepared kernels must not read the inputs they are given.
+            let other = ElementInputs {
+                l: f64::NAN,
+                ..Default::default()
+            };
+            with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
+                K::prepare_strain(&e, &mut c);
+                K::strain_nonlinear(&e, &q, &mut r, &mut k);
+                K::strain_nonlinear_prepared(&other, &c, &q, &mut rp, &mut kp);
+                K::strain_nonlinear_residual(&e, &q, &mut rr);
+                K::strain_nonlinear_residual_prepared(&other, &c, &q, &mut rrp);
+                K::stiffness(&e, &mut k_lin);
+            })
+            .unwrap();
+            for (what, a, b) in [
+                ("residual", &rp, &r),
+                ("tangent", &kp, &k),
+                ("residual alone", &rrp, &rr),
+            ] {
+                let err = max_diff(a, b) / max_abs(b).max(1e-300);
+                assert!(
+                    err < 1e-13,
+                    "{}: prepared {what} differs from the ordinary kernel by {err:e} (relative)",
+                    v.name
+                );
+            }
+            let h = quadrature(v, &e, &q, &zero, &zero);
+            let mut whole_r = rp.clone();
+            for i in 0..n {
+                for j in 0..n {
+                    whole_r[i] += k_lin[i * n + j] * q[j];
+                }
+            }
+            let whole_k: Vec<f64> = kp.iter().zip(&k_lin).map(|(a, b)| a + b).collect();
+            for (what, a, b) in [("residual", &whole_r, &h.r), ("tangent", &whole_k, &h.d_q)] {
+                let err = max_diff(a, b) / max_abs(b).max(1e-300);
+                assert!(
+                    err < 1e-12,
+                    "{}: prepared {what} differs from quadrature by {err:e} (relative)",
+                    v.name
+                );
+            }
+        }
+    });
+}
+
 /// With l̇ = 0 and ẋ_a = V the mesh moves with its material: nothing flows
 /// through the element ends, so the deformation terms are those of the fixed
 /// element and the flow part is the inertia of a rigid axial motion, the

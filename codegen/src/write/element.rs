@@ -211,6 +211,10 @@ pub(crate) fn element_module(
             fn flow(e: &ElementInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) { flow(e, c, k, f) }
             fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) { S::strain_nonlinear_residual(e, q, r) }
             fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 { S::strain_energy(e, q) }
+            const STRAIN_COEFFICIENTS: usize = S::STRAIN_COEFFICIENTS;
+            fn prepare_strain(e: &ElementInputs, c: &mut [f64]) { S::prepare_strain(e, c) }
+            fn strain_nonlinear_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) { S::strain_nonlinear_prepared(e, c, q, r, k) }
+            fn strain_nonlinear_residual_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) { S::strain_nonlinear_residual_prepared(e, c, q, r) }
             const COUPLING_GROUPS: u8 = S::COUPLING_GROUPS;
             fn strain_nonlinear_coupled(e: &ElementInputs, q: &[f64], enabled: u8, r: &mut [f64], k: &mut [f64]) { S::strain_nonlinear_coupled(e, q, enabled, r, k) }
             fn strain_nonlinear_residual_coupled(e: &ElementInputs, q: &[f64], enabled: u8, r: &mut [f64]) { S::strain_nonlinear_residual_coupled(e, q, enabled, r) }
@@ -301,6 +305,30 @@ pub(crate) fn element_module(
             (quote!(let _ = (e, q, r, k);), quote!(let _ = (e, q, r);))
         };
         let (energy_fn, strain_flow_fn) = (f("strain_energy"), f("strain_energy_flow"));
+        let prepared = if nonlinear && !s.fields.is_spatial() {
+            let family = ident(&super::strain::family_module_name(s, v.measures));
+            let n = order.number();
+            let (count, prepare, tangent, residual) = (
+                ident(&format!("COEFFICIENTS_O{n}")),
+                ident(&format!("prepare_o{n}")),
+                ident(&format!("nonlinear_prepared_o{n}")),
+                ident(&format!("nonlinear_residual_prepared_o{n}")),
+            );
+            let ei = match s.fields.lateral()[..] {
+                [lateral] => {
+                    parameter_source(lateral.bending_stiffness().expect("a lateral field bends"))
+                }
+                _ => unreachable!("a planar element has one lateral field"),
+            };
+            quote! {
+                const STRAIN_COEFFICIENTS: usize = crate::#family::#count;
+                fn prepare_strain(e: &ElementInputs, c: &mut [f64]) { crate::#family::#prepare(e, #ei, c) }
+                fn strain_nonlinear_prepared(_e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) { crate::#family::#tangent(c, q, r, k) }
+                fn strain_nonlinear_residual_prepared(_e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) { crate::#family::#residual(c, q, r) }
+            }
+        } else {
+            quote!()
+        };
         let coupled = if crate::element::COUPLING_ORDERS.contains(&order) {
             let [energy, flow, nl, res] = super::strain::coupled_fns(v.measures, order);
             let groups = Literal::u8_unsuffixed(crate::element::coupling_groups(s.fields));
@@ -326,6 +354,7 @@ pub(crate) fn element_module(
                 fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) { #strain_residual_call }
                 fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 { #energy_fn(e, q) }
                 fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) { #strain_flow_fn(e, q, out) }
+                #prepared
                 #coupled
             }
             #[doc = #variant_doc]

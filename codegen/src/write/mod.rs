@@ -7,9 +7,11 @@
 
 pub mod element;
 pub mod equations;
+pub mod flops;
 pub mod kernel;
 pub mod lib;
 pub mod point_mass;
+pub mod prepared;
 pub mod strain;
 
 use crate::catalogue::{elements, module_name};
@@ -168,6 +170,10 @@ pub fn generate() -> Result<Vec<GeneratedFile>, GenerateError> {
             contents: equations::snapshot_file(&equations::equations(strain, &inertia, &energy)),
         });
     }
+    files.push(GeneratedFile {
+        path: "generated/FLOPS.md".into(),
+        contents: flops::flops_file(&files),
+    });
     Ok(files)
 }
 

@@ -479,6 +479,15 @@ pub(crate) fn family_module(
             &what,
             &Plane::of(&s.spec),
         ));
+        if !s.spec.fields.is_spatial() {
+            items.extend(super::prepared::prepared_kernels(
+                &s.coordinates,
+                s.spec.ndof(),
+                equations,
+                &what,
+                &Plane::of(&s.spec).source,
+            ));
+        }
     }
     for (order, parts) in &family.couplings {
         for part in parts {

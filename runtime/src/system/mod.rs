@@ -14,7 +14,7 @@ use crate::mesh::{ElementGeometry, Mesh};
 use crate::model::{DampingSpec, LoadPlace, LoadSpec, ModelSpec};
 use crate::reference::{JointMotion, ReferenceError};
 use crate::solve::banded::BandedMatrix;
-use flexbeam_generated::{ALL_COUPLINGS, BeamElement, ElementInputs, Field, PointInputs};
+use flexbeam_generated::{ALL_COUPLINGS, BeamElement, ElementInputs, Field, PointInputs, Section};
 use std::marker::PhantomData;
 
 pub mod frame;
@@ -110,6 +110,24 @@ fn strain_nonlinear<K: BeamElement>(
     }
 }
 
+/// [`strain_nonlinear`] with the whole energy's kernels prepared at the
+/// element's length (`c` from `K::prepare_strain` at `e`'s length and
+/// section).
+fn strain_nonlinear_prepared<K: BeamElement>(
+    disabled: u8,
+    e: &ElementInputs,
+    c: &[f64],
+    q: &[f64],
+    r: &mut [f64],
+    k: &mut [f64],
+) {
+    if disabled == 0 {
+        K::strain_nonlinear_prepared(e, c, q, r, k);
+    } else {
+        K::strain_nonlinear_coupled(e, q, ALL_COUPLINGS & !disabled, r, k);
+    }
+}
+
 /// `K::strain_nonlinear_residual` with groups switched off.
 fn strain_nonlinear_residual<K: BeamElement>(
     disabled: u8,
@@ -119,6 +137,22 @@ fn strain_nonlinear_residual<K: BeamElement>(
 ) {
     if disabled == 0 {
         K::strain_nonlinear_residual(e, q, r);
+    } else {
+        K::strain_nonlinear_residual_coupled(e, q, ALL_COUPLINGS & !disabled, r);
+    }
+}
+
+/// [`strain_nonlinear_residual`] from prepared coefficients (see
+/// [`strain_nonlinear_prepared`]).
+fn strain_nonlinear_residual_prepared<K: BeamElement>(
+    disabled: u8,
+    e: &ElementInputs,
+    c: &[f64],
+    q: &[f64],
+    r: &mut [f64],
+) {
+    if disabled == 0 {
+        K::strain_nonlinear_residual_prepared(e, c, q, r);
     } else {
         K::strain_nonlinear_residual_coupled(e, q, ALL_COUPLINGS & !disabled, r);
     }
@@ -169,6 +203,12 @@ pub struct BeamSystem<K: BeamElement> {
     disabled: u8,
     geometry: Vec<ElementGeometry>,
     inputs: Vec<ElementInputs>,
+    /// Each element's prepared strain coefficients (`K::STRAIN_COEFFICIENTS`
+    /// per element, in element order), and the length and section they were
+    /// prepared at: recomputed only when these change (once per run for a
+    /// fixed length).
+    strain_coefficients: Vec<f64>,
+    prepared_at: Vec<(f64, Section)>,
     time: f64,
     /// Global unknowns of the tip mass (the tip's unknowns of
     /// `K::POINT_MASS_FIELDS`).
@@ -246,6 +286,8 @@ impl<K: BeamElement> BeamSystem<K> {
             disabled,
             geometry: Vec::new(),
             inputs: Vec::new(),
+            strain_coefficients: Vec::new(),
+            prepared_at: Vec::new(),
             time: f64::NAN,
             tip_point,
             payload_point,
@@ -349,7 +391,25 @@ impl<K: BeamElement> BeamSystem<K> {
                 flow: g.flow,
             });
         }
+        self.prepare_strain();
         self.place_loads(t);
+    }
+
+    /// Prepares the strain coefficients of the elements whose length or
+    /// section changed since they were last prepared.
+    fn prepare_strain(&mut self) {
+        let nc = K::STRAIN_COEFFICIENTS;
+        let count = self.inputs.len();
+        self.strain_coefficients.resize(count * nc, 0.0);
+        self.prepared_at
+            .resize(count, (f64::NAN, Section::default()));
+        for (e, input) in self.inputs.iter().enumerate() {
+            let at = (input.l, input.section);
+            if self.prepared_at[e] != at {
+                K::prepare_strain(input, &mut self.strain_coefficients[e * nc..(e + 1) * nc]);
+                self.prepared_at[e] = at;
+            }
+        }
     }
 
     /// Finds each load's element and its shape functions at time `t`.
@@ -625,9 +685,11 @@ impl<K: BeamElement> BeamSystem<K> {
             match tangent.as_mut() {
                 Some((matrix, factor)) => {
                     self.c_e.fill(0.0);
-                    strain_nonlinear::<K>(
+                    let nc = K::STRAIN_COEFFICIENTS;
+                    strain_nonlinear_prepared::<K>(
                         self.disabled,
                         &input,
+                        &self.strain_coefficients[e * nc..(e + 1) * nc],
                         &self.q_e,
                         &mut self.r_e,
                         &mut self.c_e,
@@ -635,7 +697,14 @@ impl<K: BeamElement> BeamSystem<K> {
                     matrix.add_scaled_block(self.mesh.dofs(e), *factor, &self.c_e);
                 }
                 None => {
-                    strain_nonlinear_residual::<K>(self.disabled, &input, &self.q_e, &mut self.r_e)
+                    let nc = K::STRAIN_COEFFICIENTS;
+                    strain_nonlinear_residual_prepared::<K>(
+                        self.disabled,
+                        &input,
+                        &self.strain_coefficients[e * nc..(e + 1) * nc],
+                        &self.q_e,
+                        &mut self.r_e,
+                    )
                 }
             }
             for (i, d) in self.mesh.dofs(e).iter().enumerate() {
