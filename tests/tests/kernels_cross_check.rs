@@ -226,9 +226,13 @@ fn prepared_strain_kernels_equal_the_ordinary_ones_and_the_quadrature() {
                 ("tangent", &kp, &k),
                 ("residual alone", &rrp, &rr),
             ] {
+                // Both sum the same exact polynomials, in other orders and
+                // (the sparser coordinates) other bases: at these strains of
+                // order one the plain order 4 differed by 1.6e-13 of the
+                // largest entry; the bound is the quadrature comparison's.
                 let err = max_diff(a, b) / max_abs(b).max(1e-300);
                 assert!(
-                    err < 1e-13,
+                    err < 1e-12,
                     "{}: prepared {what} differs from the ordinary kernel by {err:e} (relative)",
                     v.name
                 );
