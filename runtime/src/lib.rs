@@ -11,6 +11,7 @@ pub mod modal;
 pub mod model;
 pub mod motion;
 pub mod output;
+pub mod range_watch;
 pub mod reference;
 pub mod report;
 pub mod scene;

@@ -1144,6 +1144,19 @@ impl MotionProfile {
     pub fn is_constant(&self) -> bool {
         matches!(self.shape, Shape::Constant { .. })
     }
+
+    /// The angular frequency of a `sine` profile with a non-zero
+    /// amplitude, rad/s (`None` for the other kinds).
+    pub fn angular_frequency(&self) -> Option<f64> {
+        match self.shape {
+            Shape::Sine {
+                amplitude,
+                angular_frequency,
+                ..
+            } if amplitude != 0.0 && angular_frequency != 0.0 => Some(angular_frequency.abs()),
+            _ => None,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -5,6 +5,7 @@
 //! delivered. The observer of the records may stop the run early.
 
 use crate::model::{IntegratorKind, ModelSpec, SolverSpec};
+use crate::range_watch::{RangeWatch, RunWarning};
 use crate::reference::ReferenceError;
 use crate::solve::{Counters, State, Step, StepError, StepFailure, Stepper};
 use crate::system::BeamSystem;
@@ -395,6 +396,11 @@ pub struct RunResult {
     pub extremes: Extremes,
     /// Number of records delivered.
     pub records: u64,
+    /// The smallest substep of a fixed step retried in substeps, s (`None`:
+    /// no step was retried; their number is `counters.retried_steps`).
+    pub smallest_substep: Option<f64>,
+    /// The model-range warnings raised during the run.
+    pub warnings: Vec<RunWarning>,
 }
 
 /// Why a run could not start.
@@ -455,6 +461,10 @@ pub struct Simulation<K: BeamElement> {
     extremes: Extremes,
     /// What a failure's remedy depends on beyond the solver.
     model: ModelHints,
+    /// The model's range checks ([`crate::range_watch`]).
+    watch: RangeWatch,
+    /// The model, for the checks at a run's start.
+    spec: ModelSpec,
 }
 
 /// What the remedies of a failure depend on: the model's order and mesh.
@@ -480,12 +490,19 @@ impl<K: BeamElement> Simulation<K> {
                 order: spec.order,
                 elements: spec.segments.iter().map(|s| s.elements).sum(),
             },
+            watch: RangeWatch::new(spec),
+            spec: spec.clone(),
         })
     }
 
     /// Extremes over every accepted step and every record of the runs so far.
     pub fn extremes(&self) -> Extremes {
         self.extremes
+    }
+
+    /// The model-range warnings raised so far ([`crate::range_watch`]).
+    pub fn warnings(&self) -> &[RunWarning] {
+        self.watch.warnings()
     }
 
     /// Takes the current state (the end of an accepted step) into the
@@ -496,7 +513,11 @@ impl<K: BeamElement> Simulation<K> {
         system.sync_hub(&s.q, &s.q_dot, &s.q_ddot);
         let root = system.root_forces(&s.q, &s.q_dot, &s.q_ddot);
         let tip = system.tip_displacement(&s.q);
+        let length = system.total_length();
+        let t = s.t;
         self.extremes.update_with(tip, root.axial, root.bending);
+        let t = self.stepper.time_at_resolution(t);
+        self.watch.observe(t, tip, length);
     }
 
     /// The stepper: one step at a time, interpolation, stop time, counters.
@@ -580,8 +601,12 @@ impl<K: BeamElement> Simulation<K> {
         self.stepper.set_stop_time(t_end);
         let eps = 1e-12 * t_end.max(1.0);
         let decimals = decimal_places(every);
+        let t0 = self.stepper.state().t;
+        let (system, _, _) = self.stepper.system_and_parts();
+        self.watch.check_steps_per_period(system, &self.spec, t0);
         let first = self.record();
         self.extremes.update(&first);
+        self.watch.observe(first.t, first.tip, first.length);
         if observe(&first).is_break() {
             return Outcome::Stopped { time: first.t };
         }
@@ -590,7 +615,7 @@ impl<K: BeamElement> Simulation<K> {
         loop {
             if interrupted() {
                 return Outcome::Interrupted {
-                    time: self.stepper.state().t,
+                    time: self.stepper.time_at_resolution(self.stepper.state().t),
                 };
             }
             match self.stepper.step() {
@@ -822,6 +847,8 @@ fn run_variant<K: BeamElement>(
         wall_time: start.elapsed().as_secs_f64(),
         extremes: sim.extremes(),
         records,
+        smallest_substep: sim.stepper().smallest_substep(),
+        warnings: sim.warnings().to_vec(),
     })
 }
 
@@ -866,6 +893,8 @@ mod tests {
             time: 1.0,
             h: 2e-3,
             cause: StepError::NonFinite,
+            substeps: 0,
+            substep_failure: None,
         };
         let text = remedy(&failure, &solver, hints).unwrap();
         assert!(

@@ -1171,10 +1171,21 @@ fn whole_rows(csv: &str) -> usize {
 /// Starts `flexbeam run` on a Kane spin-up too long to finish, waits until
 /// it has written `rows` rows, and sends it `signals` (`kill -s`) in turn.
 fn interrupt_a_long_run(out: &std::path::Path, signals: &[&str]) -> std::process::Output {
+    interrupt_a_long(&["run"], out, &out.join("timeseries.csv"), signals)
+}
+
+/// Starts `flexbeam <command…>` on a Kane spin-up too long to finish, waits
+/// until `csv` has 50 rows, and sends it `signals` (`kill -s`) in turn.
+fn interrupt_a_long(
+    command: &[&str],
+    out: &std::path::Path,
+    csv: &std::path::Path,
+    signals: &[&str],
+) -> std::process::Output {
     let child = flexbeam()
         .current_dir(workspace_root())
+        .args(command)
         .args([
-            "run",
             "scenes/kane-spin-up.toml",
             "--quiet",
             "--set",
@@ -1186,9 +1197,8 @@ fn interrupt_a_long_run(out: &std::path::Path, signals: &[&str]) -> std::process
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    let csv = out.join("timeseries.csv");
     let started = std::time::Instant::now();
-    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 50 {
+    while std::fs::read_to_string(csv).map_or(0, |t| t.lines().count()) < 50 {
         assert!(started.elapsed().as_secs() < 60, "no rows written");
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
@@ -1238,6 +1248,14 @@ fn sigint_stops_the_run_and_writes_its_summary() {
         time > 0.0 && (steps as f64 * dt - time).abs() < 1e-6,
         "{steps} {time}"
     );
+    // The time to the step's resolution (dt = 2e-3: three decimals), on
+    // stderr as in the summary.
+    assert_eq!(dt, 2e-3);
+    assert_eq!((time * 1e3).round() / 1e3, time, "{time}");
+    assert!(
+        err.contains(&format!("interrupted at t = {time} s")),
+        "{err}"
+    );
     let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
     let rows = whole_rows(&csv);
     assert_eq!(rows as u64, summary["records"].as_u64().unwrap());
@@ -1252,6 +1270,36 @@ fn sigint_stops_the_run_and_writes_its_summary() {
         .unwrap();
     assert!(last <= time && time - last < 0.01 + 1e-9, "{last} {time}");
     for f in ["tip.png", "tip.svg", "columns.json"] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// `compare` takes signals as `run` does: SIGINT stops the model running at
+/// a step boundary (exit 130), its summary says `interrupted`, its CSV
+/// rows are whole, the models after it do not run and the combined figure
+/// is drawn from what exists.
+#[test]
+fn an_interrupted_compare_leaves_valid_files() {
+    let out = temp_dir("cli-compare-sigint");
+    let first = out.join("order-4");
+    let output = interrupt_a_long(
+        &["compare", "--orders", "4,6"],
+        &out,
+        &first.join("timeseries.csv"),
+        &["INT"],
+    );
+    let err = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(130), "{err}");
+    assert!(err.contains("interrupted at t = "), "{err}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(first.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["outcome"]["status"], "interrupted");
+    let rows = whole_rows(&std::fs::read_to_string(first.join("timeseries.csv")).unwrap());
+    assert_eq!(rows as u64, summary["records"].as_u64().unwrap());
+    assert!(!out.join("order-6").exists());
+    for f in ["orders.png", "orders.svg"] {
         assert!(out.join(f).exists(), "{f}");
     }
     let _ = std::fs::remove_dir_all(&out);

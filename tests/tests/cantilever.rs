@@ -684,6 +684,18 @@ fn try_energy_history<K: BeamElement>(
     periods: f64,
     steps_per_period: f64,
 ) -> Result<(Vec<f64>, flexbeam::solve::Counters), Outcome> {
+    try_energy_history_every::<K>(elements, q0, rho_inf, periods, steps_per_period, 1000.0)
+}
+
+/// [`try_energy_history`] with a record every `every` steps.
+fn try_energy_history_every<K: BeamElement>(
+    elements: usize,
+    q0: &[f64],
+    rho_inf: f64,
+    periods: f64,
+    steps_per_period: f64,
+    every: f64,
+) -> Result<(Vec<f64>, flexbeam::solve::Counters), Outcome> {
     let mut spec = model::<K>(elements);
     spec.tip_mass = 1.0;
     let mats = matrices::<K>(&spec);
@@ -694,7 +706,7 @@ fn try_energy_history<K: BeamElement>(
     spec.solver.dt = h;
     spec.solver.t_end = periods * period;
     // An exact multiple of the step, so no step is cut short by an output time.
-    spec.output.every = 1000.0 * h;
+    spec.output.every = every * h;
     spec.solver.newton_tolerance = 1e-12;
     let mut sim = Simulation::<K>::new(&spec).unwrap();
     sim.set_state(q0, &vec![0.0; q0.len()]).unwrap();
@@ -857,25 +869,52 @@ fn energy_at_order_four_large_amplitude_over_ten_thousand_periods() {
     assert!(second <= 1.5 * first);
 }
 
-/// Robustness limit of the fixed-step Newton iteration, not a wrong result:
-/// released from the static shape at 0.123 L with steps of T₁/20 (0.096 s).
-/// From the predictor q̈₁ = q̈₀ (the lateral unknowns move, the axial ones do
-/// not, although the foreshortening must change with the deflection, and EA
-/// is 2e5 × EI/L² here) the exact-tangent Newton iteration oscillated
-/// (residual norms 6.4e5, 8.4e3, 1.8e5, 2.6e3, 3.5e4 N after 1..5
-/// corrections) and the very first step failed; with T₁/40 the same step
-/// converged quadratically. The backtracking on the residual norm now in
-/// `integrate::GeneralizedAlpha::step` carries the T₁/20 run to t = 8.7 s,
-/// where a step fails in 25 iterations. A fixed-step run has no fallback
-/// (only adaptive runs retry with h/4). Before the backtracking, at ρ∞ = 1
-/// smaller steps also stopped later: T₁/30 at 2.2 s, T₁/40 at 6.0 s, T₁/60
-/// at 8.1 s, T₁/80 at 104 s, T₁/160 at 52 s (T₁/320 runs 10⁴ periods).
+/// Released from the static shape at 0.123 L with steps of T₁/20 (0.096 s),
+/// ρ∞ = 1. From the predictor q̈₁ = q̈₀ (the lateral unknowns move, the
+/// axial ones do not, although the foreshortening must change with the
+/// deflection, and EA is 2e5 × EI/L² here) the exact-tangent Newton
+/// iteration oscillates on some steps (residual norms 6.4e5, 8.4e3, 1.8e5,
+/// 2.6e3, 3.5e4 N after 1..5 corrections on the first). The backtracking on
+/// the residual norm in `GeneralizedAlpha::step` carried the run to
+/// t = 8.7 s; the stepper's retry of a failed fixed step in 2, 4, … 64
+/// substeps now carries it to t = 17.1 s (40 steps retried), where even 64
+/// substeps fail. The limit left is not Newton's but the scheme's: at
+/// ρ∞ = 1 and T₁/20 the energy of this nonlinear beam grows, by 9 % within
+/// the first 4.4 periods (no step retried yet) and to 160 × E₀ by 17 s (the
+/// trapezoidal rule's energy instability in nonlinear elastodynamics, Simo
+/// & Tarnow, ZAMP 43 (1992) 757-792), so no smaller Newton step can save
+/// it. Measured with the same retries: T₁/40 at ρ∞ = 1 stops at 24 s,
+/// T₁/80 at ρ∞ = 1 runs the 100 periods (max |ΔE/E₀| 6.7e-5), T₁/40 at
+/// ρ∞ = 0.9 too (3.6e-3). A second of run time.
 #[test]
-#[ignore = "documents a Newton robustness limit of fixed-step generalized-α (see the comment)"]
+#[ignore = "documents the energy instability of ρ∞ = 1 at T₁/20 on a large amplitude (see the comment)"]
 fn large_amplitude_release_at_twenty_steps_per_period() {
     let q0 = large_shape();
     let result = try_energy_history::<XyCubicAxialSecondOrderO4>(4, &q0, 1.0, 100.0, 20.0);
     assert!(result.is_ok(), "{:?}", result.err());
+}
+
+/// The failing steps of the release at T₁/20 with ρ∞ = 0.9 are retried in
+/// substeps and the run returns to T₁/20: over 8 periods one step is
+/// retried where it failed whole before, the run completes with every one
+/// of its 160 steps, and the energy at every step, which the undamped beam
+/// conserves, stays within 2 % of E₀ (the dissipation of ρ∞ = 0.9 at
+/// T₁/20 and the non-quadratic share; measured 9.6e-3 with 2 steps
+/// retried in 2 substeps each).
+#[test]
+fn large_amplitude_release_retries_failed_steps_in_substeps() {
+    let q0 = large_shape();
+    let (dev, counters) =
+        try_energy_history_every::<XyCubicAxialSecondOrderO4>(4, &q0, 0.9, 8.0, 20.0, 1.0)
+            .unwrap_or_else(|outcome| panic!("{outcome:?}"));
+    let worst = dev.iter().fold(0.0f64, |m, d| m.max(d.abs()));
+    eprintln!(
+        "ρ∞ = 0.9, T₁/20, 8 periods: {} steps, {} retried ({} substeps), max |ΔE/E₀| {worst:.3e}",
+        counters.steps, counters.retried_steps, counters.substeps
+    );
+    assert_eq!(counters.steps, 160);
+    assert!(counters.retried_steps >= 1);
+    assert!(worst < 0.02, "{worst}");
 }
 
 /// Energy `½q̇² + ½ω²q²` of one undamped mode `q̈ + ω²q = 0` under

@@ -124,7 +124,8 @@ fn the_observer_stops_a_run() {
 
 /// A step that fails (the third-order model loses Newton convergence in the
 /// spin-up, docs/FORMULATION.md section 2) is a `StepFailure` naming the
-/// time of the last accepted state, which the stepper keeps.
+/// time of the last accepted state, which the stepper keeps, after the
+/// step was retried in substeps.
 #[test]
 fn a_failing_step_keeps_the_last_accepted_state() {
     let m = spin_up(3, 30.0);
@@ -137,12 +138,117 @@ fn a_failing_step_keeps_the_last_accepted_state() {
             Err(failure) => break failure,
         }
     };
-    let StepFailure::Step { time, h, .. } = &failure else {
+    let StepFailure::Step {
+        time, h, substeps, ..
+    } = &failure
+    else {
         panic!("{failure:?}");
     };
-    assert_eq!(*time, stepper.state().t);
+    // The time to the step's resolution (the decimals of dt).
+    assert_eq!(*time, stepper.time_at_resolution(stepper.state().t));
+    assert!((time - stepper.state().t).abs() <= 1e-12);
+    // Retried in 2, 4, … substeps before it gave up.
+    assert_eq!(*substeps, flexbeam::solve::MAX_SUBSTEPS);
+    assert!(failure.to_string().contains("retried in 2, 4"), "{failure}");
     assert_eq!(*h, m.solver.dt);
     assert!(stepper.state().is_finite());
     assert!((1.0..2.5).contains(time), "failed at {time}");
     assert!(failure.to_string().contains("Newton"), "{failure}");
+}
+
+/// Radau IIA at its iteration limit (one iteration allowed, a 280 N tip
+/// force applied at once to Kane's beam at rest: the first correction is
+/// far above the tolerance) says the correction it reached, a finite
+/// number, not NaN; the substeps tried fail the same way and say so.
+#[test]
+fn radau_at_its_iteration_limit_names_the_correction_reached() {
+    let mut m = kane_spin_up(4, ElementKind::CubicAxial, 4, 0.0);
+    m.motion.omega[2] = None;
+    m.kinematics = flexbeam_generated::Kinematics::SecondOrder;
+    m.tip_load.force = [0.0, 280.0, 0.0];
+    m.solver.integrator = flexbeam::model::IntegratorKind::Radau5;
+    m.solver.max_iterations = 1;
+    m.solver.dt = 0.05;
+    m.solver.t_end = 0.1;
+    let mut stepper = Stepper::<XyCubicAxialSecondOrderO4>::new(&m).unwrap();
+    stepper.initialize(m.initial).unwrap();
+    let failure = stepper.step().unwrap_err();
+    let text = failure.to_string();
+    assert!(!text.contains("NaN"), "{text}");
+    let StepFailure::Step {
+        cause: flexbeam::solve::StepError::NoConvergence { correction, .. },
+        ..
+    } = &failure
+    else {
+        panic!("{failure:?}");
+    };
+    assert!(correction.is_finite() && *correction > 1.0, "{text}");
+    assert!(
+        text.contains("in 1 iterations (last scaled correction")
+            && text.contains("retried in 2, 4"),
+        "{text}"
+    );
+}
+
+/// A fixed step whose Newton fails whole is retried in substeps and the run
+/// returns to the scene's step: the release of a 280 N tip force on Kane's
+/// beam with 3 Newton iterations allowed, too few for a whole step of
+/// 0.08 s (measured: every step retried, down to 64 substeps), completes in
+/// its 10 steps; the records at the output times inside the retried steps,
+/// interpolated between their substeps, agree with a run at a quarter of
+/// the step and 25 iterations to 3 % of the peak tip deflection (measured
+/// 0.105 m of 7.04 m: the scheme's error at 0.08 s).
+#[test]
+fn a_failed_fixed_step_is_retried_in_substeps_and_the_step_returns() {
+    let mut m = kane_spin_up(4, ElementKind::CubicAxial, 4, 0.0);
+    m.motion.omega[2] = None;
+    m.kinematics = flexbeam_generated::Kinematics::SecondOrder;
+    m.tip_load.force = [0.0, 280.0, 0.0];
+    m.solver.max_iterations = 3;
+    m.solver.dt = 0.08;
+    m.solver.t_end = 0.8;
+    m.output.every = 0.02;
+    let mut sim = Simulation::<XyCubicAxialSecondOrderO4>::new(&m).unwrap();
+    sim.initialize(m.initial).unwrap();
+    let mut rows = Vec::new();
+    let outcome = sim.run(m.output.every, &mut |r| {
+        rows.push(*r);
+        ControlFlow::Continue(())
+    });
+    assert_eq!(outcome, Outcome::Completed);
+    let c = sim.counters();
+    eprintln!(
+        "{} steps, {} retried ({} substeps), smallest {:?}",
+        c.steps,
+        c.retried_steps,
+        c.substeps,
+        sim.stepper().smallest_substep()
+    );
+    assert_eq!(c.steps, 10);
+    assert!(c.retried_steps > 0);
+    let smallest = sim.stepper().smallest_substep().unwrap();
+    assert!(smallest <= 0.04 && smallest >= 0.08 / 64.0, "{smallest}");
+    assert_eq!(rows.len(), 41);
+    // The same at a quarter of the step with the iterations it needs.
+    let mut fine = m.clone();
+    fine.solver.dt = 0.02;
+    fine.solver.max_iterations = 25;
+    let mut sim = Simulation::<XyCubicAxialSecondOrderO4>::new(&fine).unwrap();
+    sim.initialize(fine.initial).unwrap();
+    let mut reference = Vec::new();
+    assert_eq!(
+        sim.run(fine.output.every, &mut |r| {
+            reference.push(*r);
+            ControlFlow::Continue(())
+        }),
+        Outcome::Completed
+    );
+    let peak = reference.iter().map(|r| r.tip[1].abs()).fold(0.0, f64::max);
+    let worst = rows
+        .iter()
+        .zip(&reference)
+        .map(|(a, b)| (a.tip[1] - b.tip[1]).abs())
+        .fold(0.0, f64::max);
+    eprintln!("largest tip difference to dt/4: {worst:.3e} m of {peak:.3e} m");
+    assert!(worst < 0.03 * peak, "{worst} {peak}");
 }

@@ -7,11 +7,19 @@
 //! - `cargo xtask work-precision [--quick] [--out DIR]` runs the
 //!   work-precision study of the Kane spin-up and writes a CSV, a JSON
 //!   report and two plots to DIR (default `target/work-precision`)
-//!   ([`work_precision`]).
+//!   ([`work_precision`]);
+//! - `cargo xtask stress [--quick] [--out DIR]` runs the stress scenes and
+//!   writes their table to DIR (default `target/stress`) ([`stress`]).
+//!
+//! The studies take SIGINT and SIGTERM as `flexbeam run` does
+//! ([`signals`]): the run in progress stops at a step boundary with its
+//! files written, the rest is skipped, and the exit status is 130 or 143.
 //!
 //! This file only reads the command line and reports failures.
 
 mod regenerate;
+mod signals;
+mod stress;
 mod work_precision;
 
 use clap::{Parser, Subcommand};
@@ -43,6 +51,16 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// The stress scenes: each completes or stops with a located reason,
+    /// with nothing lost.
+    Stress {
+        /// The shorter versions of the long scenes.
+        #[arg(long)]
+        quick: bool,
+        /// Output folder (default: target/stress).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn workspace_root() -> PathBuf {
@@ -65,9 +83,20 @@ fn main() -> ExitCode {
         ),
         Command::WorkPrecision { quick, out } => {
             let out = out.unwrap_or_else(|| root.join("target").join("work-precision"));
-            work_precision::study(&root, quick, &out)
+            signals::install().and_then(|()| work_precision::study(&root, quick, &out))
+        }
+        Command::Stress { quick, out } => {
+            let out = out.unwrap_or_else(|| root.join("target").join("stress"));
+            stress::report(&root, quick, &out)
         }
     };
+    if let Some(code) = signals::status() {
+        if let Err(e) = &result {
+            eprintln!("{e}");
+        }
+        eprintln!("interrupted: the files of what ran are written");
+        return ExitCode::from(code);
+    }
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -651,8 +651,16 @@ fn run(cli: Cli) -> Result<Finished, CommandError> {
             let choices =
                 flexbeam::report::choices(&model, kinematics.as_deref(), orders.as_deref())?;
             let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
-            let reports =
-                flexbeam::report::compare_models(&scene, &overrides, &choices, &out, &mut |_| {})?;
+            let signal = catch_interrupts().map_err(CommandError::Signals)?;
+            let interrupted = || signal.load(std::sync::atomic::Ordering::Relaxed) != 0;
+            let reports = flexbeam::report::compare_models_until(
+                &scene,
+                &overrides,
+                &choices,
+                &out,
+                &mut |_| {},
+                &interrupted,
+            )?;
             let mut failed = false;
             for r in &reports {
                 let this_failed = r.result.outcome != Outcome::Completed;
@@ -663,6 +671,18 @@ fn run(cli: Cli) -> Result<Finished, CommandError> {
             }
             if !quiet {
                 say_line(&format!("wrote {}", out.join("orders.png").display()))?;
+            }
+            if let Some(Outcome::Interrupted { time }) = reports.last().map(|r| &r.result.outcome) {
+                let code = signal.load(std::sync::atomic::Ordering::Relaxed);
+                let code = u8::try_from(code).unwrap_or(EXIT_SIGINT);
+                eprintln!(
+                    "flexbeam: interrupted at t = {time} s of order {}, {} of {} models run (results so far in {})",
+                    reports.last().map_or(0, |r| r.model.order),
+                    reports.len(),
+                    choices.len(),
+                    out.display()
+                );
+                return Ok(Finished::Interrupted(code));
             }
             Ok(if failed {
                 Finished::SimulationFailed

@@ -2,7 +2,7 @@
 //! order and measure family, each in its own folder, and the tip deflections
 //! of all of them in one figure.
 
-use super::run::{RunError, RunReport, run_scene};
+use super::run::{RunError, RunOptions, RunReport, run_scene_with};
 use crate::model::ModelSpec;
 use crate::output;
 use crate::simulate::Outcome;
@@ -102,6 +102,26 @@ pub fn compare_models(
     out_dir: &Path,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Vec<RunReport>, RunError> {
+    compare_models_until(scene_path, overrides, choices, out_dir, progress, &|| false)
+}
+
+/// [`compare_models`], asking `interrupted` after every step attempt: a
+/// yes stops the model running at its next step boundary (its files are
+/// written as for any other end, its summary with `"status":
+/// "interrupted"`), the models after it are not run, and the combined
+/// figure shows what was computed. The reports end with the interrupted
+/// one.
+///
+/// # Errors
+/// As [`compare_models`].
+pub fn compare_models_until(
+    scene_path: &Path,
+    overrides: &[(&str, &str)],
+    choices: &[Choice],
+    out_dir: &Path,
+    progress: &mut dyn FnMut(f64),
+    interrupted: &dyn Fn() -> bool,
+) -> Result<Vec<RunReport>, RunError> {
     output::remove_known_files(out_dir)?;
     let several = choices
         .iter()
@@ -116,8 +136,18 @@ pub fn compare_models(
         with_choice.push(("model.kinematics", &kinematics_text));
         with_choice.push(("model.order", &order_text));
         let dir = choice_dir(out_dir, choice, several);
-        let mut inner = |f: f64| progress((k as f64 + f) / choices.len() as f64);
-        let report = run_scene(scene_path, &with_choice, &dir, &mut inner)?;
+        let mut inner =
+            |t: f64, t_end: f64| progress((k as f64 + t / t_end) / choices.len() as f64);
+        let report = run_scene_with(
+            scene_path,
+            &with_choice,
+            &dir,
+            RunOptions {
+                progress: &mut inner,
+                interrupted,
+                command_line: std::env::args().collect(),
+            },
+        )?;
         let (columns, rows) = output::read_time_series(&dir.join(output::TIMESERIES_FILE))?;
         let col = |name: &str| {
             columns
@@ -144,7 +174,11 @@ pub fn compare_models(
         };
         series.push((label, points));
         title = report.model.title.clone();
+        let stop = matches!(report.result.outcome, Outcome::Interrupted { .. });
         reports.push(report);
+        if stop {
+            break;
+        }
     }
     // Clip each series to ±3 × the largest bounded (completed) peak so a
     // diverging model does not flatten the others.

@@ -17,7 +17,7 @@ mod run;
 mod statics;
 
 pub use campbell::write_campbell;
-pub use compare::{Choice, ChoiceError, choice_dir, choices, compare_models};
+pub use compare::{Choice, ChoiceError, choice_dir, choices, compare_models, compare_models_until};
 pub use modes::{write_modes, write_state_space};
 pub use run::{
     RunError, RunOptions, RunReport, default_out_dir, plan, run_scene, run_scene_with, summary_text,

@@ -213,11 +213,19 @@ pub fn run_scene_with(
         "newton_iterations": result.counters.newton_iterations,
         "factorizations": result.counters.factorizations,
         "function_evaluations": result.counters.function_evaluations,
+        "retried_steps": result.counters.retried_steps,
+        "substeps": result.counters.substeps,
+        "smallest_substep_s": result.smallest_substep,
         "records": result.records,
+        "run_warnings": result.warnings,
         "maxima": result.extremes,
         "provenance": provenance,
         }),
     );
+    let mut summary = summary;
+    if let Some(list) = summary["warnings"].as_array_mut() {
+        list.extend(result.warnings.iter().map(|w| json!(w.message)));
+    }
     let summary_path = output::write_summary(out_dir, &summary)?;
     let mut panels = vec![
         Panel::new("deflection [m]", &[("tip_v", "tip v"), ("tip_w", "tip w")]),
@@ -295,11 +303,20 @@ pub fn summary_text(report: &RunReport) -> String {
         " in {:.3} s wall time\n  {} steps ({} rejected), {} Newton iterations, {} factorizations\n",
         r.wall_time, c.steps, c.rejected_steps, c.newton_iterations, c.factorizations
     ));
+    if let Some(smallest) = r.smallest_substep {
+        s.push_str(&format!(
+            "  {} fixed steps failed whole and were retried in substeps (smallest {smallest:e} s, {} substeps in all)\n",
+            c.retried_steps, c.substeps
+        ));
+    }
     let e = r.extremes;
     s.push_str(&format!(
         "  max |tip v| = {:.6e} m, max |tip w| = {:.6e} m, tip u in [{:.6e}, {:.6e}] m\n  max |root moment| = {:.6e} N m, max root axial force = {:.6e} N\n",
         e.max_abs_tip_v, e.max_abs_tip_w, e.min_tip_u, e.max_tip_u, e.max_abs_root_bending_moment, e.max_root_axial_force
     ));
+    for w in &r.warnings {
+        s.push_str(&format!("  warning: {}\n", w.message));
+    }
     s.push_str(&warnings_and_files(
         &report.model,
         &report.out_dir,

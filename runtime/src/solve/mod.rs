@@ -31,7 +31,7 @@ pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha};
 pub use newton::{Newton, NewtonProblem, NewtonSettings, weighted_norm};
 pub use radau::{Radau5, RadauTolerances};
 pub use statics::{initial_acceleration, static_equilibrium, steady_state};
-pub use stepper::{Step, StepFailure, Stepper};
+pub use stepper::{MAX_SUBSTEPS, Step, StepFailure, Stepper, SubstepFailure};
 
 /// Why a step (or a static solve) failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -157,6 +157,11 @@ pub struct Counters {
     pub factorizations: u64,
     /// Evaluations of the right-hand side (explicit method).
     pub function_evaluations: u64,
+    /// Fixed steps whose Newton failed whole and that were retried and
+    /// completed in substeps (2, 4, …; each counted once in `steps`).
+    pub retried_steps: u64,
+    /// Substeps attempted by those retries, the failed divisions included.
+    pub substeps: u64,
 }
 
 #[cfg(test)]

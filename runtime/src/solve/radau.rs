@@ -59,7 +59,7 @@
 
 use super::banded::BandedMatrix;
 use super::complex_banded::ComplexBandedMatrix;
-use super::{Counters, State, StepError};
+use super::{Counters, STALL_ITERATIONS, State, StepError};
 use crate::system::{Assembly, BeamSystem, LinearParts};
 use flexbeam_generated::BeamElement;
 use nalgebra::{Complex, Matrix3, Vector3};
@@ -492,6 +492,8 @@ impl Radau5 {
         let sc2 = (Complex::new(alpha, beta) / h).powi(2);
         let mut previous = 0.0;
         let mut converged = false;
+        // The last scaled corrections, for an honest failure message.
+        let mut recent = [0.0f64; STALL_ITERATIONS];
         for k in 0..self.max_iterations {
             self.stage_states(state, h);
             for i in 0..3 {
@@ -546,6 +548,7 @@ impl Radau5 {
                 return Err(StepError::NonFinite);
             }
             self.iterations = k + 1;
+            recent[k % STALL_ITERATIONS] = norm / self.kappa;
             if k > 0 {
                 let ratio = norm / previous;
                 // From the third iteration on, the geometric mean of the
@@ -581,10 +584,12 @@ impl Radau5 {
             }
         }
         if !converged {
+            // The last correction reached (a non-finite one returned
+            // NonFinite above), and the largest of the last few.
             return Err(StepError::NoConvergence {
                 iterations: self.iterations,
-                correction: f64::NAN,
-                recent: f64::NAN,
+                correction: previous / self.kappa,
+                recent: recent.iter().fold(0.0, |m: f64, x| m.max(*x)),
             });
         }
         Ok(())

@@ -53,27 +53,37 @@ pub enum Step {
     AtStopTime,
 }
 
-/// A step that failed and cannot be retried; the state stays at `time`.
+/// A step that failed and cannot be retried; the state stays at `time`
+/// (to the step's resolution).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum StepFailure {
-    /// The integrator failed on a step (fixed steps are not retried; an
-    /// adaptive step is retried at a quarter until that is below dt_min).
-    #[error("step from t = {time} s with dt = {h:e} s: {cause}")]
+    /// The integrator failed on a step: an adaptive step is retried at a
+    /// quarter (Radau: a half) until that is below dt_min; a fixed step is
+    /// retried in 2, 4, … up to [`MAX_SUBSTEPS`] substeps (none below
+    /// dt_min), and this is the failure of them all.
+    #[error("step from t = {time} s with dt = {h:e} s: {cause}{}", retried(*substeps, *h, substep_failure.as_ref()))]
     Step {
-        /// Time of the last accepted state, s.
+        /// Time of the last accepted state, s, rounded to the step's
+        /// resolution ([`Stepper::time_at_resolution`]).
         time: f64,
         /// The step tried, s.
         h: f64,
         /// Why it failed.
         #[source]
         cause: StepError,
+        /// The finest division of the step tried after it failed whole
+        /// (0: not retried in substeps).
+        substeps: u32,
+        /// Where and why the finest division failed.
+        substep_failure: Option<SubstepFailure>,
     },
     /// The step the error tolerance asks for fell below dt_min.
     #[error(
         "the step needed for the error tolerance fell below dt_min = {dt_min:e} s (local error {error:.3e} with a step of {h:e} s)"
     )]
     BelowMinimumStep {
-        /// Time of the last accepted state, s.
+        /// Time of the last accepted state, s, rounded to the step's
+        /// resolution ([`Stepper::time_at_resolution`]).
         time: f64,
         /// The smallest step allowed, s.
         dt_min: f64,
@@ -82,6 +92,43 @@ pub enum StepFailure {
         /// The step of the last attempt, s.
         h: f64,
     },
+}
+
+/// Where the finest division of a failed fixed step failed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SubstepFailure {
+    /// Start of the substep that failed, s.
+    pub time: f64,
+    /// Which substep failed (1-based).
+    pub index: u32,
+    /// Why it failed.
+    pub cause: StepError,
+}
+
+/// The most substeps a failed fixed step is divided into (2, 4, … up to
+/// this) before the run stops.
+pub const MAX_SUBSTEPS: u32 = 64;
+
+/// What a failure message says of the substeps tried.
+fn retried(substeps: u32, h: f64, failure: Option<&SubstepFailure>) -> String {
+    if substeps < 2 {
+        return String::new();
+    }
+    let tried: Vec<String> = std::iter::successors(Some(2u32), |n| Some(n * 2))
+        .take_while(|&n| n <= substeps)
+        .map(|n| n.to_string())
+        .collect();
+    let mut s = format!("; retried in {} substeps", tried.join(", "));
+    if let Some(f) = failure {
+        s.push_str(&format!(
+            ", and the finest (dt = {:e} s) failed at substep {} of {substeps}, from t = {} s: {}",
+            h / f64::from(substeps),
+            f.index,
+            f.time,
+            f.cause
+        ));
+    }
+    s
 }
 
 impl StepFailure {
@@ -123,6 +170,11 @@ pub struct Stepper<K: BeamElement> {
     grid_start: f64,
     grid_steps: u64,
     stop_time: f64,
+    /// The states at the ends of the substeps of the last accepted step,
+    /// its start first, when it was retried in substeps (else empty).
+    substates: Vec<State>,
+    /// The smallest substep a retried fixed step took, s (∞: none).
+    smallest_substep: f64,
 }
 
 impl<K: BeamElement> Stepper<K> {
@@ -183,6 +235,8 @@ impl<K: BeamElement> Stepper<K> {
             grid_start: 0.0,
             grid_steps: 0,
             stop_time: spec.solver.t_end,
+            substates: Vec::new(),
+            smallest_substep: f64::INFINITY,
         })
     }
 
@@ -210,6 +264,24 @@ impl<K: BeamElement> Stepper<K> {
     /// Counters so far.
     pub fn counters(&self) -> Counters {
         self.counters
+    }
+
+    /// The smallest substep a fixed step retried in substeps took, s
+    /// (`None` when no step was retried).
+    pub fn smallest_substep(&self) -> Option<f64> {
+        self.smallest_substep
+            .is_finite()
+            .then_some(self.smallest_substep)
+    }
+
+    /// `t` rounded to the resolution of the steps, for messages: to the
+    /// decimals of the fixed step (of dt_min when adaptive), at most 12,
+    /// so a time on the grid `t₀ + n·h` reads `3.4844`, not
+    /// `3.4844000000000004`.
+    pub fn time_at_resolution(&self, t: f64) -> f64 {
+        let adaptive = self.solver.adaptive || matches!(self.method, Method::Explicit(_));
+        let step = if adaptive { self.solver.dt_min } else { self.h };
+        round_to_resolution(t, step)
     }
 
     /// The solver settings in use.
@@ -255,6 +327,7 @@ impl<K: BeamElement> Stepper<K> {
         self.previous.clone_from(&self.state);
         self.grid_start = self.state.t;
         self.grid_steps = 0;
+        self.substates.clear();
     }
 
     /// Replaces the state (e.g. to start a free vibration from a given shape);
@@ -303,7 +376,15 @@ impl<K: BeamElement> Stepper<K> {
     /// Hermite in q and q̇; Radau IIA's collocation polynomial; `t` outside
     /// the step extrapolates).
     pub fn interpolate(&self, t: f64, out: &mut State) {
-        if t == self.state.t || self.previous.t == self.state.t {
+        if self.substates.len() >= 2 {
+            // A step retried in substeps: between the ends of the substep
+            // holding t.
+            let k = self.substates[1..]
+                .iter()
+                .position(|s| t <= s.t)
+                .unwrap_or(self.substates.len() - 2);
+            State::interpolate(&self.substates[k], &self.substates[k + 1], t, out);
+        } else if t == self.state.t || self.previous.t == self.state.t {
             out.clone_from(&self.state);
             out.t = t;
         } else if let Method::Radau(radau) = &self.method {
@@ -384,14 +465,43 @@ impl<K: BeamElement> Stepper<K> {
         } else {
             remaining
         };
-        match self.attempt(h_try) {
+        let mut result = self.attempt(h_try);
+        let mut substepped = false;
+        if let (Err(cause), false) = (&result, adaptive) {
+            let cause = cause.clone();
+            match self.retry_in_substeps(h_try) {
+                Ok(()) => {
+                    result = Ok(0.0);
+                    substepped = true;
+                }
+                Err((substeps, failure)) => {
+                    return Err(StepFailure::Step {
+                        time: self.time_at_resolution(self.state.t),
+                        h: h_try,
+                        cause,
+                        substeps,
+                        substep_failure: failure,
+                    });
+                }
+            }
+        }
+        match result {
             Ok(err) if err <= 1.0 => {
                 let from = self.state.t;
                 std::mem::swap(&mut self.previous, &mut self.state);
                 std::mem::swap(&mut self.state, &mut self.candidate);
                 self.counters.steps += 1;
                 if let Method::Radau(radau) = &mut self.method {
-                    radau.accept(h_try);
+                    if substepped {
+                        // Its polynomial is the last substep's: no predictor
+                        // from it for a whole step.
+                        radau.restart();
+                    } else {
+                        radau.accept(h_try);
+                    }
+                }
+                if !substepped {
+                    self.substates.clear();
                 }
                 if !adaptive {
                     if h_try == h {
@@ -440,7 +550,7 @@ impl<K: BeamElement> Stepper<K> {
                 };
                 if self.h < self.solver.dt_min {
                     return Err(StepFailure::BelowMinimumStep {
-                        time: self.state.t,
+                        time: self.time_at_resolution(self.state.t),
                         dt_min: self.solver.dt_min,
                         error: err,
                         h: h_try,
@@ -467,11 +577,104 @@ impl<K: BeamElement> Stepper<K> {
                     });
                 }
                 Err(StepFailure::Step {
-                    time: self.state.t,
+                    time: self.time_at_resolution(self.state.t),
                     h: h_try,
                     cause,
+                    substeps: 0,
+                    substep_failure: None,
                 })
             }
         }
+    }
+
+    /// Retries a fixed step of `h` that failed whole in 2, 4, … up to
+    /// [`MAX_SUBSTEPS`] substeps (none below dt_min). On success the
+    /// candidate holds the state at the step's end, the state is unchanged
+    /// and [`Self::substates`] the ends of the substeps; on failure the
+    /// state is unchanged and the error says the finest division tried and
+    /// where it failed.
+    fn retry_in_substeps(&mut self, h: f64) -> Result<(), (u32, Option<SubstepFailure>)> {
+        let start = self.state.clone();
+        let mut finest = (0, None);
+        let mut n = 2u32;
+        while n <= MAX_SUBSTEPS && h / f64::from(n) >= self.solver.dt_min {
+            let hs = h / f64::from(n);
+            self.substates.clear();
+            self.substates.push(start.clone());
+            let mut failed = None;
+            for i in 0..n {
+                match self.attempt(hs) {
+                    Ok(_) => {
+                        self.candidate.t = start.t + f64::from(i + 1) * hs;
+                        std::mem::swap(&mut self.state, &mut self.candidate);
+                        self.substates.push(self.state.clone());
+                        if let Method::Radau(radau) = &mut self.method {
+                            radau.accept(hs);
+                        }
+                    }
+                    Err(cause) => {
+                        failed = Some(SubstepFailure {
+                            time: self.time_at_resolution(self.state.t),
+                            index: i + 1,
+                            cause,
+                        });
+                        break;
+                    }
+                }
+            }
+            self.counters.substeps += u64::from(n);
+            match failed {
+                None => {
+                    self.counters.retried_steps += 1;
+                    self.smallest_substep = self.smallest_substep.min(hs);
+                    self.candidate.clone_from(&self.state);
+                    self.state.clone_from(&start);
+                    return Ok(());
+                }
+                Some(f) => {
+                    self.state.clone_from(&start);
+                    if let Method::Radau(radau) = &mut self.method {
+                        radau.restart();
+                    }
+                    finest = (n, Some(f));
+                }
+            }
+            n *= 2;
+        }
+        self.substates.clear();
+        Err(finest)
+    }
+}
+
+/// `t` rounded to the decimals of `step` (at most 12; `t` itself when the
+/// step has none, e.g. 1/3).
+pub fn round_to_resolution(t: f64, step: f64) -> f64 {
+    match (0..=12).find(|&d| {
+        let scaled = step * 10f64.powi(d);
+        (scaled - scaled.round()).abs() <= 1e-6
+    }) {
+        Some(d) => {
+            let p = 10f64.powi(d);
+            let r = (t * p).round() / p;
+            if r.is_finite() { r } else { t }
+        }
+        None => t,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::round_to_resolution;
+
+    /// A time summed on the grid of dt = 4e-4 reads at dt's decimals; a
+    /// step without decimals (1/3) leaves the time as it is.
+    #[test]
+    fn times_round_to_the_decimals_of_the_step() {
+        let t = 8711.0 * 4e-4;
+        assert_eq!(t.to_string(), "3.4844000000000004");
+        assert_eq!(round_to_resolution(t, 4e-4).to_string(), "3.4844");
+        assert_eq!(round_to_resolution(2.5, 1.0 / 3.0), 2.5);
+        assert_eq!(round_to_resolution(0.1 + 0.2, 0.1).to_string(), "0.3");
+        assert_eq!(round_to_resolution(1e300, 1e-3), 1e300);
     }
 }

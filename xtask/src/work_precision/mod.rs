@@ -54,6 +54,7 @@ pub fn study(root: &Path, quick: bool, out: &Path) -> Result<(), String> {
                 && case.at_least_as_costly_as(&r.case)
         });
         let run = match over {
+            _ if crate::signals::interrupted() => Run::skipped("the study was interrupted".into()),
             Some(r) => Run::skipped(format!("{} already exceeded the budget", r.case.describe())),
             None => run(&case.model(&scene_file)?, Some(budget))?,
         };

@@ -6,7 +6,7 @@ use super::cases::{
     Case, EVERY, FULL_REFERENCE_DT, QUICK_REFERENCE_DT, TIME_MATCH, reference_case,
 };
 use flexbeam::model::ModelSpec;
-use flexbeam::simulate::{Outcome, Record, simulate};
+use flexbeam::simulate::{Outcome, Record, simulate_until};
 use flexbeam::solve::Counters;
 use std::ops::ControlFlow;
 use std::path::Path;
@@ -69,7 +69,7 @@ pub(super) fn run(model: &ModelSpec, budget: Option<f64>) -> Result<Run, String>
                 _ => ControlFlow::Continue(()),
             }
         };
-        simulate(model, &mut observe)
+        simulate_until(model, &mut observe, &crate::signals::interrupted)
     };
     match result {
         Ok(r) => Ok(Run {
@@ -79,7 +79,7 @@ pub(super) fn run(model: &ModelSpec, budget: Option<f64>) -> Result<Run, String>
             outcome: match r.outcome {
                 Outcome::Completed => RunOutcome::Completed,
                 Outcome::Failed { time, reason } => RunOutcome::Failed { time, reason },
-                // `simulate` is never interrupted; kept for completeness.
+                // SIGINT or SIGTERM: the study stops after this run.
                 Outcome::Interrupted { time } => RunOutcome::Failed {
                     time,
                     reason: "interrupted".to_owned(),

@@ -367,6 +367,9 @@ fn draw_chart<DB: DrawingBackend>(
 /// A stack of panels over a shared time axis.
 struct TimeFigure {
     title: String,
+    /// Said across the figure when there is no curve to draw (fewer than
+    /// two rows: a run stopped before its first output interval).
+    note: Option<String>,
     height: u32,
     t: Axis,
     /// Per panel: vertical axis label, vertical axis, curves.
@@ -428,8 +431,21 @@ impl TimeFigure {
             prepared.push((panel.y_label.clone(), y, curves));
         }
         let n = prepared.len() as u32;
+        let times: Vec<f64> = rows
+            .iter()
+            .map(|r| value(r, it))
+            .filter(|t| t.is_finite())
+            .collect();
+        let note = (times.len() < 2).then(|| match times.first() {
+            Some(t) => format!(
+                "only the state at t = {t} s was recorded: the run stopped before its first                  output interval (see summary.json)"
+            ),
+            None => "nothing was recorded: the run stopped before its first record (see                      summary.json)"
+                .to_owned(),
+        });
         Ok(Self {
             title: title.to_owned(),
+            note,
             height: PLOT_HEIGHT.max(60 + 280 * n),
             t,
             panels: prepared,
@@ -452,6 +468,20 @@ impl Figure for TimeFigure {
         for (k, ((y_label, y, curves), area)) in self.panels.iter().zip(&areas).enumerate() {
             let x_desc = (k + 1 == self.panels.len()).then_some("t [s]");
             draw_chart(area, &self.t, y, x_desc, y_label, curves, false)?;
+        }
+        if let (Some(note), Some(area)) = (&self.note, areas.first()) {
+            let (w, h) = area.dim_in_pixel();
+            let style = TextStyle::from((FONT, DESC_SIZE).into_font())
+                .color(&RED)
+                .pos(plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Center,
+                ));
+            area.draw(&Text::new(
+                note.clone(),
+                (w as i32 / 2, h as i32 / 2),
+                style,
+            ))?;
         }
         Ok(())
     }
@@ -623,6 +653,31 @@ mod tests {
         assert!(!texts.iter().any(|t| t == "tip w"));
         // The 1e-7 m axial axis is labelled in scientific notation, not zeros.
         assert!(texts.iter().any(|t| t == "-1e-7"), "{texts:?}");
+    }
+
+    /// A run that stopped before its first output interval has one row:
+    /// the figure says so instead of showing empty axes; with two rows it
+    /// says nothing.
+    #[test]
+    fn a_plot_of_one_record_says_the_run_stopped_before_its_first_interval() {
+        let dir = TempDir::new("one-row");
+        let csv = write_tip_csv(&dir.0, 1);
+        let files = plot_time_series(&dir.0, "tip", "Tip motion", &csv, &tip_panels()).unwrap();
+        let texts = svg_texts(&files.svg);
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.contains("only the state at t = 0 s was recorded")
+                    && t.contains("before its first output interval")),
+            "{texts:?}"
+        );
+        let csv = write_tip_csv(&dir.0, 2);
+        let files = plot_time_series(&dir.0, "tip", "Tip motion", &csv, &tip_panels()).unwrap();
+        assert!(
+            !svg_texts(&files.svg)
+                .iter()
+                .any(|t| t.contains("was recorded")),
+        );
     }
 
     #[test]
