@@ -216,7 +216,7 @@ impl RangeWatch {
     /// Takes the tip displacement (u, v, w) at `t` of a beam of exposed
     /// length `length` into the checks of deflection and growth.
     pub fn observe(&mut self, t: f64, tip: [f64; 3], length: f64) {
-        if !(length > 0.0) {
+        if length.is_nan() || length <= 0.0 {
             return;
         }
         let lateral = tip[1].hypot(tip[2]);

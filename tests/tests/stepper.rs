@@ -227,7 +227,7 @@ fn a_failed_fixed_step_is_retried_in_substeps_and_the_step_returns() {
     assert_eq!(c.steps, 10);
     assert!(c.retried_steps > 0);
     let smallest = sim.stepper().smallest_substep().unwrap();
-    assert!(smallest <= 0.04 && smallest >= 0.08 / 64.0, "{smallest}");
+    assert!((0.08 / 64.0..=0.04).contains(&smallest), "{smallest}");
     assert_eq!(rows.len(), 41);
     // The same at a quarter of the step with the iterations it needs.
     let mut fine = m.clone();

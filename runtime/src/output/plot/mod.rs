@@ -438,9 +438,11 @@ impl TimeFigure {
             .collect();
         let note = (times.len() < 2).then(|| match times.first() {
             Some(t) => format!(
-                "only the state at t = {t} s was recorded: the run stopped before its first                  output interval (see summary.json)"
+                "only the state at t = {t} s was recorded: the run stopped before its first \
+                 output interval (see summary.json)"
             ),
-            None => "nothing was recorded: the run stopped before its first record (see                      summary.json)"
+            None => "nothing was recorded: the run stopped before its first record (see \
+                     summary.json)"
                 .to_owned(),
         });
         Ok(Self {
