@@ -10,12 +10,20 @@
 //!   plots to DIR (default `target/work-precision`) ([`work_precision`]);
 //! - `cargo xtask scaling [--quick]` measures the cost per element from 4 to
 //!   1024 elements, against simulated time and against segments
-//!   ([`scaling`]).
+//!   ([`scaling`]);
+//! - `cargo xtask stress [--quick] [--out DIR]` runs the stress scenes and
+//!   writes their table to DIR (default `target/stress`) ([`stress`]).
+//!
+//! The studies take SIGINT and SIGTERM as `flexbeam run` does
+//! ([`signals`]): the run in progress stops at a step boundary with its
+//! files written, the rest is skipped, and the exit status is 130 or 143.
 //!
 //! This file only reads the command line and reports failures.
 
 mod regenerate;
 mod scaling;
+mod signals;
+mod stress;
 mod work_precision;
 
 use clap::{Parser, Subcommand};
@@ -58,6 +66,16 @@ enum Command {
         #[arg(long)]
         quick: bool,
     },
+    /// The stress scenes: each completes or stops with a located reason,
+    /// with nothing lost.
+    Stress {
+        /// The shorter versions of the long scenes.
+        #[arg(long)]
+        quick: bool,
+        /// Output folder (default: target/stress).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 fn workspace_root() -> PathBuf {
@@ -84,10 +102,21 @@ fn main() -> ExitCode {
             problem,
         } => {
             let out = out.unwrap_or_else(|| root.join("target").join("work-precision"));
-            work_precision::study(&root, quick, &out, &problem)
+            signals::install().and_then(|()| work_precision::study(&root, quick, &out, &problem))
+        }
+        Command::Stress { quick, out } => {
+            let out = out.unwrap_or_else(|| root.join("target").join("stress"));
+            stress::report(&root, quick, &out)
         }
         Command::Scaling { quick } => scaling::scaling(&root, quick),
     };
+    if let Some(code) = signals::status() {
+        if let Err(e) = &result {
+            eprintln!("{e}");
+        }
+        eprintln!("interrupted: the files of what ran are written");
+        return ExitCode::from(code);
+    }
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
