@@ -655,8 +655,8 @@ impl<K: BeamElement> Stepper<K> {
 /// step has none, e.g. 1/3).
 pub fn round_to_resolution(t: f64, step: f64) -> f64 {
     match (0..=12).find(|&d| {
-        let scaled = step * 10f64.powi(d);
-        (scaled - scaled.round()).abs() <= 1e-6
+        let scaled = step.abs() * 10f64.powi(d);
+        scaled >= 0.5 && (scaled - scaled.round()).abs() <= 1e-6 * scaled
     }) {
         Some(d) => {
             let p = 10f64.powi(d);
@@ -679,6 +679,8 @@ mod tests {
         assert_eq!(t.to_string(), "3.4844000000000004");
         assert_eq!(round_to_resolution(t, 4e-4).to_string(), "3.4844");
         assert_eq!(round_to_resolution(2.5, 1.0 / 3.0), 2.5);
+        // A step far below one (dt_min = 2e-9) keeps its nine decimals.
+        assert_eq!(round_to_resolution(1.452_367_891_234, 2e-9), 1.452_367_891);
         assert_eq!(round_to_resolution(0.1 + 0.2, 0.1).to_string(), "0.3");
         assert_eq!(round_to_resolution(1e300, 1e-3), 1e300);
     }
