@@ -94,7 +94,7 @@ pub fn choice_dir(out_dir: &Path, choice: Choice, several_families: bool) -> Pat
 /// responses, or the measure families, side by side. Returns the reports.
 ///
 /// # Errors
-/// As [`run_scene`], or if the combined plot cannot be written.
+/// As [`run_scene`](super::run::run_scene), or if the combined plot cannot be written.
 pub fn compare_models(
     scene_path: &Path,
     overrides: &[(&str, &str)],
