@@ -15,6 +15,8 @@
 
 #![allow(clippy::too_many_arguments)]
 
+use crate::lanes::Lanes;
+
 /// Section constants of an element (SI units).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Section {
@@ -368,6 +370,25 @@ pub trait BeamElement {
         let _ = c;
         Self::strain_nonlinear_residual(e, q, r);
     }
+    /// Whether the variant has generated lane kernels: its
+    /// [`Self::strain_nonlinear_lanes`] and
+    /// [`Self::strain_nonlinear_residual_lanes`] evaluate L elements in one
+    /// pass laid out for SIMD. Without them (false) those evaluate the
+    /// prepared kernels lane by lane, allocating their buffers.
+    const STRAIN_LANES: bool = false;
+    /// [`Self::strain_nonlinear_prepared`] of L elements at once: `c`, `q`,
+    /// `r` and `k` hold one [`Lanes`] per entry of the one-element slices
+    /// (`STRAIN_COEFFICIENTS`, `NDOF`, `NDOF`, `NDOF²`), lane j for the
+    /// element with inputs `e[j]`; the same values as the one-element
+    /// kernel on each lane, bit for bit.
+    fn strain_nonlinear_lanes<const L: usize>(e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>], k: &mut [Lanes<L>]) {
+        crate::lanes::lane_by_lane(c, q, r, k, |j, c, q, r, k| Self::strain_nonlinear_prepared(&e[j], c, q, r, k));
+    }
+    /// [`Self::strain_nonlinear_residual_prepared`] of L elements at once
+    /// (see [`Self::strain_nonlinear_lanes`]).
+    fn strain_nonlinear_residual_lanes<const L: usize>(e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>]) {
+        crate::lanes::lane_by_lane(c, q, r, &mut [], |j, c, q, r, _| Self::strain_nonlinear_residual_prepared(&e[j], c, q, r));
+    }
 
     /// Strain energy of the element at `q`.
     fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64;
@@ -566,6 +587,18 @@ pub trait StrainModel {
     fn strain_nonlinear_residual_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) {
         let _ = c;
         Self::strain_nonlinear_residual(e, q, r);
+    }
+    /// Whether the model has generated lane kernels (see
+    /// [`BeamElement::STRAIN_LANES`]).
+    const STRAIN_LANES: bool = false;
+    /// [`Self::strain_nonlinear_prepared`] of L elements at once (see
+    /// [`BeamElement::strain_nonlinear_lanes`]).
+    fn strain_nonlinear_lanes<const L: usize>(e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>], k: &mut [Lanes<L>]) {
+        crate::lanes::lane_by_lane(c, q, r, k, |j, c, q, r, k| Self::strain_nonlinear_prepared(&e[j], c, q, r, k));
+    }
+    /// [`Self::strain_nonlinear_residual_prepared`] of L elements at once.
+    fn strain_nonlinear_residual_lanes<const L: usize>(e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>]) {
+        crate::lanes::lane_by_lane(c, q, r, &mut [], |j, c, q, r, _| Self::strain_nonlinear_residual_prepared(&e[j], c, q, r));
     }
     /// Strain energy of the element at `q`.
     fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64;

@@ -6,6 +6,8 @@
 #[rustfmt::skip]
 pub mod interface;
 #[rustfmt::skip]
+pub mod lanes;
+#[rustfmt::skip]
 pub mod catalogue;
 #[rustfmt::skip]
 pub mod point_mass;
@@ -71,6 +73,7 @@ pub mod xyz_plain;
 pub mod xyz_cubic_axial;
 pub use catalogue::{CATALOGUE, Variant};
 pub use interface::*;
+pub use lanes::Lanes;
 pub use xy_cubic_axial::XyCubicAxialSecondOrderO2;
 pub use xy_cubic_axial::XyCubicAxialSecondOrderO3;
 pub use xy_cubic_axial::XyCubicAxialSecondOrderO4;

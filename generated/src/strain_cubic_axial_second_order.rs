@@ -593,6 +593,281 @@ pub fn nonlinear_residual_prepared_o3(c: &[f64], q: &[f64], r: &mut [f64]) {
     r[6] += -c[0] * g[2];
     r[7] += g[5];
 }
+/// `nonlinear_prepared_o3` over L elements at once, the strain residual beyond linear and its tangent, second-order measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o3` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o3_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 20, "c must hold 20 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    assert_eq!(k.len(), 64, "k must hold 64 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a5 = a_q5;
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a4 = a_q4;
+    let entry_1 = c[1] * a2 + c[2] * a3 + c[2] * a5;
+    p1[2] = entry_1;
+    p1[12] = entry_1;
+    let entry_2 = c[2] * a2 + c[3] * a3 + c[4] * a5;
+    p1[3] = entry_2;
+    p1[18] = entry_2;
+    let entry_3 = c[2] * a2 + c[4] * a3 + c[3] * a5;
+    p1[5] = entry_3;
+    p1[30] = entry_3;
+    let entry_4 = c[5] * a2 + c[6] * a3 + c[7] * a5;
+    p1[8] = entry_4;
+    p1[13] = entry_4;
+    let entry_5 = c[6] * a2 + c[8] * a3 + c[9] * a5;
+    p1[9] = entry_5;
+    p1[19] = entry_5;
+    let entry_6 = c[7] * a2 + c[9] * a3 + c[10] * a5;
+    p1[11] = entry_6;
+    p1[31] = entry_6;
+    p1[14] = c[1] * a0 + c[5] * a1 + c[5] * a4;
+    let entry_7 = c[2] * a0 + c[6] * a1 + c[7] * a4;
+    p1[15] = entry_7;
+    p1[20] = entry_7;
+    let entry_8 = c[5] * a2 + c[7] * a3 + c[6] * a5;
+    p1[16] = entry_8;
+    p1[26] = entry_8;
+    let entry_9 = c[2] * a0 + c[7] * a1 + c[6] * a4;
+    p1[17] = entry_9;
+    p1[32] = entry_9;
+    p1[21] = c[3] * a0 + c[8] * a1 + c[10] * a4;
+    let entry_10 = c[7] * a2 + c[10] * a3 + c[9] * a5;
+    p1[22] = entry_10;
+    p1[27] = entry_10;
+    let entry_11 = c[4] * a0 + c[9] * a1 + c[9] * a4;
+    p1[23] = entry_11;
+    p1[33] = entry_11;
+    let entry_12 = c[6] * a2 + c[9] * a3 + c[8] * a5;
+    p1[29] = entry_12;
+    p1[34] = entry_12;
+    p1[35] = c[3] * a0 + c[10] * a1 + c[8] * a4;
+    let s_0_2 = p1[2];
+    let h_0_2 = 2.0 * s_0_2;
+    let s_0_3 = p1[3];
+    let h_0_3 = 2.0 * s_0_3;
+    let s_0_5 = p1[5];
+    let h_0_5 = 2.0 * s_0_5;
+    let s_1_2 = p1[8];
+    let h_1_2 = 2.0 * s_1_2;
+    let s_1_3 = p1[9];
+    let h_1_3 = 2.0 * s_1_3;
+    let s_1_5 = p1[11];
+    let h_1_5 = 2.0 * s_1_5;
+    let s_2_2 = p1[14];
+    let h_2_2 = 2.0 * s_2_2;
+    let s_2_3 = p1[15];
+    let h_2_3 = 2.0 * s_2_3;
+    let s_2_4 = p1[16];
+    let h_2_4 = 2.0 * s_2_4;
+    let s_2_5 = p1[17];
+    let h_2_5 = 2.0 * s_2_5;
+    let s_3_3 = p1[21];
+    let h_3_3 = 2.0 * s_3_3;
+    let s_3_4 = p1[22];
+    let h_3_4 = 2.0 * s_3_4;
+    let s_3_5 = p1[23];
+    let h_3_5 = 2.0 * s_3_5;
+    let s_4_5 = p1[29];
+    let h_4_5 = 2.0 * s_4_5;
+    let s_5_5 = p1[35];
+    let h_5_5 = 2.0 * s_5_5;
+    let g_0 = s_0_2 * a_q2 + s_0_3 * a_q3 + s_0_5 * a_q5;
+    let g_1 = s_1_2 * a_q2 + s_1_3 * a_q3 + s_1_5 * a_q5;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3 + s_2_4 * a_q4
+        + s_2_5 * a_q5;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3 + s_3_4 * a_q4
+        + s_3_5 * a_q5;
+    let g_4 = s_2_4 * a_q2 + s_3_4 * a_q3 + s_4_5 * a_q5;
+    let g_5 = s_0_5 * a_q0 + s_1_5 * a_q1 + s_2_5 * a_q2 + s_3_5 * a_q3 + s_4_5 * a_q4
+        + s_5_5 * a_q5;
+    r[0] += c[0] * g_0;
+    r[1] += g_1;
+    r[2] += c[0] * g_2;
+    r[3] += g_3;
+    r[4] += -c[0] * g_0;
+    r[5] += g_4;
+    r[6] += -c[0] * g_2;
+    r[7] += g_5;
+    let hj_0_2 = c[0] * h_0_2;
+    let hj_0_3 = h_0_3;
+    let hj_0_6 = -c[0] * h_0_2;
+    let hj_0_7 = h_0_5;
+    let hj_1_2 = c[0] * h_1_2;
+    let hj_1_3 = h_1_3;
+    let hj_1_6 = -c[0] * h_1_2;
+    let hj_1_7 = h_1_5;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = h_1_2;
+    let hj_2_2 = c[0] * h_2_2;
+    let hj_2_3 = h_2_3;
+    let hj_2_4 = -c[0] * h_0_2;
+    let hj_2_5 = h_2_4;
+    let hj_2_6 = -c[0] * h_2_2;
+    let hj_2_7 = h_2_5;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = h_1_3;
+    let hj_3_2 = c[0] * h_2_3;
+    let hj_3_3 = h_3_3;
+    let hj_3_4 = -c[0] * h_0_3;
+    let hj_3_5 = h_3_4;
+    let hj_3_6 = -c[0] * h_2_3;
+    let hj_3_7 = h_3_5;
+    let hj_4_2 = c[0] * h_2_4;
+    let hj_4_3 = h_3_4;
+    let hj_4_6 = -c[0] * h_2_4;
+    let hj_4_7 = h_4_5;
+    let hj_5_0 = c[0] * h_0_5;
+    let hj_5_1 = h_1_5;
+    let hj_5_2 = c[0] * h_2_5;
+    let hj_5_3 = h_3_5;
+    let hj_5_4 = -c[0] * h_0_5;
+    let hj_5_5 = h_4_5;
+    let hj_5_6 = -c[0] * h_2_5;
+    let hj_5_7 = h_5_5;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[16] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[24] += k_0_3;
+    let k_0_6 = c[0] * hj_0_6;
+    k[6] += k_0_6;
+    k[48] += k_0_6;
+    let k_0_7 = c[0] * hj_0_7;
+    k[7] += k_0_7;
+    k[56] += k_0_7;
+    let k_1_2 = hj_1_2;
+    k[10] += k_1_2;
+    k[17] += k_1_2;
+    let k_1_3 = hj_1_3;
+    k[11] += k_1_3;
+    k[25] += k_1_3;
+    let k_1_6 = hj_1_6;
+    k[14] += k_1_6;
+    k[49] += k_1_6;
+    let k_1_7 = hj_1_7;
+    k[15] += k_1_7;
+    k[57] += k_1_7;
+    k[18] += c[0] * hj_2_2;
+    let k_2_3 = c[0] * hj_2_3;
+    k[19] += k_2_3;
+    k[26] += k_2_3;
+    let k_2_4 = c[0] * hj_2_4;
+    k[20] += k_2_4;
+    k[34] += k_2_4;
+    let k_2_5 = c[0] * hj_2_5;
+    k[21] += k_2_5;
+    k[42] += k_2_5;
+    let k_2_6 = c[0] * hj_2_6;
+    k[22] += k_2_6;
+    k[50] += k_2_6;
+    let k_2_7 = c[0] * hj_2_7;
+    k[23] += k_2_7;
+    k[58] += k_2_7;
+    k[27] += hj_3_3;
+    let k_3_4 = hj_3_4;
+    k[28] += k_3_4;
+    k[35] += k_3_4;
+    let k_3_5 = hj_3_5;
+    k[29] += k_3_5;
+    k[43] += k_3_5;
+    let k_3_6 = hj_3_6;
+    k[30] += k_3_6;
+    k[51] += k_3_6;
+    let k_3_7 = hj_3_7;
+    k[31] += k_3_7;
+    k[59] += k_3_7;
+    let k_4_6 = -c[0] * hj_0_6;
+    k[38] += k_4_6;
+    k[52] += k_4_6;
+    let k_4_7 = -c[0] * hj_0_7;
+    k[39] += k_4_7;
+    k[60] += k_4_7;
+    let k_5_6 = hj_4_6;
+    k[46] += k_5_6;
+    k[53] += k_5_6;
+    let k_5_7 = hj_4_7;
+    k[47] += k_5_7;
+    k[61] += k_5_7;
+    k[54] += -c[0] * hj_2_6;
+    let k_6_7 = -c[0] * hj_2_7;
+    k[55] += k_6_7;
+    k[62] += k_6_7;
+    k[63] += hj_5_7;
+}
+/// `nonlinear_residual_prepared_o3` over L elements at once, the strain residual beyond linear without its tangent, second-order measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o3` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 20, "c must hold 20 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a2_a3 = a2 * a3;
+    let a5 = a_q5;
+    let a2_a5 = a2 * a5;
+    let a2_p2 = a2 * a2;
+    let a3_a5 = a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a5_p2 = a5 * a5;
+    let a0 = a_q0;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    let a0_a5 = a0 * a5;
+    let a1 = a_q1;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a1_a5 = a1 * a5;
+    let a4 = a_q4;
+    let a2_a4 = a2 * a4;
+    let a3_a4 = a3 * a4;
+    let a4_a5 = a4 * a5;
+    g[0] = c[11] * a2_a3 + c[11] * a2_a5 + c[1] * a2_p2 + c[12] * a3_a5 + c[3] * a3_p2
+        + c[3] * a5_p2;
+    g[1] = c[13] * a2_a3 + c[14] * a2_a5 + c[5] * a2_p2 + c[15] * a3_a5 + c[8] * a3_p2
+        + c[10] * a5_p2;
+    g[2] = c[16] * a0_a2 + c[11] * a0_a3 + c[11] * a0_a5 + c[17] * a1_a2 + c[13] * a1_a3
+        + c[14] * a1_a5 + c[17] * a2_a4 + c[14] * a3_a4 + c[13] * a4_a5;
+    g[3] = c[11] * a0_a2 - c[5] * a0_a3 + c[12] * a0_a5 + c[13] * a1_a2 + c[18] * a1_a3
+        + c[15] * a1_a5 + c[14] * a2_a4 + c[19] * a3_a4 + c[15] * a4_a5;
+    g[4] = c[14] * a2_a3 + c[13] * a2_a5 + c[5] * a2_p2 + c[15] * a3_a5 + c[10] * a3_p2
+        + c[8] * a5_p2;
+    g[5] = c[11] * a0_a2 + c[12] * a0_a3 - c[5] * a0_a5 + c[14] * a1_a2 + c[15] * a1_a3
+        + c[19] * a1_a5 + c[13] * a2_a4 + c[15] * a3_a4 + c[18] * a4_a5;
+    r[0] += c[0] * g[0];
+    r[1] += g[1];
+    r[2] += c[0] * g[2];
+    r[3] += g[3];
+    r[4] += -c[0] * g[0];
+    r[5] += g[4];
+    r[6] += -c[0] * g[2];
+    r[7] += g[5];
+}
 /// Strain energy V(a) of the element in its strain coordinates a, second-order measures, model order 4.
 pub fn energy_o4(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {
     assert_eq!(a.len(), 6, "a must hold 6 entries");
@@ -1719,6 +1994,518 @@ pub fn nonlinear_residual_prepared_o4(c: &[f64], q: &[f64], r: &mut [f64]) {
     let a_q4 = q[5];
     let a_q5 = q[7];
     let mut g = [0.0; 6];
+    let a0 = a_q0;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a0_a2 = a0 * a2;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a5 = a_q5;
+    let a0_a2_a5 = a0_a2 * a5;
+    let a2_p2 = a2 * a2;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a0_a3 = a0 * a3;
+    let a0_a3_a5 = a0_a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a5_p2 = a5 * a5;
+    let a0_a5_p2 = a0 * a5_p2;
+    let a1 = a_q1;
+    let a1_a2 = a1 * a2;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_a2_a5 = a1_a2 * a5;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a3 = a1 * a3;
+    let a1_a3_a5 = a1_a3 * a5;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_a5_p2 = a1 * a5_p2;
+    let a2_a3 = a2 * a3;
+    let a4 = a_q4;
+    let a2_a3_a4 = a2_a3 * a4;
+    let a2_a4 = a2 * a4;
+    let a2_a4_a5 = a2_a4 * a5;
+    let a2_a5 = a2 * a5;
+    let a2_p2_a4 = a2_p2 * a4;
+    let a3_a4 = a3 * a4;
+    let a3_a4_a5 = a3_a4 * a5;
+    let a3_a5 = a3 * a5;
+    let a3_p2_a4 = a3_p2 * a4;
+    let a4_a5_p2 = a4 * a5_p2;
+    let a0_a1 = a0 * a1;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a0_a1_a5 = a0_a1 * a5;
+    let a0_a2_a4 = a0_a2 * a4;
+    let a0_a3_a4 = a0_a3 * a4;
+    let a0_a4 = a0 * a4;
+    let a0_a4_a5 = a0_a4 * a5;
+    let a0_a5 = a0 * a5;
+    let a0_p2 = a0 * a0;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a0_p2_a5 = a0_p2 * a5;
+    let a1_a2_a4 = a1_a2 * a4;
+    let a1_a3_a4 = a1_a3 * a4;
+    let a1_a4 = a1 * a4;
+    let a1_a4_a5 = a1_a4 * a5;
+    let a1_a5 = a1 * a5;
+    let a1_p2 = a1 * a1;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a1_p2_a5 = a1_p2 * a5;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a4_p2 = a4 * a4;
+    let a2_a4_p2 = a2 * a4_p2;
+    let a2_a5_p2 = a2 * a5_p2;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a2_p2_a5 = a2_p2 * a5;
+    let a2_p3 = a2_p2 * a2;
+    let a3_a4_p2 = a3 * a4_p2;
+    let a3_a5_p2 = a3 * a5_p2;
+    let a3_p2_a5 = a3_p2 * a5;
+    let a3_p3 = a3_p2 * a3;
+    let a4_a5 = a4 * a5;
+    let a4_p2_a5 = a4_p2 * a5;
+    let a5_p3 = a5_p2 * a5;
+    let a2_a3_a5 = a2_a3 * a5;
+    g[0] = c[42] * a0_a2_a3 + c[42] * a0_a2_a5 + c[43] * a0_a2_p2 + c[44] * a0_a3_a5
+        + c[45] * a0_a3_p2 + c[45] * a0_a5_p2 + c[44] * a1_a2_a3 + c[46] * a1_a2_a5
+        + c[47] * a1_a2_p2 + c[48] * a1_a3_a5 + c[49] * a1_a3_p2 + c[50] * a1_a5_p2
+        + c[51] * a2_a3 + c[46] * a2_a3_a4 + c[44] * a2_a4_a5 + c[51] * a2_a5
+        + c[1] * a2_p2 + c[47] * a2_p2_a4 + c[48] * a3_a4_a5 + c[52] * a3_a5
+        + c[3] * a3_p2 + c[50] * a3_p2_a4 + c[49] * a4_a5_p2 + c[3] * a5_p2;
+    g[1] = c[44] * a0_a2_a3 + c[46] * a0_a2_a5 + c[47] * a0_a2_p2 + c[48] * a0_a3_a5
+        + c[49] * a0_a3_p2 + c[50] * a0_a5_p2 + c[53] * a1_a2_a3 + c[54] * a1_a2_a5
+        + c[45] * a1_a2_p2 + c[55] * a1_a3_a5 + c[56] * a1_a3_p2 + c[57] * a1_a5_p2
+        + c[58] * a2_a3 + c[48] * a2_a3_a4 + c[48] * a2_a4_a5 + c[59] * a2_a5
+        + c[5] * a2_p2 + c[60] * a2_p2_a4 + c[61] * a3_a4_a5 + c[62] * a3_a5
+        + c[8] * a3_p2 + c[63] * a3_p2_a4 + c[63] * a4_a5_p2 + c[10] * a5_p2;
+    let sum_1 = c[42] * a0_a1_a2 + c[44] * a0_a1_a3 + c[46] * a0_a1_a5 + c[64] * a0_a2
+        + c[42] * a0_a2_a4 + c[51] * a0_a3 + c[46] * a0_a3_a4 + c[44] * a0_a4_a5
+        + c[51] * a0_a5 + c[43] * a0_p2_a2 + c[47] * a0_p2_a3 + c[47] * a0_p2_a5
+        + c[65] * a1_a2 + c[44] * a1_a2_a4 + c[58] * a1_a3 + c[48] * a1_a3_a4
+        + c[48] * a1_a4_a5 + c[59] * a1_a5 + c[45] * a1_p2_a2 + c[49] * a1_p2_a3
+        + c[50] * a1_p2_a5 - c[36] * a2_a3_p2 + c[65] * a2_a4 + c[45] * a2_a4_p2;
+    let sum_2 = -c[36] * a2_a5_p2 + c[66] * a2_p2_a3 + c[66] * a2_p2_a5 + c[33] * a2_p3
+        + c[59] * a3_a4 + c[50] * a3_a4_p2 + c[67] * a3_a5_p2 + c[67] * a3_p2_a5
+        + c[38] * a3_p3 + c[58] * a4_a5 + c[49] * a4_p2_a5 + c[38] * a5_p3;
+    g[2] = sum_1 + sum_2;
+    let sum_3 = c[44] * a0_a1_a2 + c[53] * a0_a1_a3 + c[48] * a0_a1_a5 + c[51] * a0_a2
+        + c[46] * a0_a2_a4 - c[5] * a0_a3 + c[54] * a0_a3_a4 + c[48] * a0_a4_a5
+        + c[52] * a0_a5 + c[47] * a0_p2_a2 + c[45] * a0_p2_a3 + c[60] * a0_p2_a5
+        + c[58] * a1_a2 + c[48] * a1_a2_a4 + c[68] * a1_a3 + c[55] * a1_a3_a4
+        + c[61] * a1_a4_a5 + c[62] * a1_a5 + c[49] * a1_p2_a2 + c[56] * a1_p2_a3
+        + c[63] * a1_p2_a5 + c[69] * a2_a3_a5 - c[67] * a2_a3_p2 + c[59] * a2_a4;
+    let sum_4 = c[50] * a2_a4_p2 + c[67] * a2_a5_p2 - c[36] * a2_p2_a3 + c[36] * a2_p3
+        + c[70] * a3_a4 + c[57] * a3_a4_p2 - c[37] * a3_a5_p2 + c[67] * a3_p2_a5
+        + c[39] * a3_p3 + c[62] * a4_a5 + c[63] * a4_p2_a5 - c[38] * a5_p3;
+    g[3] = sum_3 + sum_4;
+    g[4] = c[46] * a0_a2_a3 + c[44] * a0_a2_a5 + c[47] * a0_a2_p2 + c[48] * a0_a3_a5
+        + c[50] * a0_a3_p2 + c[49] * a0_a5_p2 + c[48] * a1_a2_a3 + c[48] * a1_a2_a5
+        + c[60] * a1_a2_p2 + c[61] * a1_a3_a5 + c[63] * a1_a3_p2 + c[63] * a1_a5_p2
+        + c[59] * a2_a3 + c[54] * a2_a3_a4 + c[53] * a2_a4_a5 + c[58] * a2_a5
+        + c[5] * a2_p2 + c[45] * a2_p2_a4 + c[55] * a3_a4_a5 + c[62] * a3_a5
+        + c[10] * a3_p2 + c[57] * a3_p2_a4 + c[56] * a4_a5_p2 + c[8] * a5_p2;
+    let sum_5 = c[46] * a0_a1_a2 + c[48] * a0_a1_a3 + c[54] * a0_a1_a5 + c[51] * a0_a2
+        + c[44] * a0_a2_a4 + c[52] * a0_a3 + c[48] * a0_a3_a4 + c[53] * a0_a4_a5
+        - c[5] * a0_a5 + c[47] * a0_p2_a2 + c[60] * a0_p2_a3 + c[45] * a0_p2_a5
+        + c[59] * a1_a2 + c[48] * a1_a2_a4 + c[62] * a1_a3 + c[61] * a1_a3_a4
+        + c[55] * a1_a4_a5 + c[70] * a1_a5 + c[50] * a1_p2_a2 + c[63] * a1_p2_a3
+        + c[57] * a1_p2_a5 + c[69] * a2_a3_a5 + c[67] * a2_a3_p2 + c[58] * a2_a4;
+    let sum_6 = c[49] * a2_a4_p2 - c[67] * a2_a5_p2 - c[36] * a2_p2_a5 + c[36] * a2_p3
+        + c[62] * a3_a4 + c[63] * a3_a4_p2 + c[67] * a3_a5_p2 - c[37] * a3_p2_a5
+        - c[38] * a3_p3 + c[68] * a4_a5 + c[56] * a4_p2_a5 + c[39] * a5_p3;
+    g[5] = sum_5 + sum_6;
+    r[0] += c[0] * g[0];
+    r[1] += g[1];
+    r[2] += c[0] * g[2];
+    r[3] += g[3];
+    r[4] += -c[0] * g[0];
+    r[5] += g[4];
+    r[6] += -c[0] * g[2];
+    r[7] += g[5];
+}
+/// `nonlinear_prepared_o4` over L elements at once, the strain residual beyond linear and its tangent, second-order measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o4` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o4_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 71, "c must hold 71 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    assert_eq!(k.len(), 64, "k must hold 64 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a5 = a_q5;
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a4 = a_q4;
+    let a2_a3 = a2 * a3;
+    let a2_a5 = a2 * a5;
+    let a2_p2 = a2 * a2;
+    let a3_a5 = a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a5_p2 = a5 * a5;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    let a0_a5 = a0 * a5;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a1_a5 = a1 * a5;
+    let a2_a4 = a2 * a4;
+    let a3_a4 = a3 * a4;
+    let a4_a5 = a4 * a5;
+    let a0_a1 = a0 * a1;
+    let a0_a4 = a0 * a4;
+    let a0_p2 = a0 * a0;
+    let a1_a4 = a1 * a4;
+    let a1_p2 = a1 * a1;
+    let a4_p2 = a4 * a4;
+    let entry_1 = c[1] * a2 + c[2] * a3 + c[2] * a5;
+    p1[2] = entry_1;
+    p1[12] = entry_1;
+    let entry_2 = c[2] * a2 + c[3] * a3 + c[4] * a5;
+    p1[3] = entry_2;
+    p1[18] = entry_2;
+    let entry_3 = c[2] * a2 + c[4] * a3 + c[3] * a5;
+    p1[5] = entry_3;
+    p1[30] = entry_3;
+    let entry_4 = c[5] * a2 + c[6] * a3 + c[7] * a5;
+    p1[8] = entry_4;
+    p1[13] = entry_4;
+    let entry_5 = c[6] * a2 + c[8] * a3 + c[9] * a5;
+    p1[9] = entry_5;
+    p1[19] = entry_5;
+    let entry_6 = c[7] * a2 + c[9] * a3 + c[10] * a5;
+    p1[11] = entry_6;
+    p1[31] = entry_6;
+    p1[14] = c[1] * a0 + c[5] * a1 + c[5] * a4;
+    let entry_7 = c[2] * a0 + c[6] * a1 + c[7] * a4;
+    p1[15] = entry_7;
+    p1[20] = entry_7;
+    let entry_8 = c[5] * a2 + c[7] * a3 + c[6] * a5;
+    p1[16] = entry_8;
+    p1[26] = entry_8;
+    let entry_9 = c[2] * a0 + c[7] * a1 + c[6] * a4;
+    p1[17] = entry_9;
+    p1[32] = entry_9;
+    p1[21] = c[3] * a0 + c[8] * a1 + c[10] * a4;
+    let entry_10 = c[7] * a2 + c[10] * a3 + c[9] * a5;
+    p1[22] = entry_10;
+    p1[27] = entry_10;
+    let entry_11 = c[4] * a0 + c[9] * a1 + c[9] * a4;
+    p1[23] = entry_11;
+    p1[33] = entry_11;
+    let entry_12 = c[6] * a2 + c[9] * a3 + c[8] * a5;
+    p1[29] = entry_12;
+    p1[34] = entry_12;
+    p1[35] = c[3] * a0 + c[10] * a1 + c[8] * a4;
+    p2[0] = c[11] * a2_a3 + c[11] * a2_a5 + c[12] * a2_p2 + c[13] * a3_a5 + c[14] * a3_p2
+        + c[14] * a5_p2;
+    let entry_13 = c[13] * a2_a3 + c[15] * a2_a5 + c[16] * a2_p2 + c[17] * a3_a5
+        + c[18] * a3_p2 + c[19] * a5_p2;
+    p2[1] = entry_13;
+    p2[6] = entry_13;
+    let entry_14 = c[20] * a0_a2 + c[11] * a0_a3 + c[11] * a0_a5 + c[11] * a1_a2
+        + c[13] * a1_a3 + c[15] * a1_a5 + c[11] * a2_a4 + c[15] * a3_a4 + c[13] * a4_a5;
+    p2[2] = entry_14;
+    p2[12] = entry_14;
+    let entry_15 = c[11] * a0_a2 + c[21] * a0_a3 + c[13] * a0_a5 + c[13] * a1_a2
+        + c[22] * a1_a3 + c[17] * a1_a5 + c[15] * a2_a4 + c[23] * a3_a4 + c[17] * a4_a5;
+    p2[3] = entry_15;
+    p2[18] = entry_15;
+    let entry_16 = c[15] * a2_a3 + c[13] * a2_a5 + c[16] * a2_p2 + c[17] * a3_a5
+        + c[19] * a3_p2 + c[18] * a5_p2;
+    p2[4] = entry_16;
+    p2[24] = entry_16;
+    let entry_17 = c[11] * a0_a2 + c[13] * a0_a3 + c[21] * a0_a5 + c[15] * a1_a2
+        + c[17] * a1_a3 + c[23] * a1_a5 + c[13] * a2_a4 + c[17] * a3_a4 + c[22] * a4_a5;
+    p2[5] = entry_17;
+    p2[30] = entry_17;
+    p2[7] = c[22] * a2_a3 + c[23] * a2_a5 + c[14] * a2_p2 + c[24] * a3_a5 + c[25] * a3_p2
+        + c[26] * a5_p2;
+    let entry_18 = c[11] * a0_a2 + c[13] * a0_a3 + c[15] * a0_a5 + c[21] * a1_a2
+        + c[22] * a1_a3 + c[23] * a1_a5 + c[13] * a2_a4 + c[17] * a3_a4 + c[17] * a4_a5;
+    p2[8] = entry_18;
+    p2[13] = entry_18;
+    let entry_19 = c[13] * a0_a2 + c[22] * a0_a3 + c[17] * a0_a5 + c[22] * a1_a2
+        + c[27] * a1_a3 + c[24] * a1_a5 + c[17] * a2_a4 + c[24] * a3_a4 + c[28] * a4_a5;
+    p2[9] = entry_19;
+    p2[19] = entry_19;
+    let entry_20 = c[17] * a2_a3 + c[17] * a2_a5 + c[29] * a2_p2 + c[28] * a3_a5
+        + c[30] * a3_p2 + c[30] * a5_p2;
+    p2[10] = entry_20;
+    p2[25] = entry_20;
+    let entry_21 = c[15] * a0_a2 + c[17] * a0_a3 + c[23] * a0_a5 + c[23] * a1_a2
+        + c[24] * a1_a3 + c[31] * a1_a5 + c[17] * a2_a4 + c[28] * a3_a4 + c[24] * a4_a5;
+    p2[11] = entry_21;
+    p2[31] = entry_21;
+    p2[14] = c[11] * a0_a1 + c[11] * a0_a4 + c[12] * a0_p2 + c[13] * a1_a4
+        + c[14] * a1_p2 + c[32] * a2_a3 + c[32] * a2_a5 + c[33] * a2_p2 + c[34] * a3_p2
+        + c[14] * a4_p2 + c[34] * a5_p2;
+    let entry_22 = c[13] * a0_a1 + c[15] * a0_a4 + c[16] * a0_p2 + c[17] * a1_a4
+        + c[18] * a1_p2 + c[35] * a2_a3 + c[36] * a2_p2 + c[37] * a3_a5 + c[38] * a3_p2
+        + c[19] * a4_p2 - c[38] * a5_p2;
+    p2[15] = entry_22;
+    p2[20] = entry_22;
+    let entry_23 = c[11] * a0_a2 + c[15] * a0_a3 + c[13] * a0_a5 + c[13] * a1_a2
+        + c[17] * a1_a3 + c[17] * a1_a5 + c[21] * a2_a4 + c[23] * a3_a4 + c[22] * a4_a5;
+    p2[16] = entry_23;
+    p2[26] = entry_23;
+    let entry_24 = c[15] * a0_a1 + c[13] * a0_a4 + c[16] * a0_p2 + c[17] * a1_a4
+        + c[19] * a1_p2 + c[35] * a2_a5 + c[36] * a2_p2 + c[37] * a3_a5 - c[38] * a3_p2
+        + c[18] * a4_p2 + c[38] * a5_p2;
+    p2[17] = entry_24;
+    p2[32] = entry_24;
+    p2[21] = c[22] * a0_a1 + c[23] * a0_a4 + c[14] * a0_p2 + c[24] * a1_a4
+        + c[25] * a1_p2 - c[37] * a2_a3 + c[37] * a2_a5 + c[34] * a2_p2 + c[37] * a3_a5
+        + c[39] * a3_p2 + c[26] * a4_p2 + c[40] * a5_p2;
+    let entry_25 = c[15] * a0_a2 + c[23] * a0_a3 + c[17] * a0_a5 + c[17] * a1_a2
+        + c[24] * a1_a3 + c[28] * a1_a5 + c[23] * a2_a4 + c[31] * a3_a4 + c[24] * a4_a5;
+    p2[22] = entry_25;
+    p2[27] = entry_25;
+    let entry_26 = c[17] * a0_a1 + c[17] * a0_a4 + c[29] * a0_p2 + c[28] * a1_a4
+        + c[30] * a1_p2 + c[37] * a2_a3 + c[37] * a2_a5 + c[41] * a3_a5 - c[38] * a3_p2
+        + c[30] * a4_p2 - c[38] * a5_p2;
+    p2[23] = entry_26;
+    p2[33] = entry_26;
+    p2[28] = c[23] * a2_a3 + c[22] * a2_a5 + c[14] * a2_p2 + c[24] * a3_a5
+        + c[26] * a3_p2 + c[25] * a5_p2;
+    let entry_27 = c[13] * a0_a2 + c[17] * a0_a3 + c[22] * a0_a5 + c[17] * a1_a2
+        + c[28] * a1_a3 + c[24] * a1_a5 + c[22] * a2_a4 + c[24] * a3_a4 + c[27] * a4_a5;
+    p2[29] = entry_27;
+    p2[34] = entry_27;
+    p2[35] = c[23] * a0_a1 + c[22] * a0_a4 + c[14] * a0_p2 + c[24] * a1_a4
+        + c[26] * a1_p2 + c[37] * a2_a3 - c[37] * a2_a5 + c[34] * a2_p2 + c[37] * a3_a5
+        + c[40] * a3_p2 + c[25] * a4_p2 + c[39] * a5_p2;
+    let s_0_0 = p2[0];
+    let h_0_0 = 2.0 * s_0_0 + p2[0];
+    let s_0_1 = p2[1];
+    let h_0_1 = 2.0 * s_0_1 + p2[1];
+    let s_0_2 = p1[2] + p2[2];
+    let h_0_2 = 2.0 * s_0_2 + p2[2];
+    let s_0_3 = p1[3] + p2[3];
+    let h_0_3 = 2.0 * s_0_3 + p2[3];
+    let s_0_4 = p2[4];
+    let h_0_4 = 2.0 * s_0_4 + p2[4];
+    let s_0_5 = p1[5] + p2[5];
+    let h_0_5 = 2.0 * s_0_5 + p2[5];
+    let s_1_1 = p2[7];
+    let h_1_1 = 2.0 * s_1_1 + p2[7];
+    let s_1_2 = p1[8] + p2[8];
+    let h_1_2 = 2.0 * s_1_2 + p2[8];
+    let s_1_3 = p1[9] + p2[9];
+    let h_1_3 = 2.0 * s_1_3 + p2[9];
+    let s_1_4 = p2[10];
+    let h_1_4 = 2.0 * s_1_4 + p2[10];
+    let s_1_5 = p1[11] + p2[11];
+    let h_1_5 = 2.0 * s_1_5 + p2[11];
+    let s_2_2 = p1[14] + p2[14];
+    let h_2_2 = 2.0 * s_2_2 + p2[14];
+    let s_2_3 = p1[15] + p2[15];
+    let h_2_3 = 2.0 * s_2_3 + p2[15];
+    let s_2_4 = p1[16] + p2[16];
+    let h_2_4 = 2.0 * s_2_4 + p2[16];
+    let s_2_5 = p1[17] + p2[17];
+    let h_2_5 = 2.0 * s_2_5 + p2[17];
+    let s_3_3 = p1[21] + p2[21];
+    let h_3_3 = 2.0 * s_3_3 + p2[21];
+    let s_3_4 = p1[22] + p2[22];
+    let h_3_4 = 2.0 * s_3_4 + p2[22];
+    let s_3_5 = p1[23] + p2[23];
+    let h_3_5 = 2.0 * s_3_5 + p2[23];
+    let s_4_4 = p2[28];
+    let h_4_4 = 2.0 * s_4_4 + p2[28];
+    let s_4_5 = p1[29] + p2[29];
+    let h_4_5 = 2.0 * s_4_5 + p2[29];
+    let s_5_5 = p1[35] + p2[35];
+    let h_5_5 = 2.0 * s_5_5 + p2[35];
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3 + s_0_4 * a_q4
+        + s_0_5 * a_q5;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3 + s_1_4 * a_q4
+        + s_1_5 * a_q5;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3 + s_2_4 * a_q4
+        + s_2_5 * a_q5;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3 + s_3_4 * a_q4
+        + s_3_5 * a_q5;
+    let g_4 = s_0_4 * a_q0 + s_1_4 * a_q1 + s_2_4 * a_q2 + s_3_4 * a_q3 + s_4_4 * a_q4
+        + s_4_5 * a_q5;
+    let g_5 = s_0_5 * a_q0 + s_1_5 * a_q1 + s_2_5 * a_q2 + s_3_5 * a_q3 + s_4_5 * a_q4
+        + s_5_5 * a_q5;
+    r[0] += c[0] * g_0;
+    r[1] += g_1;
+    r[2] += c[0] * g_2;
+    r[3] += g_3;
+    r[4] += -c[0] * g_0;
+    r[5] += g_4;
+    r[6] += -c[0] * g_2;
+    r[7] += g_5;
+    let hj_0_0 = c[0] * h_0_0;
+    let hj_0_1 = h_0_1;
+    let hj_0_2 = c[0] * h_0_2;
+    let hj_0_3 = h_0_3;
+    let hj_0_4 = -c[0] * h_0_0;
+    let hj_0_5 = h_0_4;
+    let hj_0_6 = -c[0] * h_0_2;
+    let hj_0_7 = h_0_5;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = h_1_1;
+    let hj_1_2 = c[0] * h_1_2;
+    let hj_1_3 = h_1_3;
+    let hj_1_4 = -c[0] * h_0_1;
+    let hj_1_5 = h_1_4;
+    let hj_1_6 = -c[0] * h_1_2;
+    let hj_1_7 = h_1_5;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = h_1_2;
+    let hj_2_2 = c[0] * h_2_2;
+    let hj_2_3 = h_2_3;
+    let hj_2_4 = -c[0] * h_0_2;
+    let hj_2_5 = h_2_4;
+    let hj_2_6 = -c[0] * h_2_2;
+    let hj_2_7 = h_2_5;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = h_1_3;
+    let hj_3_2 = c[0] * h_2_3;
+    let hj_3_3 = h_3_3;
+    let hj_3_4 = -c[0] * h_0_3;
+    let hj_3_5 = h_3_4;
+    let hj_3_6 = -c[0] * h_2_3;
+    let hj_3_7 = h_3_5;
+    let hj_4_0 = c[0] * h_0_4;
+    let hj_4_1 = h_1_4;
+    let hj_4_2 = c[0] * h_2_4;
+    let hj_4_3 = h_3_4;
+    let hj_4_4 = -c[0] * h_0_4;
+    let hj_4_5 = h_4_4;
+    let hj_4_6 = -c[0] * h_2_4;
+    let hj_4_7 = h_4_5;
+    let hj_5_0 = c[0] * h_0_5;
+    let hj_5_1 = h_1_5;
+    let hj_5_2 = c[0] * h_2_5;
+    let hj_5_3 = h_3_5;
+    let hj_5_4 = -c[0] * h_0_5;
+    let hj_5_5 = h_4_5;
+    let hj_5_6 = -c[0] * h_2_5;
+    let hj_5_7 = h_5_5;
+    k[0] += c[0] * hj_0_0;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[8] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[16] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[24] += k_0_3;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[32] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[40] += k_0_5;
+    let k_0_6 = c[0] * hj_0_6;
+    k[6] += k_0_6;
+    k[48] += k_0_6;
+    let k_0_7 = c[0] * hj_0_7;
+    k[7] += k_0_7;
+    k[56] += k_0_7;
+    k[9] += hj_1_1;
+    let k_1_2 = hj_1_2;
+    k[10] += k_1_2;
+    k[17] += k_1_2;
+    let k_1_3 = hj_1_3;
+    k[11] += k_1_3;
+    k[25] += k_1_3;
+    let k_1_4 = hj_1_4;
+    k[12] += k_1_4;
+    k[33] += k_1_4;
+    let k_1_5 = hj_1_5;
+    k[13] += k_1_5;
+    k[41] += k_1_5;
+    let k_1_6 = hj_1_6;
+    k[14] += k_1_6;
+    k[49] += k_1_6;
+    let k_1_7 = hj_1_7;
+    k[15] += k_1_7;
+    k[57] += k_1_7;
+    k[18] += c[0] * hj_2_2;
+    let k_2_3 = c[0] * hj_2_3;
+    k[19] += k_2_3;
+    k[26] += k_2_3;
+    let k_2_4 = c[0] * hj_2_4;
+    k[20] += k_2_4;
+    k[34] += k_2_4;
+    let k_2_5 = c[0] * hj_2_5;
+    k[21] += k_2_5;
+    k[42] += k_2_5;
+    let k_2_6 = c[0] * hj_2_6;
+    k[22] += k_2_6;
+    k[50] += k_2_6;
+    let k_2_7 = c[0] * hj_2_7;
+    k[23] += k_2_7;
+    k[58] += k_2_7;
+    k[27] += hj_3_3;
+    let k_3_4 = hj_3_4;
+    k[28] += k_3_4;
+    k[35] += k_3_4;
+    let k_3_5 = hj_3_5;
+    k[29] += k_3_5;
+    k[43] += k_3_5;
+    let k_3_6 = hj_3_6;
+    k[30] += k_3_6;
+    k[51] += k_3_6;
+    let k_3_7 = hj_3_7;
+    k[31] += k_3_7;
+    k[59] += k_3_7;
+    k[36] += -c[0] * hj_0_4;
+    let k_4_5 = -c[0] * hj_0_5;
+    k[37] += k_4_5;
+    k[44] += k_4_5;
+    let k_4_6 = -c[0] * hj_0_6;
+    k[38] += k_4_6;
+    k[52] += k_4_6;
+    let k_4_7 = -c[0] * hj_0_7;
+    k[39] += k_4_7;
+    k[60] += k_4_7;
+    k[45] += hj_4_5;
+    let k_5_6 = hj_4_6;
+    k[46] += k_5_6;
+    k[53] += k_5_6;
+    let k_5_7 = hj_4_7;
+    k[47] += k_5_7;
+    k[61] += k_5_7;
+    k[54] += -c[0] * hj_2_6;
+    let k_6_7 = -c[0] * hj_2_7;
+    k[55] += k_6_7;
+    k[62] += k_6_7;
+    k[63] += hj_5_7;
+}
+/// `nonlinear_residual_prepared_o4` over L elements at once, the strain residual beyond linear without its tangent, second-order measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o4` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 71, "c must hold 71 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
     let a0 = a_q0;
     let a2 = a_q2;
     let a3 = a_q3;

@@ -724,6 +724,351 @@ pub fn nonlinear_residual_prepared_o3(c: &[f64], q: &[f64], r: &mut [f64]) {
     r[6] += -c[0] * g[2];
     r[7] += g[5];
 }
+/// `nonlinear_prepared_o3` over L elements at once, the strain residual beyond linear and its tangent, small-strain measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o3` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o3_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 29, "c must hold 29 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    assert_eq!(k.len(), 64, "k must hold 64 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a4 = a_q4;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a5 = a_q5;
+    p1[0] = c[1] * a0 + c[2] * a1 + c[2] * a4;
+    let entry_1 = c[2] * a0 + c[3] * a1 + c[4] * a4;
+    p1[1] = entry_1;
+    p1[6] = entry_1;
+    let entry_2 = c[5] * a2 + c[6] * a3 + c[6] * a5;
+    p1[2] = entry_2;
+    p1[12] = entry_2;
+    let entry_3 = c[6] * a2 + c[7] * a3 + c[8] * a5;
+    p1[3] = entry_3;
+    p1[18] = entry_3;
+    let entry_4 = c[2] * a0 + c[4] * a1 + c[3] * a4;
+    p1[4] = entry_4;
+    p1[24] = entry_4;
+    let entry_5 = c[6] * a2 + c[8] * a3 + c[7] * a5;
+    p1[5] = entry_5;
+    p1[30] = entry_5;
+    p1[7] = c[3] * a0 + c[9] * a1 + c[10] * a4;
+    let entry_6 = c[11] * a2 + c[12] * a3 + c[13] * a5;
+    p1[8] = entry_6;
+    p1[13] = entry_6;
+    let entry_7 = c[12] * a2 + c[14] * a3 + c[15] * a5;
+    p1[9] = entry_7;
+    p1[19] = entry_7;
+    let entry_8 = c[4] * a0 + c[10] * a1 + c[10] * a4;
+    p1[10] = entry_8;
+    p1[25] = entry_8;
+    let entry_9 = c[13] * a2 + c[15] * a3 + c[16] * a5;
+    p1[11] = entry_9;
+    p1[31] = entry_9;
+    p1[14] = c[5] * a0 + c[11] * a1 + c[11] * a4;
+    let entry_10 = c[6] * a0 + c[12] * a1 + c[13] * a4;
+    p1[15] = entry_10;
+    p1[20] = entry_10;
+    let entry_11 = c[11] * a2 + c[13] * a3 + c[12] * a5;
+    p1[16] = entry_11;
+    p1[26] = entry_11;
+    let entry_12 = c[6] * a0 + c[13] * a1 + c[12] * a4;
+    p1[17] = entry_12;
+    p1[32] = entry_12;
+    p1[21] = c[7] * a0 + c[14] * a1 + c[16] * a4;
+    let entry_13 = c[13] * a2 + c[16] * a3 + c[15] * a5;
+    p1[22] = entry_13;
+    p1[27] = entry_13;
+    let entry_14 = c[8] * a0 + c[15] * a1 + c[15] * a4;
+    p1[23] = entry_14;
+    p1[33] = entry_14;
+    p1[28] = c[3] * a0 + c[10] * a1 + c[9] * a4;
+    let entry_15 = c[12] * a2 + c[15] * a3 + c[14] * a5;
+    p1[29] = entry_15;
+    p1[34] = entry_15;
+    p1[35] = c[7] * a0 + c[16] * a1 + c[14] * a4;
+    let s_0_0 = p1[0];
+    let h_0_0 = 2.0 * s_0_0;
+    let s_0_1 = p1[1];
+    let h_0_1 = 2.0 * s_0_1;
+    let s_0_2 = p1[2];
+    let h_0_2 = 2.0 * s_0_2;
+    let s_0_3 = p1[3];
+    let h_0_3 = 2.0 * s_0_3;
+    let s_0_4 = p1[4];
+    let h_0_4 = 2.0 * s_0_4;
+    let s_0_5 = p1[5];
+    let h_0_5 = 2.0 * s_0_5;
+    let s_1_1 = p1[7];
+    let h_1_1 = 2.0 * s_1_1;
+    let s_1_2 = p1[8];
+    let h_1_2 = 2.0 * s_1_2;
+    let s_1_3 = p1[9];
+    let h_1_3 = 2.0 * s_1_3;
+    let s_1_4 = p1[10];
+    let h_1_4 = 2.0 * s_1_4;
+    let s_1_5 = p1[11];
+    let h_1_5 = 2.0 * s_1_5;
+    let s_2_2 = p1[14];
+    let h_2_2 = 2.0 * s_2_2;
+    let s_2_3 = p1[15];
+    let h_2_3 = 2.0 * s_2_3;
+    let s_2_4 = p1[16];
+    let h_2_4 = 2.0 * s_2_4;
+    let s_2_5 = p1[17];
+    let h_2_5 = 2.0 * s_2_5;
+    let s_3_3 = p1[21];
+    let h_3_3 = 2.0 * s_3_3;
+    let s_3_4 = p1[22];
+    let h_3_4 = 2.0 * s_3_4;
+    let s_3_5 = p1[23];
+    let h_3_5 = 2.0 * s_3_5;
+    let s_4_4 = p1[28];
+    let h_4_4 = 2.0 * s_4_4;
+    let s_4_5 = p1[29];
+    let h_4_5 = 2.0 * s_4_5;
+    let s_5_5 = p1[35];
+    let h_5_5 = 2.0 * s_5_5;
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3 + s_0_4 * a_q4
+        + s_0_5 * a_q5;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3 + s_1_4 * a_q4
+        + s_1_5 * a_q5;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3 + s_2_4 * a_q4
+        + s_2_5 * a_q5;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3 + s_3_4 * a_q4
+        + s_3_5 * a_q5;
+    let g_4 = s_0_4 * a_q0 + s_1_4 * a_q1 + s_2_4 * a_q2 + s_3_4 * a_q3 + s_4_4 * a_q4
+        + s_4_5 * a_q5;
+    let g_5 = s_0_5 * a_q0 + s_1_5 * a_q1 + s_2_5 * a_q2 + s_3_5 * a_q3 + s_4_5 * a_q4
+        + s_5_5 * a_q5;
+    r[0] += c[0] * g_0;
+    r[1] += g_1;
+    r[2] += c[0] * g_2;
+    r[3] += g_3;
+    r[4] += -c[0] * g_0;
+    r[5] += g_4;
+    r[6] += -c[0] * g_2;
+    r[7] += g_5;
+    let hj_0_0 = c[0] * h_0_0;
+    let hj_0_1 = h_0_1;
+    let hj_0_2 = c[0] * h_0_2;
+    let hj_0_3 = h_0_3;
+    let hj_0_4 = -c[0] * h_0_0;
+    let hj_0_5 = h_0_4;
+    let hj_0_6 = -c[0] * h_0_2;
+    let hj_0_7 = h_0_5;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = h_1_1;
+    let hj_1_2 = c[0] * h_1_2;
+    let hj_1_3 = h_1_3;
+    let hj_1_4 = -c[0] * h_0_1;
+    let hj_1_5 = h_1_4;
+    let hj_1_6 = -c[0] * h_1_2;
+    let hj_1_7 = h_1_5;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = h_1_2;
+    let hj_2_2 = c[0] * h_2_2;
+    let hj_2_3 = h_2_3;
+    let hj_2_4 = -c[0] * h_0_2;
+    let hj_2_5 = h_2_4;
+    let hj_2_6 = -c[0] * h_2_2;
+    let hj_2_7 = h_2_5;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = h_1_3;
+    let hj_3_2 = c[0] * h_2_3;
+    let hj_3_3 = h_3_3;
+    let hj_3_4 = -c[0] * h_0_3;
+    let hj_3_5 = h_3_4;
+    let hj_3_6 = -c[0] * h_2_3;
+    let hj_3_7 = h_3_5;
+    let hj_4_0 = c[0] * h_0_4;
+    let hj_4_1 = h_1_4;
+    let hj_4_2 = c[0] * h_2_4;
+    let hj_4_3 = h_3_4;
+    let hj_4_4 = -c[0] * h_0_4;
+    let hj_4_5 = h_4_4;
+    let hj_4_6 = -c[0] * h_2_4;
+    let hj_4_7 = h_4_5;
+    let hj_5_0 = c[0] * h_0_5;
+    let hj_5_1 = h_1_5;
+    let hj_5_2 = c[0] * h_2_5;
+    let hj_5_3 = h_3_5;
+    let hj_5_4 = -c[0] * h_0_5;
+    let hj_5_5 = h_4_5;
+    let hj_5_6 = -c[0] * h_2_5;
+    let hj_5_7 = h_5_5;
+    k[0] += c[0] * hj_0_0;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[8] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[16] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[24] += k_0_3;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[32] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[40] += k_0_5;
+    let k_0_6 = c[0] * hj_0_6;
+    k[6] += k_0_6;
+    k[48] += k_0_6;
+    let k_0_7 = c[0] * hj_0_7;
+    k[7] += k_0_7;
+    k[56] += k_0_7;
+    k[9] += hj_1_1;
+    let k_1_2 = hj_1_2;
+    k[10] += k_1_2;
+    k[17] += k_1_2;
+    let k_1_3 = hj_1_3;
+    k[11] += k_1_3;
+    k[25] += k_1_3;
+    let k_1_4 = hj_1_4;
+    k[12] += k_1_4;
+    k[33] += k_1_4;
+    let k_1_5 = hj_1_5;
+    k[13] += k_1_5;
+    k[41] += k_1_5;
+    let k_1_6 = hj_1_6;
+    k[14] += k_1_6;
+    k[49] += k_1_6;
+    let k_1_7 = hj_1_7;
+    k[15] += k_1_7;
+    k[57] += k_1_7;
+    k[18] += c[0] * hj_2_2;
+    let k_2_3 = c[0] * hj_2_3;
+    k[19] += k_2_3;
+    k[26] += k_2_3;
+    let k_2_4 = c[0] * hj_2_4;
+    k[20] += k_2_4;
+    k[34] += k_2_4;
+    let k_2_5 = c[0] * hj_2_5;
+    k[21] += k_2_5;
+    k[42] += k_2_5;
+    let k_2_6 = c[0] * hj_2_6;
+    k[22] += k_2_6;
+    k[50] += k_2_6;
+    let k_2_7 = c[0] * hj_2_7;
+    k[23] += k_2_7;
+    k[58] += k_2_7;
+    k[27] += hj_3_3;
+    let k_3_4 = hj_3_4;
+    k[28] += k_3_4;
+    k[35] += k_3_4;
+    let k_3_5 = hj_3_5;
+    k[29] += k_3_5;
+    k[43] += k_3_5;
+    let k_3_6 = hj_3_6;
+    k[30] += k_3_6;
+    k[51] += k_3_6;
+    let k_3_7 = hj_3_7;
+    k[31] += k_3_7;
+    k[59] += k_3_7;
+    k[36] += -c[0] * hj_0_4;
+    let k_4_5 = -c[0] * hj_0_5;
+    k[37] += k_4_5;
+    k[44] += k_4_5;
+    let k_4_6 = -c[0] * hj_0_6;
+    k[38] += k_4_6;
+    k[52] += k_4_6;
+    let k_4_7 = -c[0] * hj_0_7;
+    k[39] += k_4_7;
+    k[60] += k_4_7;
+    k[45] += hj_4_5;
+    let k_5_6 = hj_4_6;
+    k[46] += k_5_6;
+    k[53] += k_5_6;
+    let k_5_7 = hj_4_7;
+    k[47] += k_5_7;
+    k[61] += k_5_7;
+    k[54] += -c[0] * hj_2_6;
+    let k_6_7 = -c[0] * hj_2_7;
+    k[55] += k_6_7;
+    k[62] += k_6_7;
+    k[63] += hj_5_7;
+}
+/// `nonlinear_residual_prepared_o3` over L elements at once, the strain residual beyond linear without its tangent, small-strain measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o3` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 29, "c must hold 29 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a0_a1 = a0 * a1;
+    let a4 = a_q4;
+    let a0_a4 = a0 * a4;
+    let a0_p2 = a0 * a0;
+    let a1_a4 = a1 * a4;
+    let a1_p2 = a1 * a1;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a2_a3 = a2 * a3;
+    let a5 = a_q5;
+    let a2_a5 = a2 * a5;
+    let a2_p2 = a2 * a2;
+    let a3_a5 = a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a4_p2 = a4 * a4;
+    let a5_p2 = a5 * a5;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    let a0_a5 = a0 * a5;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a1_a5 = a1 * a5;
+    let a2_a4 = a2 * a4;
+    let a3_a4 = a3 * a4;
+    let a4_a5 = a4 * a5;
+    g[0] = c[17] * a0_a1 + c[17] * a0_a4 + c[1] * a0_p2 + c[18] * a1_a4 + c[3] * a1_p2
+        + c[19] * a2_a3 + c[19] * a2_a5 + c[5] * a2_p2 + c[20] * a3_a5 + c[7] * a3_p2
+        + c[3] * a4_p2 + c[7] * a5_p2;
+    g[1] = -c[2] * a0_a1 + c[18] * a0_a4 + c[2] * a0_p2 + c[21] * a1_a4 + c[9] * a1_p2
+        + c[22] * a2_a3 + c[23] * a2_a5 + c[11] * a2_p2 + c[24] * a3_a5 + c[14] * a3_p2
+        + c[10] * a4_p2 + c[16] * a5_p2;
+    g[2] = c[25] * a0_a2 + c[19] * a0_a3 + c[19] * a0_a5 + c[26] * a1_a2 + c[22] * a1_a3
+        + c[23] * a1_a5 + c[26] * a2_a4 + c[23] * a3_a4 + c[22] * a4_a5;
+    g[3] = c[19] * a0_a2 - c[11] * a0_a3 + c[20] * a0_a5 + c[22] * a1_a2 + c[27] * a1_a3
+        + c[24] * a1_a5 + c[23] * a2_a4 + c[28] * a3_a4 + c[24] * a4_a5;
+    g[4] = c[18] * a0_a1 - c[2] * a0_a4 + c[2] * a0_p2 + c[21] * a1_a4 + c[10] * a1_p2
+        + c[23] * a2_a3 + c[22] * a2_a5 + c[11] * a2_p2 + c[24] * a3_a5 + c[16] * a3_p2
+        + c[9] * a4_p2 + c[14] * a5_p2;
+    g[5] = c[19] * a0_a2 + c[20] * a0_a3 - c[11] * a0_a5 + c[23] * a1_a2 + c[24] * a1_a3
+        + c[28] * a1_a5 + c[22] * a2_a4 + c[24] * a3_a4 + c[27] * a4_a5;
+    r[0] += c[0] * g[0];
+    r[1] += g[1];
+    r[2] += c[0] * g[2];
+    r[3] += g[3];
+    r[4] += -c[0] * g[0];
+    r[5] += g[4];
+    r[6] += -c[0] * g[2];
+    r[7] += g[5];
+}
 /// Strain energy V(a) of the element in its strain coordinates a, small-strain measures, model order 4.
 pub fn energy_o4(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {
     assert_eq!(a.len(), 6, "a must hold 6 entries");
@@ -2253,6 +2598,564 @@ pub fn nonlinear_residual_prepared_o4(c: &[f64], q: &[f64], r: &mut [f64]) {
     let a_q4 = q[5];
     let a_q5 = q[7];
     let mut g = [0.0; 6];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a0_a1 = a0 * a1;
+    let a1_p2 = a1 * a1;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a0_a2 = a0 * a2;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a5 = a_q5;
+    let a0_a2_a5 = a0_a2 * a5;
+    let a2_p2 = a2 * a2;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a0_a3 = a0 * a3;
+    let a0_a3_a5 = a0_a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a4 = a_q4;
+    let a0_a4 = a0 * a4;
+    let a4_p2 = a4 * a4;
+    let a0_a4_p2 = a0 * a4_p2;
+    let a5_p2 = a5 * a5;
+    let a0_a5_p2 = a0 * a5_p2;
+    let a0_p2 = a0 * a0;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a4 = a0_p2 * a4;
+    let a0_p3 = a0_p2 * a0;
+    let a1_a2 = a1 * a2;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_a2_a5 = a1_a2 * a5;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a3 = a1 * a3;
+    let a1_a3_a5 = a1_a3 * a5;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_a4 = a1 * a4;
+    let a1_a4_p2 = a1 * a4_p2;
+    let a1_a5_p2 = a1 * a5_p2;
+    let a1_p2_a4 = a1_p2 * a4;
+    let a1_p3 = a1_p2 * a1;
+    let a2_a3 = a2 * a3;
+    let a2_a3_a4 = a2_a3 * a4;
+    let a2_a4 = a2 * a4;
+    let a2_a4_a5 = a2_a4 * a5;
+    let a2_a5 = a2 * a5;
+    let a2_p2_a4 = a2_p2 * a4;
+    let a3_a4 = a3 * a4;
+    let a3_a4_a5 = a3_a4 * a5;
+    let a3_a5 = a3 * a5;
+    let a3_p2_a4 = a3_p2 * a4;
+    let a4_a5_p2 = a4 * a5_p2;
+    let a4_p3 = a4_p2 * a4;
+    let a0_a1_a4 = a0_a1 * a4;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a0_a1_a5 = a0_a1 * a5;
+    let a0_a2_a4 = a0_a2 * a4;
+    let a0_a3_a4 = a0_a3 * a4;
+    let a0_a4_a5 = a0_a4 * a5;
+    let a0_a5 = a0 * a5;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a0_p2_a5 = a0_p2 * a5;
+    let a1_a2_a4 = a1_a2 * a4;
+    let a1_a3_a4 = a1_a3 * a4;
+    let a1_a4_a5 = a1_a4 * a5;
+    let a1_a5 = a1 * a5;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a1_p2_a5 = a1_p2 * a5;
+    let a2_a3_a5 = a2_a3 * a5;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_a4_p2 = a2 * a4_p2;
+    let a2_a5_p2 = a2 * a5_p2;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a2_p2_a5 = a2_p2 * a5;
+    let a2_p3 = a2_p2 * a2;
+    let a3_a4_p2 = a3 * a4_p2;
+    let a3_a5_p2 = a3 * a5_p2;
+    let a3_p2_a5 = a3_p2 * a5;
+    let a3_p3 = a3_p2 * a3;
+    let a4_a5 = a4 * a5;
+    let a4_p2_a5 = a4_p2 * a5;
+    let a5_p3 = a5_p2 * a5;
+    let sum_1 = c[73] * a0_a1 + c[3] * a0_a1_p2 + c[74] * a0_a2_a3 + c[74] * a0_a2_a5
+        + c[75] * a0_a2_p2 + c[76] * a0_a3_a5 + c[77] * a0_a3_p2 + c[73] * a0_a4
+        + c[3] * a0_a4_p2 + c[77] * a0_a5_p2 + c[1] * a0_p2 + c[78] * a0_p2_a1
+        + c[78] * a0_p2_a4 + c[17] * a0_p3 + c[79] * a1_a2_a3 - c[68] * a1_a2_a5
+        + c[80] * a1_a2_p2 + c[81] * a1_a3_a5 + c[82] * a1_a3_p2 - c[18] * a1_a4
+        + c[83] * a1_a4_p2 + c[84] * a1_a5_p2 + c[3] * a1_p2 + c[83] * a1_p2_a4;
+    let sum_2 = c[24] * a1_p3 + c[85] * a2_a3 - c[68] * a2_a3_a4 + c[79] * a2_a4_a5
+        + c[85] * a2_a5 + c[5] * a2_p2 + c[80] * a2_p2_a4 + c[81] * a3_a4_a5
+        + c[86] * a3_a5 + c[7] * a3_p2 + c[84] * a3_p2_a4 + c[82] * a4_a5_p2
+        + c[3] * a4_p2 + c[24] * a4_p3 + c[7] * a5_p2;
+    g[0] = sum_1 + sum_2;
+    let sum_3 = -c[2] * a0_a1 + c[4] * a0_a1_a4 - c[83] * a0_a1_p2 + c[79] * a0_a2_a3
+        - c[68] * a0_a2_a5 + c[80] * a0_a2_p2 + c[81] * a0_a3_a5 + c[82] * a0_a3_p2
+        - c[18] * a0_a4 + c[83] * a0_a4_p2 + c[84] * a0_a5_p2 + c[2] * a0_p2
+        + c[3] * a0_p2_a1 - c[3] * a0_p3 + c[87] * a1_a2_a3 + c[88] * a1_a2_a5
+        + c[77] * a1_a2_p2 + c[89] * a1_a3_a5 + c[90] * a1_a3_p2 - c[36] * a1_a4
+        - c[23] * a1_a4_p2 + c[91] * a1_a5_p2 + c[9] * a1_p2 + c[83] * a1_p2_a4;
+    let sum_4 = c[36] * a1_p3 + c[92] * a2_a3 + c[93] * a2_a3_a4 + c[93] * a2_a4_a5
+        + c[94] * a2_a5 + c[11] * a2_p2 + c[95] * a2_p2_a4 + c[96] * a3_a4_a5
+        + c[97] * a3_a5 + c[14] * a3_p2 + c[98] * a3_p2_a4 + c[98] * a4_a5_p2
+        + c[10] * a4_p2 - c[24] * a4_p3 + c[16] * a5_p2;
+    g[1] = sum_3 + sum_4;
+    let sum_5 = c[99] * a0_a1_a2 + c[79] * a0_a1_a3 - c[68] * a0_a1_a5 + c[100] * a0_a2
+        + c[99] * a0_a2_a4 + c[85] * a0_a3 - c[68] * a0_a3_a4 + c[79] * a0_a4_a5
+        + c[85] * a0_a5 + c[75] * a0_p2_a2 + c[101] * a0_p2_a3 + c[101] * a0_p2_a5
+        + c[102] * a1_a2 + c[103] * a1_a2_a4 + c[92] * a1_a3 + c[93] * a1_a3_a4
+        + c[93] * a1_a4_a5 + c[94] * a1_a5 + c[77] * a1_p2_a2 + c[104] * a1_p2_a3
+        + c[105] * a1_p2_a5 + c[106] * a2_a3_a5 + c[107] * a2_a3_p2 + c[102] * a2_a4;
+    let sum_6 = c[77] * a2_a4_p2 + c[107] * a2_a5_p2 + c[108] * a2_p2_a3
+        + c[108] * a2_p2_a5 + c[53] * a2_p3 + c[94] * a3_a4 + c[105] * a3_a4_p2
+        + c[109] * a3_a5_p2 + c[109] * a3_p2_a5 + c[61] * a3_p3 + c[92] * a4_a5
+        + c[104] * a4_p2_a5 + c[61] * a5_p3;
+    g[2] = sum_5 + sum_6;
+    let sum_7 = c[79] * a0_a1_a2 + c[110] * a0_a1_a3 + c[81] * a0_a1_a5 + c[85] * a0_a2
+        - c[68] * a0_a2_a4 - c[11] * a0_a3 + c[111] * a0_a3_a4 + c[81] * a0_a4_a5
+        + c[86] * a0_a5 + c[101] * a0_p2_a2 + c[77] * a0_p2_a3 + c[112] * a0_p2_a5
+        + c[92] * a1_a2 + c[93] * a1_a2_a4 + c[113] * a1_a3 + c[114] * a1_a3_a4
+        + c[96] * a1_a4_a5 + c[97] * a1_a5 + c[104] * a1_p2_a2 + c[90] * a1_p2_a3
+        + c[115] * a1_p2_a5 + c[116] * a2_a3_a5 + c[117] * a2_a3_p2 + c[94] * a2_a4;
+    let sum_8 = c[105] * a2_a4_p2 + c[109] * a2_a5_p2 + c[107] * a2_p2_a3
+        + c[118] * a2_p2_a5 + c[59] * a2_p3 + c[119] * a3_a4 + c[91] * a3_a4_p2
+        + c[120] * a3_a5_p2 + c[121] * a3_p2_a5 + c[66] * a3_p3 + c[97] * a4_a5
+        + c[115] * a4_p2_a5 + c[72] * a5_p3;
+    g[3] = sum_7 + sum_8;
+    let sum_9 = -c[18] * a0_a1 + c[4] * a0_a1_a4 + c[83] * a0_a1_p2 - c[68] * a0_a2_a3
+        + c[79] * a0_a2_a5 + c[80] * a0_a2_p2 + c[81] * a0_a3_a5 + c[84] * a0_a3_p2
+        - c[2] * a0_a4 - c[83] * a0_a4_p2 + c[82] * a0_a5_p2 + c[2] * a0_p2
+        + c[3] * a0_p2_a4 - c[3] * a0_p3 + c[93] * a1_a2_a3 + c[93] * a1_a2_a5
+        + c[95] * a1_a2_p2 + c[96] * a1_a3_a5 + c[98] * a1_a3_p2 - c[36] * a1_a4
+        + c[83] * a1_a4_p2 + c[98] * a1_a5_p2 + c[10] * a1_p2 - c[23] * a1_p2_a4;
+    let sum_10 = -c[24] * a1_p3 + c[94] * a2_a3 + c[88] * a2_a3_a4 + c[87] * a2_a4_a5
+        + c[92] * a2_a5 + c[11] * a2_p2 + c[77] * a2_p2_a4 + c[89] * a3_a4_a5
+        + c[97] * a3_a5 + c[16] * a3_p2 + c[91] * a3_p2_a4 + c[90] * a4_a5_p2
+        + c[9] * a4_p2 + c[36] * a4_p3 + c[14] * a5_p2;
+    g[4] = sum_9 + sum_10;
+    let sum_11 = -c[68] * a0_a1_a2 + c[81] * a0_a1_a3 + c[111] * a0_a1_a5 + c[85] * a0_a2
+        + c[79] * a0_a2_a4 + c[86] * a0_a3 + c[81] * a0_a3_a4 + c[110] * a0_a4_a5
+        - c[11] * a0_a5 + c[101] * a0_p2_a2 + c[112] * a0_p2_a3 + c[77] * a0_p2_a5
+        + c[94] * a1_a2 + c[93] * a1_a2_a4 + c[97] * a1_a3 + c[96] * a1_a3_a4
+        + c[114] * a1_a4_a5 + c[119] * a1_a5 + c[105] * a1_p2_a2 + c[115] * a1_p2_a3
+        + c[91] * a1_p2_a5 + c[116] * a2_a3_a5 + c[109] * a2_a3_p2 + c[92] * a2_a4;
+    let sum_12 = c[104] * a2_a4_p2 + c[117] * a2_a5_p2 + c[118] * a2_p2_a3
+        + c[107] * a2_p2_a5 + c[59] * a2_p3 + c[97] * a3_a4 + c[115] * a3_a4_p2
+        + c[121] * a3_a5_p2 + c[120] * a3_p2_a5 + c[72] * a3_p3 + c[113] * a4_a5
+        + c[90] * a4_p2_a5 + c[66] * a5_p3;
+    g[5] = sum_11 + sum_12;
+    r[0] += c[0] * g[0];
+    r[1] += g[1];
+    r[2] += c[0] * g[2];
+    r[3] += g[3];
+    r[4] += -c[0] * g[0];
+    r[5] += g[4];
+    r[6] += -c[0] * g[2];
+    r[7] += g[5];
+}
+/// `nonlinear_prepared_o4` over L elements at once, the strain residual beyond linear and its tangent, small-strain measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o4` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o4_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 122, "c must hold 122 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    assert_eq!(k.len(), 64, "k must hold 64 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a4 = a_q4;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a5 = a_q5;
+    let a0_a1 = a0 * a1;
+    let a0_a4 = a0 * a4;
+    let a0_p2 = a0 * a0;
+    let a1_p2 = a1 * a1;
+    let a2_a3 = a2 * a3;
+    let a2_a5 = a2 * a5;
+    let a2_p2 = a2 * a2;
+    let a3_a5 = a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a4_p2 = a4 * a4;
+    let a5_p2 = a5 * a5;
+    let a1_a4 = a1 * a4;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    let a0_a5 = a0 * a5;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a1_a5 = a1 * a5;
+    let a2_a4 = a2 * a4;
+    let a3_a4 = a3 * a4;
+    let a4_a5 = a4 * a5;
+    p1[0] = c[1] * a0 + c[2] * a1 + c[2] * a4;
+    let entry_1 = c[2] * a0 + c[3] * a1 + c[4] * a4;
+    p1[1] = entry_1;
+    p1[6] = entry_1;
+    let entry_2 = c[5] * a2 + c[6] * a3 + c[6] * a5;
+    p1[2] = entry_2;
+    p1[12] = entry_2;
+    let entry_3 = c[6] * a2 + c[7] * a3 + c[8] * a5;
+    p1[3] = entry_3;
+    p1[18] = entry_3;
+    let entry_4 = c[2] * a0 + c[4] * a1 + c[3] * a4;
+    p1[4] = entry_4;
+    p1[24] = entry_4;
+    let entry_5 = c[6] * a2 + c[8] * a3 + c[7] * a5;
+    p1[5] = entry_5;
+    p1[30] = entry_5;
+    p1[7] = c[3] * a0 + c[9] * a1 + c[10] * a4;
+    let entry_6 = c[11] * a2 + c[12] * a3 + c[13] * a5;
+    p1[8] = entry_6;
+    p1[13] = entry_6;
+    let entry_7 = c[12] * a2 + c[14] * a3 + c[15] * a5;
+    p1[9] = entry_7;
+    p1[19] = entry_7;
+    let entry_8 = c[4] * a0 + c[10] * a1 + c[10] * a4;
+    p1[10] = entry_8;
+    p1[25] = entry_8;
+    let entry_9 = c[13] * a2 + c[15] * a3 + c[16] * a5;
+    p1[11] = entry_9;
+    p1[31] = entry_9;
+    p1[14] = c[5] * a0 + c[11] * a1 + c[11] * a4;
+    let entry_10 = c[6] * a0 + c[12] * a1 + c[13] * a4;
+    p1[15] = entry_10;
+    p1[20] = entry_10;
+    let entry_11 = c[11] * a2 + c[13] * a3 + c[12] * a5;
+    p1[16] = entry_11;
+    p1[26] = entry_11;
+    let entry_12 = c[6] * a0 + c[13] * a1 + c[12] * a4;
+    p1[17] = entry_12;
+    p1[32] = entry_12;
+    p1[21] = c[7] * a0 + c[14] * a1 + c[16] * a4;
+    let entry_13 = c[13] * a2 + c[16] * a3 + c[15] * a5;
+    p1[22] = entry_13;
+    p1[27] = entry_13;
+    let entry_14 = c[8] * a0 + c[15] * a1 + c[15] * a4;
+    p1[23] = entry_14;
+    p1[33] = entry_14;
+    p1[28] = c[3] * a0 + c[10] * a1 + c[9] * a4;
+    let entry_15 = c[12] * a2 + c[15] * a3 + c[14] * a5;
+    p1[29] = entry_15;
+    p1[34] = entry_15;
+    p1[35] = c[7] * a0 + c[16] * a1 + c[14] * a4;
+    p2[0] = c[2] * a0_a1 + c[2] * a0_a4 + c[17] * a0_p2 + c[18] * a1_p2 + c[19] * a2_a3
+        + c[19] * a2_a5 + c[20] * a2_p2 + c[21] * a3_a5 + c[22] * a3_p2 + c[18] * a4_p2
+        + c[22] * a5_p2;
+    let entry_16 = c[9] * a0_a1 - c[3] * a0_p2 + c[23] * a1_a4 + c[24] * a1_p2
+        + c[25] * a2_a3 + c[26] * a2_a5 + c[27] * a2_p2 + c[28] * a3_a5 + c[29] * a3_p2
+        - c[24] * a4_p2 + c[30] * a5_p2;
+    p2[1] = entry_16;
+    p2[6] = entry_16;
+    let entry_17 = c[31] * a0_a2 + c[19] * a0_a3 + c[19] * a0_a5 + c[32] * a1_a2
+        + c[25] * a1_a3 + c[26] * a1_a5 + c[32] * a2_a4 + c[26] * a3_a4 + c[25] * a4_a5;
+    p2[2] = entry_17;
+    p2[12] = entry_17;
+    let entry_18 = c[19] * a0_a2 + c[33] * a0_a3 + c[21] * a0_a5 + c[25] * a1_a2
+        + c[34] * a1_a3 + c[28] * a1_a5 + c[26] * a2_a4 + c[35] * a3_a4 + c[28] * a4_a5;
+    p2[3] = entry_18;
+    p2[18] = entry_18;
+    let entry_19 = c[9] * a0_a4 - c[3] * a0_p2 + c[23] * a1_a4 - c[24] * a1_p2
+        + c[26] * a2_a3 + c[25] * a2_a5 + c[27] * a2_p2 + c[28] * a3_a5 + c[30] * a3_p2
+        + c[24] * a4_p2 + c[29] * a5_p2;
+    p2[4] = entry_19;
+    p2[24] = entry_19;
+    let entry_20 = c[19] * a0_a2 + c[21] * a0_a3 + c[33] * a0_a5 + c[26] * a1_a2
+        + c[28] * a1_a3 + c[35] * a1_a5 + c[25] * a2_a4 + c[28] * a3_a4 + c[34] * a4_a5;
+    p2[5] = entry_20;
+    p2[30] = entry_20;
+    p2[7] = -c[23] * a0_a1 + c[23] * a0_a4 + c[18] * a0_p2 + c[23] * a1_a4
+        + c[36] * a1_p2 + c[37] * a2_a3 + c[38] * a2_a5 + c[22] * a2_p2 + c[39] * a3_a5
+        + c[40] * a3_p2 + c[41] * a4_p2 + c[42] * a5_p2;
+    let entry_21 = c[32] * a0_a2 + c[25] * a0_a3 + c[26] * a0_a5 + c[33] * a1_a2
+        + c[37] * a1_a3 + c[38] * a1_a5 + c[43] * a2_a4 + c[44] * a3_a4 + c[44] * a4_a5;
+    p2[8] = entry_21;
+    p2[13] = entry_21;
+    let entry_22 = c[25] * a0_a2 + c[34] * a0_a3 + c[28] * a0_a5 + c[37] * a1_a2
+        + c[45] * a1_a3 + c[39] * a1_a5 + c[44] * a2_a4 + c[46] * a3_a4 + c[47] * a4_a5;
+    p2[9] = entry_22;
+    p2[19] = entry_22;
+    let entry_23 = c[23] * a0_a1 + c[23] * a0_a4 + c[48] * a1_a4 - c[24] * a1_p2
+        + c[44] * a2_a3 + c[44] * a2_a5 + c[49] * a2_p2 + c[47] * a3_a5 + c[50] * a3_p2
+        - c[24] * a4_p2 + c[50] * a5_p2;
+    p2[10] = entry_23;
+    p2[25] = entry_23;
+    let entry_24 = c[26] * a0_a2 + c[28] * a0_a3 + c[35] * a0_a5 + c[38] * a1_a2
+        + c[39] * a1_a3 + c[51] * a1_a5 + c[44] * a2_a4 + c[47] * a3_a4 + c[46] * a4_a5;
+    p2[11] = entry_24;
+    p2[31] = entry_24;
+    p2[14] = c[32] * a0_a1 + c[32] * a0_a4 + c[20] * a0_p2 + c[43] * a1_a4
+        + c[22] * a1_p2 + c[52] * a2_a3 + c[52] * a2_a5 + c[53] * a2_p2 + c[54] * a3_a5
+        + c[55] * a3_p2 + c[22] * a4_p2 + c[55] * a5_p2;
+    let entry_25 = c[25] * a0_a1 + c[26] * a0_a4 + c[56] * a0_p2 + c[44] * a1_a4
+        + c[57] * a1_p2 + c[58] * a2_a3 + c[54] * a2_a5 + c[59] * a2_p2 + c[60] * a3_a5
+        + c[61] * a3_p2 + c[62] * a4_p2 + c[63] * a5_p2;
+    p2[15] = entry_25;
+    p2[20] = entry_25;
+    let entry_26 = c[32] * a0_a2 + c[26] * a0_a3 + c[25] * a0_a5 + c[43] * a1_a2
+        + c[44] * a1_a3 + c[44] * a1_a5 + c[33] * a2_a4 + c[38] * a3_a4 + c[37] * a4_a5;
+    p2[16] = entry_26;
+    p2[26] = entry_26;
+    let entry_27 = c[26] * a0_a1 + c[25] * a0_a4 + c[56] * a0_p2 + c[44] * a1_a4
+        + c[62] * a1_p2 + c[54] * a2_a3 + c[58] * a2_a5 + c[59] * a2_p2 + c[60] * a3_a5
+        + c[63] * a3_p2 + c[57] * a4_p2 + c[61] * a5_p2;
+    p2[17] = entry_27;
+    p2[32] = entry_27;
+    p2[21] = c[34] * a0_a1 + c[35] * a0_a4 + c[22] * a0_p2 + c[46] * a1_a4
+        + c[40] * a1_p2 + c[64] * a2_a3 + c[60] * a2_a5 + c[55] * a2_p2 + c[65] * a3_a5
+        + c[66] * a3_p2 + c[42] * a4_p2 + c[67] * a5_p2;
+    let entry_28 = c[26] * a0_a2 + c[35] * a0_a3 + c[28] * a0_a5 + c[44] * a1_a2
+        + c[46] * a1_a3 + c[47] * a1_a5 + c[38] * a2_a4 + c[51] * a3_a4 + c[39] * a4_a5;
+    p2[22] = entry_28;
+    p2[27] = entry_28;
+    let entry_29 = c[28] * a0_a1 + c[28] * a0_a4 + c[68] * a0_p2 + c[47] * a1_a4
+        + c[69] * a1_p2 + c[60] * a2_a3 + c[60] * a2_a5 + c[70] * a2_p2 + c[71] * a3_a5
+        + c[72] * a3_p2 + c[69] * a4_p2 + c[72] * a5_p2;
+    p2[23] = entry_29;
+    p2[33] = entry_29;
+    p2[28] = c[23] * a0_a1 - c[23] * a0_a4 + c[18] * a0_p2 + c[23] * a1_a4
+        + c[41] * a1_p2 + c[38] * a2_a3 + c[37] * a2_a5 + c[22] * a2_p2 + c[39] * a3_a5
+        + c[42] * a3_p2 + c[36] * a4_p2 + c[40] * a5_p2;
+    let entry_30 = c[25] * a0_a2 + c[28] * a0_a3 + c[34] * a0_a5 + c[44] * a1_a2
+        + c[47] * a1_a3 + c[46] * a1_a5 + c[37] * a2_a4 + c[39] * a3_a4 + c[45] * a4_a5;
+    p2[29] = entry_30;
+    p2[34] = entry_30;
+    p2[35] = c[35] * a0_a1 + c[34] * a0_a4 + c[22] * a0_p2 + c[46] * a1_a4
+        + c[42] * a1_p2 + c[60] * a2_a3 + c[64] * a2_a5 + c[55] * a2_p2 + c[65] * a3_a5
+        + c[67] * a3_p2 + c[40] * a4_p2 + c[66] * a5_p2;
+    let s_0_0 = p1[0] + p2[0];
+    let h_0_0 = 2.0 * s_0_0 + p2[0];
+    let s_0_1 = p1[1] + p2[1];
+    let h_0_1 = 2.0 * s_0_1 + p2[1];
+    let s_0_2 = p1[2] + p2[2];
+    let h_0_2 = 2.0 * s_0_2 + p2[2];
+    let s_0_3 = p1[3] + p2[3];
+    let h_0_3 = 2.0 * s_0_3 + p2[3];
+    let s_0_4 = p1[4] + p2[4];
+    let h_0_4 = 2.0 * s_0_4 + p2[4];
+    let s_0_5 = p1[5] + p2[5];
+    let h_0_5 = 2.0 * s_0_5 + p2[5];
+    let s_1_1 = p1[7] + p2[7];
+    let h_1_1 = 2.0 * s_1_1 + p2[7];
+    let s_1_2 = p1[8] + p2[8];
+    let h_1_2 = 2.0 * s_1_2 + p2[8];
+    let s_1_3 = p1[9] + p2[9];
+    let h_1_3 = 2.0 * s_1_3 + p2[9];
+    let s_1_4 = p1[10] + p2[10];
+    let h_1_4 = 2.0 * s_1_4 + p2[10];
+    let s_1_5 = p1[11] + p2[11];
+    let h_1_5 = 2.0 * s_1_5 + p2[11];
+    let s_2_2 = p1[14] + p2[14];
+    let h_2_2 = 2.0 * s_2_2 + p2[14];
+    let s_2_3 = p1[15] + p2[15];
+    let h_2_3 = 2.0 * s_2_3 + p2[15];
+    let s_2_4 = p1[16] + p2[16];
+    let h_2_4 = 2.0 * s_2_4 + p2[16];
+    let s_2_5 = p1[17] + p2[17];
+    let h_2_5 = 2.0 * s_2_5 + p2[17];
+    let s_3_3 = p1[21] + p2[21];
+    let h_3_3 = 2.0 * s_3_3 + p2[21];
+    let s_3_4 = p1[22] + p2[22];
+    let h_3_4 = 2.0 * s_3_4 + p2[22];
+    let s_3_5 = p1[23] + p2[23];
+    let h_3_5 = 2.0 * s_3_5 + p2[23];
+    let s_4_4 = p1[28] + p2[28];
+    let h_4_4 = 2.0 * s_4_4 + p2[28];
+    let s_4_5 = p1[29] + p2[29];
+    let h_4_5 = 2.0 * s_4_5 + p2[29];
+    let s_5_5 = p1[35] + p2[35];
+    let h_5_5 = 2.0 * s_5_5 + p2[35];
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3 + s_0_4 * a_q4
+        + s_0_5 * a_q5;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3 + s_1_4 * a_q4
+        + s_1_5 * a_q5;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3 + s_2_4 * a_q4
+        + s_2_5 * a_q5;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3 + s_3_4 * a_q4
+        + s_3_5 * a_q5;
+    let g_4 = s_0_4 * a_q0 + s_1_4 * a_q1 + s_2_4 * a_q2 + s_3_4 * a_q3 + s_4_4 * a_q4
+        + s_4_5 * a_q5;
+    let g_5 = s_0_5 * a_q0 + s_1_5 * a_q1 + s_2_5 * a_q2 + s_3_5 * a_q3 + s_4_5 * a_q4
+        + s_5_5 * a_q5;
+    r[0] += c[0] * g_0;
+    r[1] += g_1;
+    r[2] += c[0] * g_2;
+    r[3] += g_3;
+    r[4] += -c[0] * g_0;
+    r[5] += g_4;
+    r[6] += -c[0] * g_2;
+    r[7] += g_5;
+    let hj_0_0 = c[0] * h_0_0;
+    let hj_0_1 = h_0_1;
+    let hj_0_2 = c[0] * h_0_2;
+    let hj_0_3 = h_0_3;
+    let hj_0_4 = -c[0] * h_0_0;
+    let hj_0_5 = h_0_4;
+    let hj_0_6 = -c[0] * h_0_2;
+    let hj_0_7 = h_0_5;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = h_1_1;
+    let hj_1_2 = c[0] * h_1_2;
+    let hj_1_3 = h_1_3;
+    let hj_1_4 = -c[0] * h_0_1;
+    let hj_1_5 = h_1_4;
+    let hj_1_6 = -c[0] * h_1_2;
+    let hj_1_7 = h_1_5;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = h_1_2;
+    let hj_2_2 = c[0] * h_2_2;
+    let hj_2_3 = h_2_3;
+    let hj_2_4 = -c[0] * h_0_2;
+    let hj_2_5 = h_2_4;
+    let hj_2_6 = -c[0] * h_2_2;
+    let hj_2_7 = h_2_5;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = h_1_3;
+    let hj_3_2 = c[0] * h_2_3;
+    let hj_3_3 = h_3_3;
+    let hj_3_4 = -c[0] * h_0_3;
+    let hj_3_5 = h_3_4;
+    let hj_3_6 = -c[0] * h_2_3;
+    let hj_3_7 = h_3_5;
+    let hj_4_0 = c[0] * h_0_4;
+    let hj_4_1 = h_1_4;
+    let hj_4_2 = c[0] * h_2_4;
+    let hj_4_3 = h_3_4;
+    let hj_4_4 = -c[0] * h_0_4;
+    let hj_4_5 = h_4_4;
+    let hj_4_6 = -c[0] * h_2_4;
+    let hj_4_7 = h_4_5;
+    let hj_5_0 = c[0] * h_0_5;
+    let hj_5_1 = h_1_5;
+    let hj_5_2 = c[0] * h_2_5;
+    let hj_5_3 = h_3_5;
+    let hj_5_4 = -c[0] * h_0_5;
+    let hj_5_5 = h_4_5;
+    let hj_5_6 = -c[0] * h_2_5;
+    let hj_5_7 = h_5_5;
+    k[0] += c[0] * hj_0_0;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[8] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[16] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[24] += k_0_3;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[32] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[40] += k_0_5;
+    let k_0_6 = c[0] * hj_0_6;
+    k[6] += k_0_6;
+    k[48] += k_0_6;
+    let k_0_7 = c[0] * hj_0_7;
+    k[7] += k_0_7;
+    k[56] += k_0_7;
+    k[9] += hj_1_1;
+    let k_1_2 = hj_1_2;
+    k[10] += k_1_2;
+    k[17] += k_1_2;
+    let k_1_3 = hj_1_3;
+    k[11] += k_1_3;
+    k[25] += k_1_3;
+    let k_1_4 = hj_1_4;
+    k[12] += k_1_4;
+    k[33] += k_1_4;
+    let k_1_5 = hj_1_5;
+    k[13] += k_1_5;
+    k[41] += k_1_5;
+    let k_1_6 = hj_1_6;
+    k[14] += k_1_6;
+    k[49] += k_1_6;
+    let k_1_7 = hj_1_7;
+    k[15] += k_1_7;
+    k[57] += k_1_7;
+    k[18] += c[0] * hj_2_2;
+    let k_2_3 = c[0] * hj_2_3;
+    k[19] += k_2_3;
+    k[26] += k_2_3;
+    let k_2_4 = c[0] * hj_2_4;
+    k[20] += k_2_4;
+    k[34] += k_2_4;
+    let k_2_5 = c[0] * hj_2_5;
+    k[21] += k_2_5;
+    k[42] += k_2_5;
+    let k_2_6 = c[0] * hj_2_6;
+    k[22] += k_2_6;
+    k[50] += k_2_6;
+    let k_2_7 = c[0] * hj_2_7;
+    k[23] += k_2_7;
+    k[58] += k_2_7;
+    k[27] += hj_3_3;
+    let k_3_4 = hj_3_4;
+    k[28] += k_3_4;
+    k[35] += k_3_4;
+    let k_3_5 = hj_3_5;
+    k[29] += k_3_5;
+    k[43] += k_3_5;
+    let k_3_6 = hj_3_6;
+    k[30] += k_3_6;
+    k[51] += k_3_6;
+    let k_3_7 = hj_3_7;
+    k[31] += k_3_7;
+    k[59] += k_3_7;
+    k[36] += -c[0] * hj_0_4;
+    let k_4_5 = -c[0] * hj_0_5;
+    k[37] += k_4_5;
+    k[44] += k_4_5;
+    let k_4_6 = -c[0] * hj_0_6;
+    k[38] += k_4_6;
+    k[52] += k_4_6;
+    let k_4_7 = -c[0] * hj_0_7;
+    k[39] += k_4_7;
+    k[60] += k_4_7;
+    k[45] += hj_4_5;
+    let k_5_6 = hj_4_6;
+    k[46] += k_5_6;
+    k[53] += k_5_6;
+    let k_5_7 = hj_4_7;
+    k[47] += k_5_7;
+    k[61] += k_5_7;
+    k[54] += -c[0] * hj_2_6;
+    let k_6_7 = -c[0] * hj_2_7;
+    k[55] += k_6_7;
+    k[62] += k_6_7;
+    k[63] += hj_5_7;
+}
+/// `nonlinear_residual_prepared_o4` over L elements at once, the strain residual beyond linear without its tangent, small-strain measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o4` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 122, "c must hold 122 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[4];
+    let a_q1 = q[1];
+    let a_q2 = c[0] * q[2] - c[0] * q[6];
+    let a_q3 = q[3];
+    let a_q4 = q[5];
+    let a_q5 = q[7];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
     let a0 = a_q0;
     let a1 = a_q1;
     let a0_a1 = a0 * a1;
@@ -7390,6 +8293,1803 @@ pub fn nonlinear_residual_prepared_o6(c: &[f64], q: &[f64], r: &mut [f64]) {
     let a_q4 = c[0] * q[2] - 4.0 * q[3] - c[0] * q[6] - 2.0 * q[7];
     let a_q5 = -c[0] * q[2] + 3.0 * q[3] + c[0] * q[6] + 3.0 * q[7];
     let mut g = [0.0; 6];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a0_a1 = a0 * a1;
+    let a2 = a_q2;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a4 = a_q4;
+    let a5 = a_q5;
+    let a0_a1_a2_a4 = a0_a1_a2 * a4;
+    let a0_a1_a2_a4_a5 = a0_a1_a2_a4 * a5;
+    let a4_p2 = a4 * a4;
+    let a0_a1_a2_a4_p2 = a0_a1_a2 * a4_p2;
+    let a5_p2 = a5 * a5;
+    let a0_a1_a2_a5_p2 = a0_a1_a2 * a5_p2;
+    let a3 = a_q3;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a0_a1_a3_a4 = a0_a1_a3 * a4;
+    let a0_a1_a3_a5 = a0_a1_a3 * a5;
+    let a0_a1_a4 = a0_a1 * a4;
+    let a0_a1_a4_a5 = a0_a1_a4 * a5;
+    let a0_a1_a4_p2 = a0_a1 * a4_p2;
+    let a0_a1_a5_p2 = a0_a1 * a5_p2;
+    let a1_p2 = a1 * a1;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a0_a1_p2_a4 = a0_a1_p2 * a4;
+    let a0_a1_p2_a4_a5 = a0_a1_p2_a4 * a5;
+    let a0_a1_p2_a4_p2 = a0_a1_p2 * a4_p2;
+    let a0_a1_p2_a5_p2 = a0_a1_p2 * a5_p2;
+    let a0_a2 = a0 * a2;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a0_a2_a3_a4 = a0_a2_a3 * a4;
+    let a0_a2_a3_a5 = a0_a2_a3 * a5;
+    let a0_a2_a4 = a0_a2 * a4;
+    let a0_a2_a4_a5 = a0_a2_a4 * a5;
+    let a0_a2_a4_p2 = a0_a2 * a4_p2;
+    let a0_a2_a5_p2 = a0_a2 * a5_p2;
+    let a2_p2 = a2 * a2;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a0_a2_p2_a4 = a0_a2_p2 * a4;
+    let a0_a2_p2_a4_a5 = a0_a2_p2_a4 * a5;
+    let a0_a2_p2_a4_p2 = a0_a2_p2 * a4_p2;
+    let a0_a2_p2_a5_p2 = a0_a2_p2 * a5_p2;
+    let a0_a3 = a0 * a3;
+    let a0_a3_a4 = a0_a3 * a4;
+    let a0_a3_a4_a5_p2 = a0_a3_a4 * a5_p2;
+    let a0_a3_a4_p2 = a0_a3 * a4_p2;
+    let a0_a3_a4_p2_a5 = a0_a3_a4_p2 * a5;
+    let a4_p3 = a4_p2 * a4;
+    let a0_a3_a4_p3 = a0_a3 * a4_p3;
+    let a0_a3_a5 = a0_a3 * a5;
+    let a5_p3 = a5_p2 * a5;
+    let a0_a3_a5_p3 = a0_a3 * a5_p3;
+    let a3_p2 = a3 * a3;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a0_a3_p2_a4 = a0_a3_p2 * a4;
+    let a0_a3_p2_a4_a5 = a0_a3_p2_a4 * a5;
+    let a0_a3_p2_a4_p2 = a0_a3_p2 * a4_p2;
+    let a0_a3_p2_a5_p2 = a0_a3_p2 * a5_p2;
+    let a0_a4 = a0 * a4;
+    let a0_a4_a5 = a0_a4 * a5;
+    let a0_a4_a5_p3 = a0_a4 * a5_p3;
+    let a0_a4_p2 = a0 * a4_p2;
+    let a0_a4_p2_a5_p2 = a0_a4_p2 * a5_p2;
+    let a0_a4_p3 = a0 * a4_p3;
+    let a0_a4_p3_a5 = a0_a4_p3 * a5;
+    let a4_p4 = a4_p3 * a4;
+    let a0_a4_p4 = a0 * a4_p4;
+    let a0_a5_p2 = a0 * a5_p2;
+    let a5_p4 = a5_p3 * a5;
+    let a0_a5_p4 = a0 * a5_p4;
+    let a0_p2 = a0 * a0;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a1_a4 = a0_p2_a1 * a4;
+    let a0_p2_a1_a4_a5 = a0_p2_a1_a4 * a5;
+    let a0_p2_a1_a4_p2 = a0_p2_a1 * a4_p2;
+    let a0_p2_a1_a5_p2 = a0_p2_a1 * a5_p2;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a0_p2_a2_a4 = a0_p2_a2 * a4;
+    let a0_p2_a2_a4_a5 = a0_p2_a2_a4 * a5;
+    let a0_p2_a2_a4_p2 = a0_p2_a2 * a4_p2;
+    let a0_p2_a2_a5_p2 = a0_p2_a2 * a5_p2;
+    let a0_p2_a4 = a0_p2 * a4;
+    let a0_p2_a4_a5 = a0_p2_a4 * a5;
+    let a0_p2_a4_p2 = a0_p2 * a4_p2;
+    let a0_p2_a5_p2 = a0_p2 * a5_p2;
+    let a0_p3 = a0_p2 * a0;
+    let a0_p3_a4 = a0_p3 * a4;
+    let a0_p3_a4_a5 = a0_p3_a4 * a5;
+    let a0_p3_a4_p2 = a0_p3 * a4_p2;
+    let a0_p3_a5_p2 = a0_p3 * a5_p2;
+    let a1_a2 = a1 * a2;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_a2_a3_a4 = a1_a2_a3 * a4;
+    let a1_a2_a3_a5 = a1_a2_a3 * a5;
+    let a1_a2_a4 = a1_a2 * a4;
+    let a1_a2_a4_a5 = a1_a2_a4 * a5;
+    let a1_a2_a4_p2 = a1_a2 * a4_p2;
+    let a1_a2_a5_p2 = a1_a2 * a5_p2;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a2_p2_a4 = a1_a2_p2 * a4;
+    let a1_a2_p2_a4_a5 = a1_a2_p2_a4 * a5;
+    let a1_a2_p2_a4_p2 = a1_a2_p2 * a4_p2;
+    let a1_a2_p2_a5_p2 = a1_a2_p2 * a5_p2;
+    let a1_a3 = a1 * a3;
+    let a1_a3_a4 = a1_a3 * a4;
+    let a1_a3_a4_a5_p2 = a1_a3_a4 * a5_p2;
+    let a1_a3_a4_p2 = a1_a3 * a4_p2;
+    let a1_a3_a4_p2_a5 = a1_a3_a4_p2 * a5;
+    let a1_a3_a4_p3 = a1_a3 * a4_p3;
+    let a1_a3_a5 = a1_a3 * a5;
+    let a1_a3_a5_p3 = a1_a3 * a5_p3;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_a3_p2_a4 = a1_a3_p2 * a4;
+    let a1_a3_p2_a4_a5 = a1_a3_p2_a4 * a5;
+    let a1_a3_p2_a4_p2 = a1_a3_p2 * a4_p2;
+    let a1_a3_p2_a5_p2 = a1_a3_p2 * a5_p2;
+    let a1_a4 = a1 * a4;
+    let a1_a4_a5 = a1_a4 * a5;
+    let a1_a4_a5_p3 = a1_a4 * a5_p3;
+    let a1_a4_p2 = a1 * a4_p2;
+    let a1_a4_p2_a5_p2 = a1_a4_p2 * a5_p2;
+    let a1_a4_p3 = a1 * a4_p3;
+    let a1_a4_p3_a5 = a1_a4_p3 * a5;
+    let a1_a4_p4 = a1 * a4_p4;
+    let a1_a5_p2 = a1 * a5_p2;
+    let a1_a5_p4 = a1 * a5_p4;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p2_a2_a4 = a1_p2_a2 * a4;
+    let a1_p2_a2_a4_a5 = a1_p2_a2_a4 * a5;
+    let a1_p2_a2_a4_p2 = a1_p2_a2 * a4_p2;
+    let a1_p2_a2_a5_p2 = a1_p2_a2 * a5_p2;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a1_p2_a3_a4 = a1_p2_a3 * a4;
+    let a1_p2_a3_a5 = a1_p2_a3 * a5;
+    let a1_p2_a4 = a1_p2 * a4;
+    let a1_p2_a4_a5 = a1_p2_a4 * a5;
+    let a1_p2_a4_p2 = a1_p2 * a4_p2;
+    let a1_p2_a5_p2 = a1_p2 * a5_p2;
+    let a1_p3 = a1_p2 * a1;
+    let a1_p3_a4 = a1_p3 * a4;
+    let a1_p3_a4_a5 = a1_p3_a4 * a5;
+    let a1_p3_a4_p2 = a1_p3 * a4_p2;
+    let a1_p3_a5_p2 = a1_p3 * a5_p2;
+    let a2_a3 = a2 * a3;
+    let a2_a3_a4 = a2_a3 * a4;
+    let a2_a3_a4_a5_p2 = a2_a3_a4 * a5_p2;
+    let a2_a3_a4_p2 = a2_a3 * a4_p2;
+    let a2_a3_a4_p2_a5 = a2_a3_a4_p2 * a5;
+    let a2_a3_a4_p3 = a2_a3 * a4_p3;
+    let a2_a3_a5 = a2_a3 * a5;
+    let a2_a3_a5_p3 = a2_a3 * a5_p3;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_a3_p2_a4 = a2_a3_p2 * a4;
+    let a2_a3_p2_a4_a5 = a2_a3_p2_a4 * a5;
+    let a2_a3_p2_a4_p2 = a2_a3_p2 * a4_p2;
+    let a2_a3_p2_a5_p2 = a2_a3_p2 * a5_p2;
+    let a2_a4 = a2 * a4;
+    let a2_a4_a5 = a2_a4 * a5;
+    let a2_a4_a5_p3 = a2_a4 * a5_p3;
+    let a2_a4_p2 = a2 * a4_p2;
+    let a2_a4_p2_a5_p2 = a2_a4_p2 * a5_p2;
+    let a2_a4_p3 = a2 * a4_p3;
+    let a2_a4_p3_a5 = a2_a4_p3 * a5;
+    let a2_a4_p4 = a2 * a4_p4;
+    let a2_a5_p2 = a2 * a5_p2;
+    let a2_a5_p4 = a2 * a5_p4;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a2_p2_a3_a4 = a2_p2_a3 * a4;
+    let a2_p2_a3_a5 = a2_p2_a3 * a5;
+    let a2_p2_a4 = a2_p2 * a4;
+    let a2_p2_a4_a5 = a2_p2_a4 * a5;
+    let a2_p2_a4_p2 = a2_p2 * a4_p2;
+    let a2_p2_a5_p2 = a2_p2 * a5_p2;
+    let a2_p3 = a2_p2 * a2;
+    let a2_p3_a4 = a2_p3 * a4;
+    let a2_p3_a4_a5 = a2_p3_a4 * a5;
+    let a2_p3_a4_p2 = a2_p3 * a4_p2;
+    let a2_p3_a5_p2 = a2_p3 * a5_p2;
+    let a3_a4 = a3 * a4;
+    let a3_a4_a5_p2 = a3_a4 * a5_p2;
+    let a3_a4_p2 = a3 * a4_p2;
+    let a3_a4_p2_a5 = a3_a4_p2 * a5;
+    let a3_a4_p3 = a3 * a4_p3;
+    let a3_a5 = a3 * a5;
+    let a3_a5_p3 = a3 * a5_p3;
+    let a3_p2_a4 = a3_p2 * a4;
+    let a3_p2_a4_a5 = a3_p2_a4 * a5;
+    let a3_p2_a4_p2 = a3_p2 * a4_p2;
+    let a3_p2_a5_p2 = a3_p2 * a5_p2;
+    let a4_a5 = a4 * a5;
+    let a4_a5_p3 = a4 * a5_p3;
+    let a4_p2_a5_p2 = a4_p2 * a5_p2;
+    let a4_p3_a5 = a4_p3 * a5;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a0_p2_a3_a4 = a0_p2_a3 * a4;
+    let a0_p2_a3_a5 = a0_p2_a3 * a5;
+    let a3_p3 = a3_p2 * a3;
+    let a3_p3_a4 = a3_p3 * a4;
+    let a3_p3_a5 = a3_p3 * a5;
+    let a0_a1_a2_a5 = a0_a1_a2 * a5;
+    let a0_a1_a3_a4_a5 = a0_a1_a3_a4 * a5;
+    let a0_a1_a3_a4_p2 = a0_a1_a3 * a4_p2;
+    let a0_a1_a3_a5_p2 = a0_a1_a3 * a5_p2;
+    let a0_a1_a4_a5_p2 = a0_a1_a4 * a5_p2;
+    let a0_a1_a4_p2_a5 = a0_a1_a4_p2 * a5;
+    let a0_a1_a4_p3 = a0_a1 * a4_p3;
+    let a0_a1_a5 = a0_a1 * a5;
+    let a0_a1_a5_p3 = a0_a1 * a5_p3;
+    let a0_a1_p2_a5 = a0_a1_p2 * a5;
+    let a0_a2_a3_a4_a5 = a0_a2_a3_a4 * a5;
+    let a0_a2_a3_a4_p2 = a0_a2_a3 * a4_p2;
+    let a0_a2_a3_a5_p2 = a0_a2_a3 * a5_p2;
+    let a0_a2_a4_a5_p2 = a0_a2_a4 * a5_p2;
+    let a0_a2_a4_p2_a5 = a0_a2_a4_p2 * a5;
+    let a0_a2_a4_p3 = a0_a2 * a4_p3;
+    let a0_a2_a5 = a0_a2 * a5;
+    let a0_a2_a5_p3 = a0_a2 * a5_p3;
+    let a0_a2_p2_a5 = a0_a2_p2 * a5;
+    let a0_a3_a4_a5 = a0_a3_a4 * a5;
+    let a0_a3_a5_p2 = a0_a3 * a5_p2;
+    let a0_a4_a5_p2 = a0_a4 * a5_p2;
+    let a0_a4_p2_a5 = a0_a4_p2 * a5;
+    let a0_a5 = a0 * a5;
+    let a0_a5_p3 = a0 * a5_p3;
+    let a0_p2_a1_a5 = a0_p2_a1 * a5;
+    let a0_p2_a2_a5 = a0_p2_a2 * a5;
+    let a0_p2_a3_a4_a5 = a0_p2_a3_a4 * a5;
+    let a0_p2_a3_a4_p2 = a0_p2_a3 * a4_p2;
+    let a0_p2_a3_a5_p2 = a0_p2_a3 * a5_p2;
+    let a0_p2_a4_a5_p2 = a0_p2_a4 * a5_p2;
+    let a0_p2_a4_p2_a5 = a0_p2_a4_p2 * a5;
+    let a0_p2_a4_p3 = a0_p2 * a4_p3;
+    let a0_p2_a5 = a0_p2 * a5;
+    let a0_p2_a5_p3 = a0_p2 * a5_p3;
+    let a1_a2_a3_a4_a5 = a1_a2_a3_a4 * a5;
+    let a1_a2_a3_a4_p2 = a1_a2_a3 * a4_p2;
+    let a1_a2_a3_a5_p2 = a1_a2_a3 * a5_p2;
+    let a1_a2_a4_a5_p2 = a1_a2_a4 * a5_p2;
+    let a1_a2_a4_p2_a5 = a1_a2_a4_p2 * a5;
+    let a1_a2_a4_p3 = a1_a2 * a4_p3;
+    let a1_a2_a5 = a1_a2 * a5;
+    let a1_a2_a5_p3 = a1_a2 * a5_p3;
+    let a1_a2_p2_a5 = a1_a2_p2 * a5;
+    let a1_a3_a4_a5 = a1_a3_a4 * a5;
+    let a1_a3_a5_p2 = a1_a3 * a5_p2;
+    let a1_a3_p2_a5 = a1_a3_p2 * a5;
+    let a1_a4_a5_p2 = a1_a4 * a5_p2;
+    let a1_a4_p2_a5 = a1_a4_p2 * a5;
+    let a1_a5 = a1 * a5;
+    let a1_a5_p3 = a1 * a5_p3;
+    let a1_p2_a2_a5 = a1_p2_a2 * a5;
+    let a1_p2_a3_a4_a5 = a1_p2_a3_a4 * a5;
+    let a1_p2_a3_a4_p2 = a1_p2_a3 * a4_p2;
+    let a1_p2_a3_a5_p2 = a1_p2_a3 * a5_p2;
+    let a1_p2_a4_a5_p2 = a1_p2_a4 * a5_p2;
+    let a1_p2_a4_p2_a5 = a1_p2_a4_p2 * a5;
+    let a1_p2_a4_p3 = a1_p2 * a4_p3;
+    let a1_p2_a5 = a1_p2 * a5;
+    let a1_p2_a5_p3 = a1_p2 * a5_p3;
+    let a1_p3_a5 = a1_p3 * a5;
+    let a2_a3_a4_a5 = a2_a3_a4 * a5;
+    let a2_a3_a5_p2 = a2_a3 * a5_p2;
+    let a2_a3_p2_a5 = a2_a3_p2 * a5;
+    let a2_a4_a5_p2 = a2_a4 * a5_p2;
+    let a2_a4_p2_a5 = a2_a4_p2 * a5;
+    let a2_a5 = a2 * a5;
+    let a2_a5_p3 = a2 * a5_p3;
+    let a2_p2_a3_a4_a5 = a2_p2_a3_a4 * a5;
+    let a2_p2_a3_a4_p2 = a2_p2_a3 * a4_p2;
+    let a2_p2_a3_a5_p2 = a2_p2_a3 * a5_p2;
+    let a2_p2_a4_a5_p2 = a2_p2_a4 * a5_p2;
+    let a2_p2_a4_p2_a5 = a2_p2_a4_p2 * a5;
+    let a2_p2_a4_p3 = a2_p2 * a4_p3;
+    let a2_p2_a5 = a2_p2 * a5;
+    let a2_p2_a5_p3 = a2_p2 * a5_p3;
+    let a2_p3_a5 = a2_p3 * a5;
+    let a3_a4_a5 = a3_a4 * a5;
+    let a3_a4_a5_p3 = a3_a4 * a5_p3;
+    let a3_a4_p2_a5_p2 = a3_a4_p2 * a5_p2;
+    let a3_a4_p3_a5 = a3_a4_p3 * a5;
+    let a3_a4_p4 = a3 * a4_p4;
+    let a3_a5_p2 = a3 * a5_p2;
+    let a3_a5_p4 = a3 * a5_p4;
+    let a3_p2_a4_a5_p2 = a3_p2_a4 * a5_p2;
+    let a3_p2_a4_p2_a5 = a3_p2_a4_p2 * a5;
+    let a3_p2_a4_p3 = a3_p2 * a4_p3;
+    let a3_p2_a5 = a3_p2 * a5;
+    let a3_p2_a5_p3 = a3_p2 * a5_p3;
+    let a3_p3_a4_a5 = a3_p3_a4 * a5;
+    let a3_p3_a4_p2 = a3_p3 * a4_p2;
+    let a3_p3_a5_p2 = a3_p3 * a5_p2;
+    let a4_a5_p2 = a4 * a5_p2;
+    let a4_a5_p4 = a4 * a5_p4;
+    let a4_p2_a5 = a4_p2 * a5;
+    let a4_p2_a5_p3 = a4_p2 * a5_p3;
+    let a4_p3_a5_p2 = a4_p3 * a5_p2;
+    let a4_p4_a5 = a4_p4 * a5;
+    let a4_p5 = a4_p4 * a4;
+    let a5_p5 = a5_p4 * a5;
+    let a0_a1_a2_a3 = a0_a1_a2 * a3;
+    let a0_a1_a2_p2 = a0_a1 * a2_p2;
+    let a0_a1_a2_p2_a4 = a0_a1_a2_p2 * a4;
+    let a0_a1_a2_p2_a5 = a0_a1_a2_p2 * a5;
+    let a0_a1_a3_p2 = a0_a1 * a3_p2;
+    let a0_a1_a3_p2_a4 = a0_a1_a3_p2 * a4;
+    let a0_a1_a3_p2_a5 = a0_a1_a3_p2 * a5;
+    let a0_a1_p2_a2 = a0_a1_p2 * a2;
+    let a0_a1_p2_a2_a4 = a0_a1_p2_a2 * a4;
+    let a0_a1_p2_a2_a5 = a0_a1_p2_a2 * a5;
+    let a0_a1_p2_a3 = a0_a1_p2 * a3;
+    let a0_a1_p3 = a0 * a1_p3;
+    let a0_a1_p3_a4 = a0_a1_p3 * a4;
+    let a0_a1_p3_a5 = a0_a1_p3 * a5;
+    let a0_a2_a3_p2 = a0_a2 * a3_p2;
+    let a0_a2_a3_p2_a4 = a0_a2_a3_p2 * a4;
+    let a0_a2_a3_p2_a5 = a0_a2_a3_p2 * a5;
+    let a0_a2_p2_a3 = a0_a2_p2 * a3;
+    let a0_a2_p3 = a0 * a2_p3;
+    let a0_a2_p3_a4 = a0_a2_p3 * a4;
+    let a0_a2_p3_a5 = a0_a2_p3 * a5;
+    let a0_a3_p2_a5 = a0_a3_p2 * a5;
+    let a0_p2_a1_a2 = a0_p2_a1 * a2;
+    let a0_p2_a1_a2_a4 = a0_p2_a1_a2 * a4;
+    let a0_p2_a1_a2_a5 = a0_p2_a1_a2 * a5;
+    let a0_p2_a1_a3 = a0_p2_a1 * a3;
+    let a0_p2_a1_p2 = a0_p2 * a1_p2;
+    let a0_p2_a1_p2_a4 = a0_p2_a1_p2 * a4;
+    let a0_p2_a1_p2_a5 = a0_p2_a1_p2 * a5;
+    let a0_p2_a2_a3 = a0_p2_a2 * a3;
+    let a0_p2_a2_p2 = a0_p2 * a2_p2;
+    let a0_p2_a2_p2_a4 = a0_p2_a2_p2 * a4;
+    let a0_p2_a2_p2_a5 = a0_p2_a2_p2 * a5;
+    let a0_p2_a3_p2 = a0_p2 * a3_p2;
+    let a0_p2_a3_p2_a4 = a0_p2_a3_p2 * a4;
+    let a0_p2_a3_p2_a5 = a0_p2_a3_p2 * a5;
+    let a0_p3_a1 = a0_p3 * a1;
+    let a0_p3_a1_a4 = a0_p3_a1 * a4;
+    let a0_p3_a1_a5 = a0_p3_a1 * a5;
+    let a0_p3_a2 = a0_p3 * a2;
+    let a0_p3_a2_a4 = a0_p3_a2 * a4;
+    let a0_p3_a2_a5 = a0_p3_a2 * a5;
+    let a0_p3_a5 = a0_p3 * a5;
+    let a0_p4 = a0_p3 * a0;
+    let a0_p4_a4 = a0_p4 * a4;
+    let a0_p4_a5 = a0_p4 * a5;
+    let a1_a2_a3_p2 = a1_a2 * a3_p2;
+    let a1_a2_a3_p2_a4 = a1_a2_a3_p2 * a4;
+    let a1_a2_a3_p2_a5 = a1_a2_a3_p2 * a5;
+    let a1_a2_p2_a3 = a1_a2_p2 * a3;
+    let a1_a2_p3 = a1 * a2_p3;
+    let a1_a2_p3_a4 = a1_a2_p3 * a4;
+    let a1_a2_p3_a5 = a1_a2_p3 * a5;
+    let a1_a3_p3 = a1 * a3_p3;
+    let a1_p2_a2_a3 = a1_p2_a2 * a3;
+    let a1_p2_a2_p2 = a1_p2 * a2_p2;
+    let a1_p2_a2_p2_a4 = a1_p2_a2_p2 * a4;
+    let a1_p2_a2_p2_a5 = a1_p2_a2_p2 * a5;
+    let a1_p2_a3_p2 = a1_p2 * a3_p2;
+    let a1_p2_a3_p2_a4 = a1_p2_a3_p2 * a4;
+    let a1_p2_a3_p2_a5 = a1_p2_a3_p2 * a5;
+    let a1_p3_a2 = a1_p3 * a2;
+    let a1_p3_a2_a4 = a1_p3_a2 * a4;
+    let a1_p3_a2_a5 = a1_p3_a2 * a5;
+    let a1_p3_a3 = a1_p3 * a3;
+    let a1_p4 = a1_p3 * a1;
+    let a1_p4_a4 = a1_p4 * a4;
+    let a1_p4_a5 = a1_p4 * a5;
+    let a2_a3_p3 = a2 * a3_p3;
+    let a2_p2_a3_p2 = a2_p2 * a3_p2;
+    let a2_p2_a3_p2_a4 = a2_p2_a3_p2 * a4;
+    let a2_p2_a3_p2_a5 = a2_p2_a3_p2 * a5;
+    let a2_p3_a3 = a2_p3 * a3;
+    let a2_p4 = a2_p3 * a2;
+    let a2_p4_a4 = a2_p4 * a4;
+    let a2_p4_a5 = a2_p4 * a5;
+    let a3_p4 = a3_p3 * a3;
+    let a3_p4_a4 = a3_p4 * a4;
+    let a3_p4_a5 = a3_p4 * a5;
+    let sum_1 = c[1] * a0_a1 + c[2] * a0_a1_a2 + c[260] * a0_a1_a2_a4_a5
+        + c[94] * a0_a1_a2_a4_p2 + c[264] * a0_a1_a2_a5_p2 + c[96] * a0_a1_a3_a4
+        + c[96] * a0_a1_a3_a5 + c[265] * a0_a1_a4_a5 + c[163] * a0_a1_a4_p2
+        + c[266] * a0_a1_a5_p2 + c[3] * a0_a1_p2 + c[267] * a0_a1_p2_a4_a5
+        + c[96] * a0_a1_p2_a4_p2 + c[231] * a0_a1_p2_a5_p2 + c[268] * a0_a2
+        + c[96] * a0_a2_a3_a4 + c[176] * a0_a2_a3_a5 + c[269] * a0_a2_a4_a5
+        + c[270] * a0_a2_a4_p2 + c[271] * a0_a2_a5_p2 + c[5] * a0_a2_p2
+        + c[163] * a0_a2_p2_a4_a5 + c[118] * a0_a2_p2_a4_p2 + c[272] * a0_a2_p2_a5_p2;
+    let sum_2 = c[3] * a0_a3_a4 + c[264] * a0_a3_a4_a5_p2 + c[273] * a0_a3_a4_p2_a5
+        + c[96] * a0_a3_a4_p3 + c[20] * a0_a3_a5 + c[117] * a0_a3_a5_p3 + c[3] * a0_a3_p2
+        + c[163] * a0_a3_p2_a4_a5 + c[96] * a0_a3_p2_a4_p2 + c[176] * a0_a3_p2_a5_p2
+        + c[82] * a0_a4_a5 + c[163] * a0_a4_a5_p3 + c[8] * a0_a4_p2
+        + c[274] * a0_a4_p2_a5_p2 + c[94] * a0_a4_p3_a5 + c[101] * a0_a4_p4
+        + c[10] * a0_a5_p2 + c[225] * a0_a5_p4 + c[1] * a0_p2 + c[2] * a0_p2_a1
+        + c[264] * a0_p2_a1_a4_a5 + c[94] * a0_p2_a1_a4_p2 + c[267] * a0_p2_a1_a5_p2
+        + c[3] * a0_p2_a2;
+    let sum_3 = c[267] * a0_p2_a2_a4_a5 + c[96] * a0_p2_a2_a4_p2
+        + c[231] * a0_p2_a2_a5_p2 + c[267] * a0_p2_a4_a5 + c[94] * a0_p2_a4_p2
+        + c[163] * a0_p2_a5_p2 + c[3] * a0_p3 + c[163] * a0_p3_a4_a5
+        + c[96] * a0_p3_a4_p2 + c[176] * a0_p3_a5_p2 + c[2] * a1_a2 + c[96] * a1_a2_a3_a4
+        + c[94] * a1_a2_a3_a5 + c[275] * a1_a2_a4_a5 + c[94] * a1_a2_a4_p2
+        + c[267] * a1_a2_a5_p2 + c[6] * a1_a2_p2 + c[272] * a1_a2_p2_a4_a5
+        + c[99] * a1_a2_p2_a4_p2 + c[94] * a1_a2_p2_a5_p2 + c[276] * a1_a3_a4
+        + c[271] * a1_a3_a4_a5_p2 + c[277] * a1_a3_a4_p2_a5 + c[143] * a1_a3_a4_p3;
+    let sum_4 = c[278] * a1_a3_a5 + c[176] * a1_a3_a5_p3 + c[6] * a1_a3_p2
+        + c[176] * a1_a3_p2_a4_a5 + c[99] * a1_a3_p2_a4_p2 + c[96] * a1_a3_p2_a5_p2
+        + c[279] * a1_a4_a5 + c[272] * a1_a4_a5_p3 + c[27] * a1_a4_p2
+        + c[280] * a1_a4_p2_a5_p2 + c[171] * a1_a4_p3_a5 + c[97] * a1_a4_p4
+        + c[281] * a1_a5_p2 + c[99] * a1_a5_p4 + c[3] * a1_p2 + c[5] * a1_p2_a2
+        + c[163] * a1_p2_a2_a4_a5 + c[118] * a1_p2_a2_a4_p2 + c[272] * a1_p2_a2_a5_p2
+        + c[99] * a1_p2_a3_a4 + c[143] * a1_p2_a3_a5 + c[282] * a1_p2_a4_a5
+        + c[113] * a1_p2_a4_p2 + c[117] * a1_p2_a5_p2;
+    let sum_5 = c[27] * a1_p3 + c[104] * a1_p3_a4_a5 + c[97] * a1_p3_a4_p2
+        + c[143] * a1_p3_a5_p2 + c[278] * a2_a3_a4 + c[283] * a2_a3_a4_a5_p2
+        + c[163] * a2_a3_a4_p2_a5 + c[99] * a2_a3_a4_p3 + c[284] * a2_a3_a5
+        + c[285] * a2_a3_a5_p3 + c[7] * a2_a3_p2 + c[96] * a2_a3_p2_a4_a5
+        + c[101] * a2_a3_p2_a4_p2 + c[104] * a2_a3_p2_a5_p2 + c[286] * a2_a4_a5
+        + c[94] * a2_a4_a5_p3 + c[287] * a2_a4_p2 + c[288] * a2_a4_p2_a5_p2
+        + c[96] * a2_a4_p3_a5 + c[112] * a2_a4_p4 + c[34] * a2_a5_p2 + c[157] * a2_a5_p4
+        + c[5] * a2_p2 + c[99] * a2_p2_a3_a4;
+    let sum_6 = c[104] * a2_p2_a3_a5 + c[163] * a2_p2_a4_a5 + c[128] * a2_p2_a4_p2
+        + c[136] * a2_p2_a5_p2 + c[34] * a2_p3 + c[99] * a2_p3_a4_a5
+        + c[237] * a2_p3_a4_p2 + c[157] * a2_p3_a5_p2 + c[3] * a3_a4
+        + c[163] * a3_a4_a5_p2 + c[270] * a3_a4_p2_a5 + c[99] * a3_a4_p3 + c[20] * a3_a5
+        + c[104] * a3_a5_p3 + c[3] * a3_p2 + c[96] * a3_p2_a4_a5 + c[99] * a3_p2_a4_p2
+        + c[143] * a3_p2_a5_p2 + c[82] * a4_a5 + c[96] * a4_a5_p3 + c[8] * a4_p2
+        + c[166] * a4_p2_a5_p2 + c[95] * a4_p3_a5 + c[111] * a4_p4;
+    let sum_7 = c[10] * a5_p2 + c[120] * a5_p4;
+    g[0] = sum_1 + sum_2 + sum_3 + sum_4 + sum_5 + sum_6 + sum_7;
+    let sum_8 = c[268] * a0_a1 + c[289] * a0_a1_a2 + c[264] * a0_a1_a2_a4_a5
+        + c[171] * a0_a1_a2_a4_p2 + c[290] * a0_a1_a2_a5_p2 + c[96] * a0_a1_a3_a4
+        + c[176] * a0_a1_a3_a5 + c[269] * a0_a1_a4_a5 + c[270] * a0_a1_a4_p2
+        + c[271] * a0_a1_a5_p2 + c[4] * a0_a1_p2 + c[231] * a0_a1_p2_a4_a5
+        + c[95] * a0_a1_p2_a4_p2 + c[163] * a0_a1_p2_a5_p2 + c[2] * a0_a2
+        + c[96] * a0_a2_a3_a4 + c[94] * a0_a2_a3_a5 + c[275] * a0_a2_a4_a5
+        + c[94] * a0_a2_a4_p2 + c[267] * a0_a2_a5_p2 + c[6] * a0_a2_p2
+        + c[272] * a0_a2_p2_a4_a5 + c[99] * a0_a2_p2_a4_p2 + c[94] * a0_a2_p2_a5_p2;
+    let sum_9 = c[276] * a0_a3_a4 + c[271] * a0_a3_a4_a5_p2 + c[277] * a0_a3_a4_p2_a5
+        + c[143] * a0_a3_a4_p3 + c[278] * a0_a3_a5 + c[176] * a0_a3_a5_p3
+        + c[6] * a0_a3_p2 + c[176] * a0_a3_p2_a4_a5 + c[99] * a0_a3_p2_a4_p2
+        + c[96] * a0_a3_p2_a5_p2 + c[279] * a0_a4_a5 + c[272] * a0_a4_a5_p3
+        + c[27] * a0_a4_p2 + c[280] * a0_a4_p2_a5_p2 + c[171] * a0_a4_p3_a5
+        + c[97] * a0_a4_p4 + c[281] * a0_a5_p2 + c[99] * a0_a5_p4 + c[2] * a0_p2
+        + c[3] * a0_p2_a1 + c[267] * a0_p2_a1_a4_a5 + c[96] * a0_p2_a1_a4_p2
+        + c[231] * a0_p2_a1_a5_p2 + c[4] * a0_p2_a2;
+    let sum_10 = c[231] * a0_p2_a2_a4_a5 + c[95] * a0_p2_a2_a4_p2
+        + c[163] * a0_p2_a2_a5_p2 + c[99] * a0_p2_a3_a4 + c[99] * a0_p2_a3_a5
+        + c[277] * a0_p2_a4_a5 + c[96] * a0_p2_a4_p2 + c[116] * a0_p2_a5_p2
+        + c[6] * a0_p3 + c[176] * a0_p3_a4_a5 + c[99] * a0_p3_a4_p2 + c[96] * a0_p3_a5_p2
+        + c[289] * a1_a2 + c[96] * a1_a2_a3_a4 + c[117] * a1_a2_a3_a5
+        + c[264] * a1_a2_a4_a5 + c[291] * a1_a2_a4_p2 + c[292] * a1_a2_a5_p2
+        + c[15] * a1_a2_p2 + c[94] * a1_a2_p2_a4_a5 + c[140] * a1_a2_p2_a4_p2
+        + c[176] * a1_a2_p2_a5_p2 + c[293] * a1_a3_a4 + c[283] * a1_a3_a4_a5_p2;
+    let sum_11 = c[163] * a1_a3_a4_p2_a5 + c[99] * a1_a3_a4_p3 + c[294] * a1_a3_a5
+        + c[285] * a1_a3_a5_p3 + c[295] * a1_a3_p2 + c[96] * a1_a3_p2_a4_a5
+        + c[101] * a1_a3_p2_a4_p2 + c[104] * a1_a3_p2_a5_p2 + c[295] * a1_a4_a5
+        + c[94] * a1_a4_a5_p3 + c[296] * a1_a4_p2 + c[288] * a1_a4_p2_a5_p2
+        + c[96] * a1_a4_p3_a5 + c[112] * a1_a4_p4 + c[297] * a1_a5_p2 + c[157] * a1_a5_p4
+        + c[4] * a1_p2 + c[6] * a1_p2_a2 + c[272] * a1_p2_a2_a4_a5
+        + c[99] * a1_p2_a2_a4_p2 + c[94] * a1_p2_a2_a5_p2 + c[99] * a1_p2_a3_a4
+        + c[95] * a1_p2_a3_a5 + c[298] * a1_p2_a4_a5;
+    let sum_12 = c[95] * a1_p2_a4_p2 + c[94] * a1_p2_a5_p2 + c[21] * a1_p3
+        + c[143] * a1_p3_a4_a5 + c[112] * a1_p3_a4_p2 + c[225] * a1_p3_a5_p2
+        + c[299] * a2_a3_a4 + c[300] * a2_a3_a4_a5_p2 + c[270] * a2_a3_a4_p2_a5
+        + c[107] * a2_a3_a4_p3 + c[301] * a2_a3_a5 + c[96] * a2_a3_a5_p3
+        + c[302] * a2_a3_p2 + c[104] * a2_a3_p2_a4_a5 + c[97] * a2_a3_p2_a4_p2
+        + c[143] * a2_a3_p2_a5_p2 + c[303] * a2_a4_a5 + c[176] * a2_a4_a5_p3
+        + c[304] * a2_a4_p2 + c[305] * a2_a4_p2_a5_p2 + c[172] * a2_a4_p3_a5
+        + c[111] * a2_a4_p4 + c[306] * a2_a5_p2 + c[107] * a2_a5_p4;
+    let sum_13 = c[6] * a2_p2 + c[99] * a2_p2_a3_a4 + c[113] * a2_p2_a3_a5
+        + c[307] * a2_p2_a4_a5 + c[143] * a2_p2_a4_p2 + c[131] * a2_p2_a5_p2
+        + c[50] * a2_p3 + c[157] * a2_p3_a4_a5 + c[110] * a2_p3_a4_p2
+        + c[107] * a2_p3_a5_p2 + c[308] * a3_a4 + c[309] * a3_a4_a5_p2
+        + c[310] * a3_a4_p2_a5 + c[113] * a3_a4_p3 + c[311] * a3_a5 + c[159] * a3_a5_p3
+        + c[6] * a3_p2 + c[280] * a3_p2_a4_a5 + c[96] * a3_p2_a4_p2 + c[98] * a3_p2_a5_p2
+        + c[99] * a3_p3_a4 + c[99] * a3_p3_a5 + c[312] * a4_a5 + c[313] * a4_a5_p3;
+    let sum_14 = c[9] * a4_p2 + c[167] * a4_p2_a5_p2 + c[314] * a4_p3_a5 + c[97] * a4_p4
+        + c[14] * a5_p2 + c[105] * a5_p4;
+    g[1] = sum_8 + sum_9 + sum_10 + sum_11 + sum_12 + sum_13 + sum_14;
+    let sum_15 = c[2] * a0_a1 + c[3] * a0_a1_a2 + c[290] * a0_a1_a2_a4_a5
+        + c[96] * a0_a1_a2_a4_p2 + c[267] * a0_a1_a2_a5_p2 + c[96] * a0_a1_a3_a4
+        + c[94] * a0_a1_a3_a5 + c[275] * a0_a1_a4_a5 + c[94] * a0_a1_a4_p2
+        + c[267] * a0_a1_a5_p2 + c[5] * a0_a1_p2 + c[163] * a0_a1_p2_a4_a5
+        + c[118] * a0_a1_p2_a4_p2 + c[272] * a0_a1_p2_a5_p2 + c[289] * a0_a2
+        + c[96] * a0_a2_a3_a4 + c[117] * a0_a2_a3_a5 + c[264] * a0_a2_a4_a5
+        + c[291] * a0_a2_a4_p2 + c[292] * a0_a2_a5_p2 + c[15] * a0_a2_p2
+        + c[94] * a0_a2_p2_a4_a5 + c[140] * a0_a2_p2_a4_p2 + c[176] * a0_a2_p2_a5_p2;
+    let sum_16 = c[278] * a0_a3_a4 + c[283] * a0_a3_a4_a5_p2 + c[163] * a0_a3_a4_p2_a5
+        + c[99] * a0_a3_a4_p3 + c[284] * a0_a3_a5 + c[285] * a0_a3_a5_p3
+        + c[7] * a0_a3_p2 + c[96] * a0_a3_p2_a4_a5 + c[101] * a0_a3_p2_a4_p2
+        + c[104] * a0_a3_p2_a5_p2 + c[286] * a0_a4_a5 + c[94] * a0_a4_a5_p3
+        + c[287] * a0_a4_p2 + c[288] * a0_a4_p2_a5_p2 + c[96] * a0_a4_p3_a5
+        + c[112] * a0_a4_p4 + c[34] * a0_a5_p2 + c[157] * a0_a5_p4 + c[3] * a0_p2
+        + c[4] * a0_p2_a1 + c[231] * a0_p2_a1_a4_a5 + c[95] * a0_p2_a1_a4_p2
+        + c[163] * a0_p2_a1_a5_p2 + c[5] * a0_p2_a2;
+    let sum_17 = c[163] * a0_p2_a2_a4_a5 + c[118] * a0_p2_a2_a4_p2
+        + c[272] * a0_p2_a2_a5_p2 + c[99] * a0_p2_a3_a4 + c[143] * a0_p2_a3_a5
+        + c[282] * a0_p2_a4_a5 + c[113] * a0_p2_a4_p2 + c[117] * a0_p2_a5_p2
+        + c[7] * a0_p3 + c[96] * a0_p3_a4_a5 + c[101] * a0_p3_a4_p2
+        + c[104] * a0_p3_a5_p2 + c[3] * a1_a2 + c[96] * a1_a2_a3_a4
+        + c[270] * a1_a2_a3_a5 + c[315] * a1_a2_a4_a5 + c[176] * a1_a2_a4_p2
+        + c[310] * a1_a2_a5_p2 + c[316] * a1_a2_p2 + c[176] * a1_a2_p2_a4_a5
+        + c[105] * a1_a2_p2_a4_p2 + c[171] * a1_a2_p2_a5_p2 + c[299] * a1_a3_a4
+        + c[300] * a1_a3_a4_a5_p2;
+    let sum_18 = c[270] * a1_a3_a4_p2_a5 + c[107] * a1_a3_a4_p3 + c[301] * a1_a3_a5
+        + c[96] * a1_a3_a5_p3 + c[302] * a1_a3_p2 + c[104] * a1_a3_p2_a4_a5
+        + c[97] * a1_a3_p2_a4_p2 + c[143] * a1_a3_p2_a5_p2 + c[303] * a1_a4_a5
+        + c[176] * a1_a4_a5_p3 + c[304] * a1_a4_p2 + c[305] * a1_a4_p2_a5_p2
+        + c[172] * a1_a4_p3_a5 + c[111] * a1_a4_p4 + c[306] * a1_a5_p2
+        + c[107] * a1_a5_p4 + c[5] * a1_p2 + c[15] * a1_p2_a2 + c[94] * a1_p2_a2_a4_a5
+        + c[140] * a1_p2_a2_a4_p2 + c[176] * a1_p2_a2_a5_p2 + c[99] * a1_p2_a3_a4
+        + c[104] * a1_p2_a3_a5 + c[163] * a1_p2_a4_a5;
+    let sum_19 = c[128] * a1_p2_a4_p2 + c[136] * a1_p2_a5_p2 + c[28] * a1_p3
+        + c[225] * a1_p3_a4_a5 + c[111] * a1_p3_a4_p2 + c[99] * a1_p3_a5_p2
+        + c[317] * a2_a3_a4 + c[163] * a2_a3_a4_a5_p2 + c[136] * a2_a3_a4_p2_a5
+        + c[101] * a2_a3_a4_p3 + c[318] * a2_a3_a5 + c[319] * a2_a3_a5_p3
+        + c[320] * a2_a3_p2 + c[143] * a2_a3_p2_a4_a5 + c[112] * a2_a3_p2_a4_p2
+        + c[225] * a2_a3_p2_a5_p2 + c[321] * a2_a4_a5 + c[171] * a2_a4_a5_p3
+        + c[322] * a2_a4_p2 + c[323] * a2_a4_p2_a5_p2 + c[95] * a2_a4_p3_a5
+        + c[237] * a2_a4_p4 + c[324] * a2_a5_p2 + c[325] * a2_a5_p4;
+    let sum_20 = c[15] * a2_p2 + c[99] * a2_p2_a3_a4 + c[172] * a2_p2_a3_a5
+        + c[326] * a2_p2_a4_a5 + c[327] * a2_p2_a4_p2 + c[176] * a2_p2_a5_p2
+        + c[36] * a2_p3 + c[107] * a2_p3_a4_a5 + c[328] * a2_p3_a4_p2
+        + c[325] * a2_p3_a5_p2 + c[311] * a3_a4 + c[329] * a3_a4_a5_p2
+        + c[330] * a3_a4_p2_a5 + c[96] * a3_a4_p3 + c[331] * a3_a5 + c[136] * a3_a5_p3
+        + c[7] * a3_p2 + c[310] * a3_p2_a4_a5 + c[159] * a3_p2_a4_p2
+        + c[117] * a3_p2_a5_p2 + c[99] * a3_p3_a4 + c[143] * a3_p3_a5 + c[332] * a4_a5
+        + c[305] * a4_a5_p3;
+    let sum_21 = c[17] * a4_p2 + c[169] * a4_p2_a5_p2 + c[176] * a4_p3_a5
+        + c[152] * a4_p4 + c[19] * a5_p2 + c[157] * a5_p4;
+    g[2] = sum_15 + sum_16 + sum_17 + sum_18 + sum_19 + sum_20 + sum_21;
+    let sum_22 = c[96] * a0_a1_a2_a4 + c[94] * a0_a1_a2_a5 + c[3] * a0_a1_a3
+        + c[283] * a0_a1_a3_a4_a5 + c[96] * a0_a1_a3_a4_p2 + c[163] * a0_a1_a3_a5_p2
+        + c[276] * a0_a1_a4 + c[271] * a0_a1_a4_a5_p2 + c[277] * a0_a1_a4_p2_a5
+        + c[143] * a0_a1_a4_p3 + c[278] * a0_a1_a5 + c[176] * a0_a1_a5_p3
+        + c[99] * a0_a1_p2_a4 + c[143] * a0_a1_p2_a5 + c[20] * a0_a2_a3
+        + c[163] * a0_a2_a3_a4_a5 + c[143] * a0_a2_a3_a4_p2 + c[117] * a0_a2_a3_a5_p2
+        + c[278] * a0_a2_a4 + c[283] * a0_a2_a4_a5_p2 + c[163] * a0_a2_a4_p2_a5
+        + c[99] * a0_a2_a4_p3 + c[284] * a0_a2_a5 + c[285] * a0_a2_a5_p3;
+    let sum_23 = c[99] * a0_a2_p2_a4 + c[104] * a0_a2_p2_a5 + c[268] * a0_a3
+        + c[163] * a0_a3_a4_a5 + c[96] * a0_a3_a4_p2 + c[176] * a0_a3_a5_p2
+        + c[3] * a0_a4 + c[163] * a0_a4_a5_p2 + c[270] * a0_a4_p2_a5 + c[99] * a0_a4_p3
+        + c[20] * a0_a5 + c[104] * a0_a5_p3 + c[99] * a0_p2_a1_a4 + c[99] * a0_p2_a1_a5
+        + c[99] * a0_p2_a2_a4 + c[143] * a0_p2_a2_a5 + c[3] * a0_p2_a3
+        + c[163] * a0_p2_a3_a4_a5 + c[96] * a0_p2_a3_a4_p2 + c[176] * a0_p2_a3_a5_p2
+        + c[6] * a0_p2_a4 + c[163] * a0_p2_a4_a5_p2 + c[270] * a0_p2_a4_p2_a5
+        + c[99] * a0_p2_a4_p3;
+    let sum_24 = c[7] * a0_p2_a5 + c[104] * a0_p2_a5_p3 + c[293] * a1_a2_a3
+        + c[117] * a1_a2_a3_a4_a5 + c[99] * a1_a2_a3_a4_p2 + c[176] * a1_a2_a3_a5_p2
+        + c[299] * a1_a2_a4 + c[300] * a1_a2_a4_a5_p2 + c[270] * a1_a2_a4_p2_a5
+        + c[107] * a1_a2_a4_p3 + c[301] * a1_a2_a5 + c[96] * a1_a2_a5_p3
+        + c[99] * a1_a2_p2_a4 + c[113] * a1_a2_p2_a5 + c[3] * a1_a3
+        + c[333] * a1_a3_a4_a5 + c[163] * a1_a3_a4_p2 + c[277] * a1_a3_a5_p2
+        + c[94] * a1_a3_p2_a4 + c[94] * a1_a3_p2_a5 + c[308] * a1_a4
+        + c[309] * a1_a4_a5_p2 + c[310] * a1_a4_p2_a5 + c[113] * a1_a4_p3;
+    let sum_25 = c[311] * a1_a5 + c[159] * a1_a5_p3 + c[99] * a1_p2_a2_a4
+        + c[104] * a1_p2_a2_a5 + c[295] * a1_p2_a3 + c[96] * a1_p2_a3_a4_a5
+        + c[101] * a1_p2_a3_a4_p2 + c[104] * a1_p2_a3_a5_p2 + c[302] * a1_p2_a4
+        + c[176] * a1_p2_a4_a5_p2 + c[96] * a1_p2_a4_p2_a5 + c[97] * a1_p2_a4_p3
+        + c[334] * a1_p2_a5 + c[225] * a1_p2_a5_p3 + c[111] * a1_p3_a4 + c[97] * a1_p3_a5
+        + c[20] * a2_a3 + c[335] * a2_a3_a4_a5 + c[336] * a2_a3_a4_p2
+        + c[271] * a2_a3_a5_p2 + c[94] * a2_a3_p2_a4 + c[163] * a2_a3_p2_a5
+        + c[311] * a2_a4 + c[329] * a2_a4_a5_p2;
+    let sum_26 = c[330] * a2_a4_p2_a5 + c[96] * a2_a4_p3 + c[331] * a2_a5
+        + c[136] * a2_a5_p3 + c[320] * a2_p2_a3 + c[143] * a2_p2_a3_a4_a5
+        + c[112] * a2_p2_a3_a4_p2 + c[225] * a2_p2_a3_a5_p2 + c[337] * a2_p2_a4
+        + c[96] * a2_p2_a4_a5_p2 + c[109] * a2_p2_a4_p2_a5 + c[111] * a2_p2_a4_p3
+        + c[338] * a2_p2_a5 + c[157] * a2_p2_a5_p3 + c[111] * a2_p3_a4
+        + c[120] * a2_p3_a5 + c[339] * a3_a4_a5 + c[340] * a3_a4_a5_p3
+        + c[341] * a3_a4_p2 + c[342] * a3_a4_p2_a5_p2 + c[269] * a3_a4_p3_a5
+        + c[96] * a3_a4_p4 + c[343] * a3_a5_p2 + c[272] * a3_a5_p4;
+    let sum_27 = c[2] * a3_p2_a4 + c[340] * a3_p2_a4_a5_p2 + c[265] * a3_p2_a4_p2_a5
+        + c[94] * a3_p2_a4_p3 + c[3] * a3_p2_a5 + c[231] * a3_p2_a5_p3 + c[3] * a3_p3
+        + c[163] * a3_p3_a4_a5 + c[96] * a3_p3_a4_p2 + c[176] * a3_p3_a5_p2
+        + c[344] * a4_a5_p2 + c[163] * a4_a5_p4 + c[345] * a4_p2_a5
+        + c[346] * a4_p2_a5_p3 + c[9] * a4_p3 + c[347] * a4_p3_a5_p2 + c[291] * a4_p4_a5
+        + c[97] * a4_p5 + c[19] * a5_p3 + c[157] * a5_p5;
+    g[3] = sum_22 + sum_23 + sum_24 + sum_25 + sum_26 + sum_27;
+    let sum_28 = c[96] * a0_a1_a2_a3 + c[267] * a0_a1_a2_a4 + c[275] * a0_a1_a2_a5
+        + c[96] * a0_a1_a2_p2_a4 + c[272] * a0_a1_a2_p2_a5 + c[276] * a0_a1_a3
+        + c[265] * a0_a1_a3_a4_a5 + c[163] * a0_a1_a3_a4_p2 + c[271] * a0_a1_a3_a5_p2
+        + c[96] * a0_a1_a3_p2_a4 + c[176] * a0_a1_a3_p2_a5 + c[6] * a0_a1_a4
+        + c[333] * a0_a1_a4_a5_p2 + c[238] * a0_a1_a4_p2_a5 + c[96] * a0_a1_a4_p3
+        + c[279] * a0_a1_a5 + c[272] * a0_a1_a5_p3 + c[171] * a0_a1_p2_a2_a4
+        + c[163] * a0_a1_p2_a2_a5 + c[99] * a0_a1_p2_a3 + c[270] * a0_a1_p2_a4
+        + c[282] * a0_a1_p2_a5 + c[99] * a0_a1_p3_a4 + c[104] * a0_a1_p3_a5;
+    let sum_29 = c[278] * a0_a2_a3 + c[264] * a0_a2_a3_a4_a5 + c[94] * a0_a2_a3_a4_p2
+        + c[283] * a0_a2_a3_a5_p2 + c[143] * a0_a2_a3_p2_a4 + c[96] * a0_a2_a3_p2_a5
+        + c[348] * a0_a2_a4 + c[349] * a0_a2_a4_a5_p2 + c[267] * a0_a2_a4_p2_a5
+        + c[104] * a0_a2_a4_p3 + c[286] * a0_a2_a5 + c[94] * a0_a2_a5_p3
+        + c[99] * a0_a2_p2_a3 + c[291] * a0_a2_p2_a4 + c[163] * a0_a2_p2_a5
+        + c[120] * a0_a2_p3_a4 + c[99] * a0_a2_p3_a5 + c[3] * a0_a3
+        + c[273] * a0_a3_a4_a5 + c[94] * a0_a3_a4_p2 + c[163] * a0_a3_a5_p2
+        + c[96] * a0_a3_p2_a4 + c[96] * a0_a3_p2_a5 + c[350] * a0_a4;
+    let sum_30 = c[274] * a0_a4_a5_p2 + c[282] * a0_a4_p2_a5 + c[143] * a0_a4_p3
+        + c[82] * a0_a5 + c[96] * a0_a5_p3 + c[94] * a0_p2_a1_a2_a4
+        + c[231] * a0_p2_a1_a2_a5 + c[99] * a0_p2_a1_a3 + c[163] * a0_p2_a1_a4
+        + c[277] * a0_p2_a1_a5 + c[96] * a0_p2_a1_p2_a4 + c[94] * a0_p2_a1_p2_a5
+        + c[99] * a0_p2_a2_a3 + c[270] * a0_p2_a2_a4 + c[282] * a0_p2_a2_a5
+        + c[118] * a0_p2_a2_p2_a4 + c[96] * a0_p2_a2_p2_a5 + c[6] * a0_p2_a3
+        + c[273] * a0_p2_a3_a4_a5 + c[94] * a0_p2_a3_a4_p2 + c[163] * a0_p2_a3_a5_p2
+        + c[96] * a0_p2_a3_p2_a4 + c[96] * a0_p2_a3_p2_a5 + c[8] * a0_p2_a4;
+    let sum_31 = c[274] * a0_p2_a4_a5_p2 + c[282] * a0_p2_a4_p2_a5 + c[143] * a0_p2_a4_p3
+        + c[9] * a0_p2_a5 + c[96] * a0_p2_a5_p3 + c[96] * a0_p3_a1_a4
+        + c[176] * a0_p3_a1_a5 + c[143] * a0_p3_a2_a4 + c[96] * a0_p3_a2_a5
+        + c[96] * a0_p3_a4 + c[96] * a0_p3_a5 + c[99] * a0_p4_a4 + c[99] * a0_p4_a5
+        + c[299] * a1_a2_a3 + c[273] * a1_a2_a3_a4_a5 + c[171] * a1_a2_a3_a4_p2
+        + c[300] * a1_a2_a3_a5_p2 + c[99] * a1_a2_a3_p2_a4 + c[104] * a1_a2_a3_p2_a5
+        + c[351] * a1_a2_a4 + c[352] * a1_a2_a4_a5_p2 + c[353] * a1_a2_a4_p2_a5
+        + c[143] * a1_a2_a4_p3 + c[303] * a1_a2_a5;
+    let sum_32 = c[176] * a1_a2_a5_p3 + c[99] * a1_a2_p2_a3 + c[176] * a1_a2_p2_a4
+        + c[307] * a1_a2_p2_a5 + c[97] * a1_a2_p3_a4 + c[157] * a1_a2_p3_a5
+        + c[308] * a1_a3 + c[335] * a1_a3_a4_a5 + c[277] * a1_a3_a4_p2
+        + c[309] * a1_a3_a5_p2 + c[163] * a1_a3_p2_a4 + c[280] * a1_a3_p2_a5
+        + c[99] * a1_a3_p3 + c[82] * a1_a4 + c[354] * a1_a4_a5_p2 + c[355] * a1_a4_p2_a5
+        + c[96] * a1_a4_p3 + c[312] * a1_a5 + c[313] * a1_a5_p3 + c[99] * a1_p2_a2_a3
+        + c[291] * a1_p2_a2_a4 + c[163] * a1_p2_a2_a5 + c[140] * a1_p2_a2_p2_a4
+        + c[95] * a1_p2_a2_p2_a5;
+    let sum_33 = c[302] * a1_p2_a3 + c[163] * a1_p2_a3_a4_a5 + c[95] * a1_p2_a3_a4_p2
+        + c[176] * a1_p2_a3_a5_p2 + c[101] * a1_p2_a3_p2_a4 + c[99] * a1_p2_a3_p2_a5
+        + c[296] * a1_p2_a4 + c[288] * a1_p2_a4_a5_p2 + c[94] * a1_p2_a4_p2_a5
+        + c[107] * a1_p2_a4_p3 + c[356] * a1_p2_a5 + c[95] * a1_p2_a5_p3
+        + c[101] * a1_p3_a2_a4 + c[225] * a1_p3_a2_a5 + c[111] * a1_p3_a3
+        + c[99] * a1_p3_a4 + c[128] * a1_p3_a5 + c[190] * a1_p4_a4 + c[111] * a1_p4_a5
+        + c[311] * a2_a3 + c[357] * a2_a3_a4_a5 + c[267] * a2_a3_a4_p2
+        + c[329] * a2_a3_a5_p2 + c[336] * a2_a3_p2_a4;
+    let sum_34 = c[310] * a2_a3_p2_a5 + c[99] * a2_a3_p3 + c[358] * a2_a4
+        + c[359] * a2_a4_a5_p2 + c[264] * a2_a4_p2_a5 + c[171] * a2_a4_p3
+        + c[332] * a2_a5 + c[305] * a2_a5_p3 + c[337] * a2_p2_a3
+        + c[136] * a2_p2_a3_a4_a5 + c[99] * a2_p2_a3_a4_p2 + c[96] * a2_p2_a3_a5_p2
+        + c[112] * a2_p2_a3_p2_a4 + c[101] * a2_p2_a3_p2_a5 + c[322] * a2_p2_a4
+        + c[323] * a2_p2_a4_a5_p2 + c[102] * a2_p2_a4_p2_a5 + c[120] * a2_p2_a4_p3
+        + c[360] * a2_p2_a5 + c[118] * a2_p2_a5_p3 + c[111] * a2_p3_a3
+        + c[140] * a2_p3_a4 + c[125] * a2_p3_a5 + c[361] * a2_p4_a4;
+    let sum_35 = c[190] * a2_p4_a5 + c[362] * a3_a4_a5 + c[363] * a3_a4_a5_p3
+        + c[364] * a3_a4_p2 + c[365] * a3_a4_p2_a5_p2 + c[366] * a3_a4_p3_a5
+        + c[98] * a3_a4_p4 + c[344] * a3_a5_p2 + c[163] * a3_a5_p4 + c[341] * a3_p2_a4
+        + c[342] * a3_p2_a4_a5_p2 + c[367] * a3_p2_a4_p2_a5 + c[163] * a3_p2_a4_p3
+        + c[368] * a3_p2_a5 + c[267] * a3_p2_a5_p3 + c[6] * a3_p3 + c[273] * a3_p3_a4_a5
+        + c[94] * a3_p3_a4_p2 + c[163] * a3_p3_a5_p2 + c[99] * a3_p4_a4
+        + c[99] * a3_p4_a5 + c[369] * a4_a5_p2 + c[370] * a4_a5_p4 + c[371] * a4_p2_a5;
+    let sum_36 = c[372] * a4_p2_a5_p3 + c[10] * a4_p3 + c[349] * a4_p3_a5_p2
+        + c[270] * a4_p4_a5 + c[152] * a4_p5 + c[90] * a5_p3 + c[99] * a5_p5;
+    g[4] = sum_28 + sum_29 + sum_30 + sum_31 + sum_32 + sum_33 + sum_34 + sum_35
+        + sum_36;
+    let sum_37 = c[94] * a0_a1_a2_a3 + c[275] * a0_a1_a2_a4 + c[340] * a0_a1_a2_a5
+        + c[272] * a0_a1_a2_p2_a4 + c[267] * a0_a1_a2_p2_a5 + c[278] * a0_a1_a3
+        + c[373] * a0_a1_a3_a4_a5 + c[277] * a0_a1_a3_a4_p2 + c[264] * a0_a1_a3_a5_p2
+        + c[176] * a0_a1_a3_p2_a4 + c[163] * a0_a1_a3_p2_a5 + c[279] * a0_a1_a4
+        + c[374] * a0_a1_a4_a5_p2 + c[333] * a0_a1_a4_p2_a5 + c[171] * a0_a1_a4_p3
+        + c[8] * a0_a1_a5 + c[163] * a0_a1_a5_p3 + c[163] * a0_a1_p2_a2_a4
+        + c[290] * a0_a1_p2_a2_a5 + c[143] * a0_a1_p2_a3 + c[282] * a0_a1_p2_a4
+        + c[271] * a0_a1_p2_a5 + c[104] * a0_a1_p3_a4 + c[176] * a0_a1_p3_a5;
+    let sum_38 = c[284] * a0_a2_a3 + c[375] * a0_a2_a3_a4_a5 + c[163] * a0_a2_a3_a4_p2
+        + c[290] * a0_a2_a3_a5_p2 + c[96] * a0_a2_a3_p2_a4 + c[117] * a0_a2_a3_p2_a5
+        + c[286] * a0_a2_a4 + c[269] * a0_a2_a4_a5_p2 + c[349] * a0_a2_a4_p2_a5
+        + c[96] * a0_a2_a4_p3 + c[49] * a0_a2_a5 + c[261] * a0_a2_a5_p3
+        + c[104] * a0_a2_p2_a3 + c[163] * a0_a2_p2_a4 + c[292] * a0_a2_p2_a5
+        + c[99] * a0_a2_p3_a4 + c[319] * a0_a2_p3_a5 + c[20] * a0_a3
+        + c[264] * a0_a3_a4_a5 + c[270] * a0_a3_a4_p2 + c[231] * a0_a3_a5_p2
+        + c[96] * a0_a3_p2_a4 + c[176] * a0_a3_p2_a5 + c[82] * a0_a4;
+    let sum_39 = c[267] * a0_a4_a5_p2 + c[274] * a0_a4_p2_a5 + c[95] * a0_a4_p3
+        + c[376] * a0_a5 + c[285] * a0_a5_p3 + c[231] * a0_p2_a1_a2_a4
+        + c[264] * a0_p2_a1_a2_a5 + c[99] * a0_p2_a1_a3 + c[277] * a0_p2_a1_a4
+        + c[266] * a0_p2_a1_a5 + c[94] * a0_p2_a1_p2_a4 + c[231] * a0_p2_a1_p2_a5
+        + c[143] * a0_p2_a2_a3 + c[282] * a0_p2_a2_a4 + c[271] * a0_p2_a2_a5
+        + c[96] * a0_p2_a2_p2_a4 + c[272] * a0_p2_a2_p2_a5 + c[7] * a0_p2_a3
+        + c[264] * a0_p2_a3_a4_a5 + c[270] * a0_p2_a3_a4_p2 + c[231] * a0_p2_a3_a5_p2
+        + c[96] * a0_p2_a3_p2_a4 + c[176] * a0_p2_a3_p2_a5 + c[9] * a0_p2_a4;
+    let sum_40 = c[267] * a0_p2_a4_a5_p2 + c[274] * a0_p2_a4_p2_a5 + c[95] * a0_p2_a4_p3
+        + c[10] * a0_p2_a5 + c[285] * a0_p2_a5_p3 + c[176] * a0_p3_a1_a4
+        + c[163] * a0_p3_a1_a5 + c[96] * a0_p3_a2_a4 + c[117] * a0_p3_a2_a5
+        + c[96] * a0_p3_a4 + c[176] * a0_p3_a5 + c[99] * a0_p4_a4 + c[143] * a0_p4_a5
+        + c[301] * a1_a2_a3 + c[377] * a1_a2_a3_a4_a5 + c[270] * a1_a2_a3_a4_p2
+        + c[267] * a1_a2_a3_a5_p2 + c[104] * a1_a2_a3_p2_a4 + c[176] * a1_a2_a3_p2_a5
+        + c[303] * a1_a2_a4 + c[264] * a1_a2_a4_a5_p2 + c[352] * a1_a2_a4_p2_a5
+        + c[172] * a1_a2_a4_p3 + c[378] * a1_a2_a5;
+    let sum_41 = c[117] * a1_a2_a5_p3 + c[113] * a1_a2_p2_a3 + c[307] * a1_a2_p2_a4
+        + c[310] * a1_a2_p2_a5 + c[157] * a1_a2_p3_a4 + c[104] * a1_a2_p3_a5
+        + c[311] * a1_a3 + c[379] * a1_a3_a4_a5 + c[310] * a1_a3_a4_p2
+        + c[266] * a1_a3_a5_p2 + c[280] * a1_a3_p2_a4 + c[277] * a1_a3_p2_a5
+        + c[99] * a1_a3_p3 + c[312] * a1_a4 + c[380] * a1_a4_a5_p2 + c[354] * a1_a4_p2_a5
+        + c[314] * a1_a4_p3 + c[83] * a1_a5 + c[94] * a1_a5_p3 + c[104] * a1_p2_a2_a3
+        + c[163] * a1_p2_a2_a4 + c[292] * a1_p2_a2_a5 + c[95] * a1_p2_a2_p2_a4
+        + c[176] * a1_p2_a2_p2_a5;
+    let sum_42 = c[334] * a1_p2_a3 + c[283] * a1_p2_a3_a4_a5 + c[96] * a1_p2_a3_a4_p2
+        + c[272] * a1_p2_a3_a5_p2 + c[99] * a1_p2_a3_p2_a4 + c[104] * a1_p2_a3_p2_a5
+        + c[356] * a1_p2_a4 + c[282] * a1_p2_a4_a5_p2 + c[288] * a1_p2_a4_p2_a5
+        + c[99] * a1_p2_a4_p3 + c[297] * a1_p2_a5 + c[319] * a1_p2_a5_p3
+        + c[225] * a1_p3_a2_a4 + c[96] * a1_p3_a2_a5 + c[97] * a1_p3_a3
+        + c[128] * a1_p3_a4 + c[96] * a1_p3_a5 + c[111] * a1_p4_a4 + c[120] * a1_p4_a5
+        + c[331] * a2_a3 + c[381] * a2_a3_a4_a5 + c[330] * a2_a3_a4_p2
+        + c[252] * a2_a3_a5_p2 + c[310] * a2_a3_p2_a4;
+    let sum_43 = c[271] * a2_a3_p2_a5 + c[143] * a2_a3_p3 + c[332] * a2_a4
+        + c[382] * a2_a4_a5_p2 + c[359] * a2_a4_p2_a5 + c[176] * a2_a4_p3 + c[91] * a2_a5
+        + c[261] * a2_a5_p3 + c[338] * a2_p2_a3 + c[163] * a2_p2_a3_a4_a5
+        + c[109] * a2_p2_a3_a4_p2 + c[176] * a2_p2_a3_a5_p2 + c[101] * a2_p2_a3_p2_a4
+        + c[225] * a2_p2_a3_p2_a5 + c[360] * a2_p2_a4 + c[254] * a2_p2_a4_a5_p2
+        + c[323] * a2_p2_a4_p2_a5 + c[105] * a2_p2_a4_p3 + c[324] * a2_p2_a5
+        + c[383] * a2_p2_a5_p3 + c[120] * a2_p3_a3 + c[125] * a2_p3_a4
+        + c[319] * a2_p3_a5 + c[190] * a2_p4_a4;
+    let sum_44 = c[384] * a2_p4_a5 + c[385] * a3_a4_a5 + c[386] * a3_a4_a5_p3
+        + c[345] * a3_a4_p2 + c[387] * a3_a4_p2_a5_p2 + c[388] * a3_a4_p3_a5
+        + c[291] * a3_a4_p4 + c[389] * a3_a5_p2 + c[390] * a3_a5_p4 + c[368] * a3_p2_a4
+        + c[391] * a3_p2_a4_a5_p2 + c[342] * a3_p2_a4_p2_a5 + c[282] * a3_p2_a4_p3
+        + c[343] * a3_p2_a5 + c[290] * a3_p2_a5_p3 + c[7] * a3_p3 + c[264] * a3_p3_a4_a5
+        + c[270] * a3_p3_a4_p2 + c[231] * a3_p3_a5_p2 + c[99] * a3_p4_a4
+        + c[143] * a3_p4_a5 + c[392] * a4_a5_p2 + c[277] * a4_a5_p4 + c[369] * a4_p2_a5;
+    let sum_45 = c[393] * a4_p2_a5_p3 + c[14] * a4_p3 + c[372] * a4_p3_a5_p2
+        + c[288] * a4_p4_a5 + c[101] * a4_p5 + c[93] * a5_p3 + c[263] * a5_p5;
+    g[5] = sum_37 + sum_38 + sum_39 + sum_40 + sum_41 + sum_42 + sum_43 + sum_44
+        + sum_45;
+    r[0] += c[0] * g[1] - c[0] * g[2];
+    r[1] += g[0] - 4.0 * g[1] + 3.0 * g[2];
+    r[2] += c[0] * g[4] - c[0] * g[5];
+    r[3] += g[3] - 4.0 * g[4] + 3.0 * g[5];
+    r[4] += -c[0] * g[1] + c[0] * g[2];
+    r[5] += -2.0 * g[1] + 3.0 * g[2];
+    r[6] += -c[0] * g[4] + c[0] * g[5];
+    r[7] += -2.0 * g[4] + 3.0 * g[5];
+}
+/// `nonlinear_prepared_o6` over L elements at once, the strain residual beyond linear and its tangent, small-strain measures, model order 6: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o6` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o6_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 394, "c must hold 394 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    assert_eq!(k.len(), 64, "k must hold 64 entries");
+    let a_q0 = q[1];
+    let a_q1 = c[0] * q[0] - 4.0 * q[1] - c[0] * q[4] - 2.0 * q[5];
+    let a_q2 = -c[0] * q[0] + 3.0 * q[1] + c[0] * q[4] + 3.0 * q[5];
+    let a_q3 = q[3];
+    let a_q4 = c[0] * q[2] - 4.0 * q[3] - c[0] * q[6] - 2.0 * q[7];
+    let a_q5 = -c[0] * q[2] + 3.0 * q[3] + c[0] * q[6] + 3.0 * q[7];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p3 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p4 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a4 = a_q4;
+    let a5 = a_q5;
+    let a0_a1 = a0 * a1;
+    let a0_a2 = a0 * a2;
+    let a0_p2 = a0 * a0;
+    let a1_a2 = a1 * a2;
+    let a1_p2 = a1 * a1;
+    let a2_p2 = a2 * a2;
+    let a3_a4 = a3 * a4;
+    let a3_a5 = a3 * a5;
+    let a3_p2 = a3 * a3;
+    let a4_a5 = a4 * a5;
+    let a4_p2 = a4 * a4;
+    let a5_p2 = a5 * a5;
+    let a0_a3 = a0 * a3;
+    let a0_a4 = a0 * a4;
+    let a0_a5 = a0 * a5;
+    let a1_a3 = a1 * a3;
+    let a1_a4 = a1 * a4;
+    let a1_a5 = a1 * a5;
+    let a2_a3 = a2 * a3;
+    let a2_a4 = a2 * a4;
+    let a2_a5 = a2 * a5;
+    let a0_a4_a5 = a0_a4 * a5;
+    let a0_a4_p2 = a0 * a4_p2;
+    let a0_a5_p2 = a0 * a5_p2;
+    let a1_a3_a4 = a1_a3 * a4;
+    let a1_a3_a5 = a1_a3 * a5;
+    let a1_a4_a5 = a1_a4 * a5;
+    let a1_a4_p2 = a1 * a4_p2;
+    let a1_a5_p2 = a1 * a5_p2;
+    let a2_a3_a4 = a2_a3 * a4;
+    let a2_a3_a5 = a2_a3 * a5;
+    let a2_a4_a5 = a2_a4 * a5;
+    let a2_a4_p2 = a2 * a4_p2;
+    let a2_a5_p2 = a2 * a5_p2;
+    let a0_a3_a4 = a0_a3 * a4;
+    let a0_a3_a5 = a0_a3 * a5;
+    let a0_a1_a4 = a0_a1 * a4;
+    let a0_a1_a5 = a0_a1 * a5;
+    let a0_a2_a4 = a0_a2 * a4;
+    let a0_a2_a5 = a0_a2 * a5;
+    let a1_a2_a4 = a1_a2 * a4;
+    let a1_a2_a5 = a1_a2 * a5;
+    let a1_p2_a4 = a1_p2 * a4;
+    let a1_p2_a5 = a1_p2 * a5;
+    let a2_p2_a4 = a2_p2 * a4;
+    let a2_p2_a5 = a2_p2 * a5;
+    let a3_a4_a5 = a3_a4 * a5;
+    let a3_a4_p2 = a3 * a4_p2;
+    let a3_a5_p2 = a3 * a5_p2;
+    let a4_a5_p2 = a4 * a5_p2;
+    let a4_p2_a5 = a4_p2 * a5;
+    let a4_p3 = a4_p2 * a4;
+    let a5_p3 = a5_p2 * a5;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a0_p2_a4 = a0_p2 * a4;
+    let a0_p2_a5 = a0_p2 * a5;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a3_p2_a4 = a3_p2 * a4;
+    let a3_p2_a5 = a3_p2 * a5;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a3_p3 = a3_p2 * a3;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p3 = a1_p2 * a1;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_p3 = a2_p2 * a2;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a0_p3 = a0_p2 * a0;
+    let a0_a1_a4_a5 = a0_a1_a4 * a5;
+    let a0_a1_a4_p2 = a0_a1 * a4_p2;
+    let a0_a1_a5_p2 = a0_a1 * a5_p2;
+    let a0_a2_a4_a5 = a0_a2_a4 * a5;
+    let a0_a2_a4_p2 = a0_a2 * a4_p2;
+    let a0_a2_a5_p2 = a0_a2 * a5_p2;
+    let a0_p2_a4_a5 = a0_p2_a4 * a5;
+    let a0_p2_a4_p2 = a0_p2 * a4_p2;
+    let a0_p2_a5_p2 = a0_p2 * a5_p2;
+    let a1_a2_a4_a5 = a1_a2_a4 * a5;
+    let a1_a2_a4_p2 = a1_a2 * a4_p2;
+    let a1_a2_a5_p2 = a1_a2 * a5_p2;
+    let a1_p2_a4_a5 = a1_p2_a4 * a5;
+    let a1_p2_a4_p2 = a1_p2 * a4_p2;
+    let a1_p2_a5_p2 = a1_p2 * a5_p2;
+    let a2_p2_a4_a5 = a2_p2_a4 * a5;
+    let a2_p2_a4_p2 = a2_p2 * a4_p2;
+    let a2_p2_a5_p2 = a2_p2 * a5_p2;
+    let a3_a4_a5_p2 = a3_a4 * a5_p2;
+    let a3_a4_p2_a5 = a3_a4_p2 * a5;
+    let a3_a4_p3 = a3 * a4_p3;
+    let a3_a5_p3 = a3 * a5_p3;
+    let a3_p2_a4_a5 = a3_p2_a4 * a5;
+    let a3_p2_a4_p2 = a3_p2 * a4_p2;
+    let a3_p2_a5_p2 = a3_p2 * a5_p2;
+    let a4_a5_p3 = a4 * a5_p3;
+    let a4_p2_a5_p2 = a4_p2 * a5_p2;
+    let a4_p3_a5 = a4_p3 * a5;
+    let a4_p4 = a4_p3 * a4;
+    let a5_p4 = a5_p3 * a5;
+    let a0_a3_a4_a5 = a0_a3_a4 * a5;
+    let a0_a3_a4_p2 = a0_a3 * a4_p2;
+    let a0_a3_a5_p2 = a0_a3 * a5_p2;
+    let a0_a4_a5_p2 = a0_a4 * a5_p2;
+    let a0_a4_p2_a5 = a0_a4_p2 * a5;
+    let a0_a4_p3 = a0 * a4_p3;
+    let a0_a5_p3 = a0 * a5_p3;
+    let a1_a3_a4_a5 = a1_a3_a4 * a5;
+    let a1_a3_a4_p2 = a1_a3 * a4_p2;
+    let a1_a3_a5_p2 = a1_a3 * a5_p2;
+    let a1_a4_a5_p2 = a1_a4 * a5_p2;
+    let a1_a4_p2_a5 = a1_a4_p2 * a5;
+    let a1_a4_p3 = a1 * a4_p3;
+    let a1_a5_p3 = a1 * a5_p3;
+    let a2_a3_a4_a5 = a2_a3_a4 * a5;
+    let a2_a3_a4_p2 = a2_a3 * a4_p2;
+    let a2_a3_a5_p2 = a2_a3 * a5_p2;
+    let a2_a4_a5_p2 = a2_a4 * a5_p2;
+    let a2_a4_p2_a5 = a2_a4_p2 * a5;
+    let a2_a4_p3 = a2 * a4_p3;
+    let a2_a5_p3 = a2 * a5_p3;
+    let a0_a1_a2_a4 = a0_a1_a2 * a4;
+    let a0_a1_a2_a5 = a0_a1_a2 * a5;
+    let a0_a1_p2_a4 = a0_a1_p2 * a4;
+    let a0_a1_p2_a5 = a0_a1_p2 * a5;
+    let a0_a2_p2_a4 = a0_a2_p2 * a4;
+    let a0_a2_p2_a5 = a0_a2_p2 * a5;
+    let a0_a3_p2_a4 = a0_a3_p2 * a4;
+    let a0_a3_p2_a5 = a0_a3_p2 * a5;
+    let a0_p2_a1_a4 = a0_p2_a1 * a4;
+    let a0_p2_a1_a5 = a0_p2_a1 * a5;
+    let a0_p2_a2_a4 = a0_p2_a2 * a4;
+    let a0_p2_a2_a5 = a0_p2_a2 * a5;
+    let a0_p3_a4 = a0_p3 * a4;
+    let a0_p3_a5 = a0_p3 * a5;
+    let a1_a2_p2_a4 = a1_a2_p2 * a4;
+    let a1_a2_p2_a5 = a1_a2_p2 * a5;
+    let a1_a3_p2_a4 = a1_a3_p2 * a4;
+    let a1_a3_p2_a5 = a1_a3_p2 * a5;
+    let a1_p2_a2_a4 = a1_p2_a2 * a4;
+    let a1_p2_a2_a5 = a1_p2_a2 * a5;
+    let a1_p3_a4 = a1_p3 * a4;
+    let a1_p3_a5 = a1_p3 * a5;
+    let a2_a3_p2_a4 = a2_a3_p2 * a4;
+    let a2_a3_p2_a5 = a2_a3_p2 * a5;
+    let a2_p3_a4 = a2_p3 * a4;
+    let a2_p3_a5 = a2_p3 * a5;
+    let a0_a1_a3_a4 = a0_a1_a3 * a4;
+    let a0_a1_a3_a5 = a0_a1_a3 * a5;
+    let a0_a2_a3_a4 = a0_a2_a3 * a4;
+    let a0_a2_a3_a5 = a0_a2_a3 * a5;
+    let a0_p2_a3_a4 = a0_p2_a3 * a4;
+    let a0_p2_a3_a5 = a0_p2_a3 * a5;
+    let a1_a2_a3_a4 = a1_a2_a3 * a4;
+    let a1_a2_a3_a5 = a1_a2_a3 * a5;
+    let a1_p2_a3_a4 = a1_p2_a3 * a4;
+    let a1_p2_a3_a5 = a1_p2_a3 * a5;
+    let a2_p2_a3_a4 = a2_p2_a3 * a4;
+    let a2_p2_a3_a5 = a2_p2_a3 * a5;
+    let a3_p3_a4 = a3_p3 * a4;
+    let a3_p3_a5 = a3_p3 * a5;
+    let a0_a1_a2_p2 = a0_a1 * a2_p2;
+    let a0_a1_a3_p2 = a0_a1 * a3_p2;
+    let a0_a1_p2_a2 = a0_a1_p2 * a2;
+    let a0_a1_p3 = a0 * a1_p3;
+    let a0_a2_a3_p2 = a0_a2 * a3_p2;
+    let a0_a2_p3 = a0 * a2_p3;
+    let a0_p2_a1_a2 = a0_p2_a1 * a2;
+    let a0_p2_a1_p2 = a0_p2 * a1_p2;
+    let a0_p2_a2_p2 = a0_p2 * a2_p2;
+    let a0_p2_a3_p2 = a0_p2 * a3_p2;
+    let a0_p3_a1 = a0_p3 * a1;
+    let a0_p3_a2 = a0_p3 * a2;
+    let a0_p4 = a0_p3 * a0;
+    let a1_a2_a3_p2 = a1_a2 * a3_p2;
+    let a1_a2_p3 = a1 * a2_p3;
+    let a1_p2_a2_p2 = a1_p2 * a2_p2;
+    let a1_p2_a3_p2 = a1_p2 * a3_p2;
+    let a1_p3_a2 = a1_p3 * a2;
+    let a1_p4 = a1_p3 * a1;
+    let a2_p2_a3_p2 = a2_p2 * a3_p2;
+    let a2_p4 = a2_p3 * a2;
+    let a3_p4 = a3_p3 * a3;
+    p1[0] = c[1] * a0 + c[2] * a1 + c[3] * a2;
+    let entry_1 = c[2] * a0 + c[3] * a1 + c[4] * a2;
+    p1[1] = entry_1;
+    p1[6] = entry_1;
+    let entry_2 = c[3] * a0 + c[4] * a1 + c[5] * a2;
+    p1[2] = entry_2;
+    p1[12] = entry_2;
+    let entry_3 = c[3] * a3 + c[6] * a4 + c[7] * a5;
+    p1[3] = entry_3;
+    p1[18] = entry_3;
+    let entry_4 = c[6] * a3 + c[8] * a4 + c[9] * a5;
+    p1[4] = entry_4;
+    p1[24] = entry_4;
+    let entry_5 = c[7] * a3 + c[9] * a4 + c[10] * a5;
+    p1[5] = entry_5;
+    p1[30] = entry_5;
+    p1[7] = c[3] * a0 + c[4] * a1 + c[5] * a2;
+    let entry_6 = c[4] * a0 + c[5] * a1 + c[6] * a2;
+    p1[8] = entry_6;
+    p1[13] = entry_6;
+    let entry_7 = c[6] * a3 + c[11] * a4 + c[12] * a5;
+    p1[9] = entry_7;
+    p1[19] = entry_7;
+    let entry_8 = c[11] * a3 + c[9] * a4 + c[13] * a5;
+    p1[10] = entry_8;
+    p1[25] = entry_8;
+    let entry_9 = c[12] * a3 + c[13] * a4 + c[14] * a5;
+    p1[11] = entry_9;
+    p1[31] = entry_9;
+    p1[14] = c[5] * a0 + c[6] * a1 + c[15] * a2;
+    let entry_10 = c[7] * a3 + c[12] * a4 + c[16] * a5;
+    p1[15] = entry_10;
+    p1[20] = entry_10;
+    let entry_11 = c[12] * a3 + c[17] * a4 + c[18] * a5;
+    p1[16] = entry_11;
+    p1[26] = entry_11;
+    let entry_12 = c[16] * a3 + c[18] * a4 + c[19] * a5;
+    p1[17] = entry_12;
+    p1[32] = entry_12;
+    p1[21] = c[3] * a0 + c[6] * a1 + c[7] * a2;
+    let entry_13 = c[6] * a0 + c[11] * a1 + c[12] * a2;
+    p1[22] = entry_13;
+    p1[27] = entry_13;
+    let entry_14 = c[7] * a0 + c[12] * a1 + c[16] * a2;
+    p1[23] = entry_14;
+    p1[33] = entry_14;
+    p1[28] = c[8] * a0 + c[9] * a1 + c[17] * a2;
+    let entry_15 = c[9] * a0 + c[13] * a1 + c[18] * a2;
+    p1[29] = entry_15;
+    p1[34] = entry_15;
+    p1[35] = c[10] * a0 + c[14] * a1 + c[19] * a2;
+    p2[0] = c[3] * a0_a1 + c[20] * a0_a2 + c[3] * a0_p2 + c[6] * a1_a2 + c[7] * a1_p2
+        + c[21] * a2_p2 + c[7] * a3_a4 + c[22] * a3_a5 + c[7] * a3_p2 + c[23] * a4_a5
+        + c[24] * a4_p2 + c[25] * a5_p2;
+    let entry_16 = c[20] * a0_a1 + c[6] * a0_a2 + c[6] * a0_p2 + c[26] * a1_a2
+        + c[27] * a1_p2 + c[28] * a2_p2 + c[29] * a3_a4 + c[30] * a3_a5 + c[28] * a3_p2
+        + c[31] * a4_a5 + c[32] * a4_p2 + c[33] * a5_p2;
+    p2[1] = entry_16;
+    p2[6] = entry_16;
+    let entry_17 = c[6] * a0_a1 + c[26] * a0_a2 + c[7] * a0_p2 + c[7] * a1_a2
+        + c[21] * a1_p2 + c[34] * a2_p2 + c[30] * a3_a4 + c[35] * a3_a5 + c[36] * a3_p2
+        + c[37] * a4_a5 + c[38] * a4_p2 + c[39] * a5_p2;
+    p2[2] = entry_17;
+    p2[12] = entry_17;
+    let entry_18 = c[20] * a0_a3 + c[7] * a0_a4 + c[22] * a0_a5 + c[7] * a1_a3
+        + c[29] * a1_a4 + c[30] * a1_a5 + c[22] * a2_a3 + c[30] * a2_a4 + c[35] * a2_a5;
+    p2[3] = entry_18;
+    p2[18] = entry_18;
+    let entry_19 = c[7] * a0_a3 + c[40] * a0_a4 + c[23] * a0_a5 + c[29] * a1_a3
+        + c[28] * a1_a4 + c[31] * a1_a5 + c[30] * a2_a3 + c[41] * a2_a4 + c[37] * a2_a5;
+    p2[4] = entry_19;
+    p2[24] = entry_19;
+    let entry_20 = c[22] * a0_a3 + c[23] * a0_a4 + c[42] * a0_a5 + c[30] * a1_a3
+        + c[31] * a1_a4 + c[24] * a1_a5 + c[35] * a2_a3 + c[37] * a2_a4 + c[43] * a2_a5;
+    p2[5] = entry_20;
+    p2[30] = entry_20;
+    p2[7] = c[6] * a0_a1 + c[26] * a0_a2 + c[7] * a0_p2 + c[7] * a1_a2 + c[21] * a1_p2
+        + c[34] * a2_p2 + c[44] * a3_a4 + c[45] * a3_a5 + c[46] * a3_p2 + c[46] * a4_a5
+        + c[47] * a4_p2 + c[48] * a5_p2;
+    let entry_21 = c[26] * a0_a1 + c[7] * a0_a2 + c[27] * a0_p2 + c[49] * a1_a2
+        + c[28] * a1_p2 + c[50] * a2_p2 + c[51] * a3_a4 + c[52] * a3_a5 + c[53] * a3_p2
+        + c[54] * a4_a5 + c[55] * a4_p2 + c[56] * a5_p2;
+    p2[8] = entry_21;
+    p2[13] = entry_21;
+    let entry_22 = c[7] * a0_a3 + c[29] * a0_a4 + c[30] * a0_a5 + c[57] * a1_a3
+        + c[44] * a1_a4 + c[45] * a1_a5 + c[44] * a2_a3 + c[51] * a2_a4 + c[52] * a2_a5;
+    p2[9] = entry_22;
+    p2[19] = entry_22;
+    let entry_23 = c[29] * a0_a3 + c[28] * a0_a4 + c[31] * a0_a5 + c[44] * a1_a3
+        + c[35] * a1_a4 + c[46] * a1_a5 + c[51] * a2_a3 + c[58] * a2_a4 + c[54] * a2_a5;
+    p2[10] = entry_23;
+    p2[25] = entry_23;
+    let entry_24 = c[30] * a0_a3 + c[31] * a0_a4 + c[24] * a0_a5 + c[45] * a1_a3
+        + c[46] * a1_a4 + c[59] * a1_a5 + c[52] * a2_a3 + c[54] * a2_a4 + c[60] * a2_a5;
+    p2[11] = entry_24;
+    p2[31] = entry_24;
+    p2[14] = c[7] * a0_a1 + c[49] * a0_a2 + c[21] * a0_p2 + c[27] * a1_a2 + c[34] * a1_p2
+        + c[36] * a2_p2 + c[61] * a3_a4 + c[62] * a3_a5 + c[63] * a3_p2 + c[64] * a4_a5
+        + c[65] * a4_p2 + c[66] * a5_p2;
+    let entry_25 = c[22] * a0_a3 + c[30] * a0_a4 + c[35] * a0_a5 + c[44] * a1_a3
+        + c[51] * a1_a4 + c[52] * a1_a5 + c[67] * a2_a3 + c[61] * a2_a4 + c[62] * a2_a5;
+    p2[15] = entry_25;
+    p2[20] = entry_25;
+    let entry_26 = c[30] * a0_a3 + c[41] * a0_a4 + c[37] * a0_a5 + c[51] * a1_a3
+        + c[58] * a1_a4 + c[54] * a1_a5 + c[61] * a2_a3 + c[68] * a2_a4 + c[64] * a2_a5;
+    p2[16] = entry_26;
+    p2[26] = entry_26;
+    let entry_27 = c[35] * a0_a3 + c[37] * a0_a4 + c[43] * a0_a5 + c[52] * a1_a3
+        + c[54] * a1_a4 + c[60] * a1_a5 + c[62] * a2_a3 + c[64] * a2_a4 + c[69] * a2_a5;
+    p2[17] = entry_27;
+    p2[32] = entry_27;
+    p2[21] = c[7] * a0_a1 + c[22] * a0_a2 + c[7] * a0_p2 + c[44] * a1_a2 + c[46] * a1_p2
+        + c[63] * a2_p2 + c[3] * a3_a4 + c[20] * a3_a5 + c[3] * a3_p2 + c[70] * a4_a5
+        + c[71] * a4_p2 + c[72] * a5_p2;
+    let entry_28 = c[29] * a0_a1 + c[30] * a0_a2 + c[28] * a0_p2 + c[51] * a1_a2
+        + c[53] * a1_p2 + c[73] * a2_p2 + c[74] * a3_a4 + c[70] * a3_a5 + c[6] * a3_p2
+        + c[75] * a4_a5 + c[9] * a4_p2 + c[76] * a5_p2;
+    p2[22] = entry_28;
+    p2[27] = entry_28;
+    let entry_29 = c[30] * a0_a1 + c[35] * a0_a2 + c[36] * a0_p2 + c[52] * a1_a2
+        + c[77] * a1_p2 + c[78] * a2_p2 + c[70] * a3_a4 + c[79] * a3_a5 + c[7] * a3_p2
+        + c[80] * a4_a5 + c[81] * a4_p2 + c[19] * a5_p2;
+    p2[23] = entry_29;
+    p2[33] = entry_29;
+    p2[28] = c[28] * a0_a1 + c[41] * a0_a2 + c[24] * a0_p2 + c[58] * a1_a2
+        + c[47] * a1_p2 + c[65] * a2_p2 + c[82] * a3_a4 + c[75] * a3_a5 + c[71] * a3_p2
+        + c[83] * a4_a5 + c[10] * a4_p2 + c[84] * a5_p2;
+    let entry_30 = c[31] * a0_a1 + c[37] * a0_a2 + c[85] * a0_p2 + c[54] * a1_a2
+        + c[86] * a1_p2 + c[87] * a2_p2 + c[75] * a3_a4 + c[80] * a3_a5 + c[88] * a3_p2
+        + c[89] * a4_a5 + c[14] * a4_p2 + c[90] * a5_p2;
+    p2[29] = entry_30;
+    p2[34] = entry_30;
+    p2[35] = c[24] * a0_a1 + c[43] * a0_a2 + c[25] * a0_p2 + c[60] * a1_a2
+        + c[48] * a1_p2 + c[66] * a2_p2 + c[80] * a3_a4 + c[91] * a3_a5 + c[72] * a3_p2
+        + c[92] * a4_a5 + c[84] * a4_p2 + c[93] * a5_p2;
+    p3[0] = c[94] * a0_a4_a5 + c[95] * a0_a4_p2 + c[96] * a0_a5_p2 + c[97] * a1_a3_a4
+        + c[97] * a1_a3_a5 + c[98] * a1_a4_a5 + c[99] * a1_a4_p2 + c[100] * a1_a5_p2
+        + c[97] * a2_a3_a4 + c[101] * a2_a3_a5 + c[102] * a2_a4_a5 + c[103] * a2_a4_p2
+        + c[104] * a2_a5_p2;
+    let entry_31 = c[97] * a0_a3_a4 + c[97] * a0_a3_a5 + c[98] * a0_a4_a5
+        + c[99] * a0_a4_p2 + c[100] * a0_a5_p2 + c[97] * a1_a3_a4 + c[101] * a1_a3_a5
+        + c[102] * a1_a4_a5 + c[103] * a1_a4_p2 + c[104] * a1_a5_p2 + c[97] * a2_a3_a4
+        + c[105] * a2_a3_a5 + c[106] * a2_a4_a5 + c[105] * a2_a4_p2 + c[95] * a2_a5_p2;
+    p3[1] = entry_31;
+    p3[6] = entry_31;
+    let entry_32 = c[97] * a0_a3_a4 + c[101] * a0_a3_a5 + c[102] * a0_a4_a5
+        + c[103] * a0_a4_p2 + c[104] * a0_a5_p2 + c[97] * a1_a3_a4 + c[105] * a1_a3_a5
+        + c[106] * a1_a4_a5 + c[105] * a1_a4_p2 + c[95] * a1_a5_p2 + c[97] * a2_a3_a4
+        + c[107] * a2_a3_a5 + c[96] * a2_a4_a5 + c[108] * a2_a4_p2 + c[109] * a2_a5_p2;
+    p3[2] = entry_32;
+    p3[12] = entry_32;
+    let entry_33 = c[97] * a0_a1_a4 + c[97] * a0_a1_a5 + c[97] * a0_a2_a4
+        + c[101] * a0_a2_a5 + c[97] * a1_a2_a4 + c[105] * a1_a2_a5 + c[110] * a1_p2_a4
+        + c[111] * a1_p2_a5 + c[110] * a2_p2_a4 + c[112] * a2_p2_a5 + c[99] * a3_a4_a5
+        + c[97] * a3_a4_p2 + c[101] * a3_a5_p2 + c[99] * a4_a5_p2 + c[103] * a4_p2_a5
+        + c[110] * a4_p3 + c[112] * a5_p3;
+    p3[3] = entry_33;
+    p3[18] = entry_33;
+    let sum_34 = c[97] * a0_a1_a3 + c[96] * a0_a1_a4 + c[98] * a0_a1_a5
+        + c[97] * a0_a2_a3 + c[113] * a0_a2_a4 + c[102] * a0_a2_a5 + c[95] * a0_p2_a4
+        + c[95] * a0_p2_a5 + c[97] * a1_a2_a3 + c[95] * a1_a2_a4 + c[106] * a1_a2_a5
+        + c[110] * a1_p2_a3 + c[103] * a1_p2_a4 + c[114] * a1_p2_a5 + c[110] * a2_p2_a3
+        + c[108] * a2_p2_a4 + c[99] * a2_p2_a5 + c[113] * a3_a4_a5 + c[105] * a3_a4_p2
+        + c[99] * a3_a5_p2 + c[97] * a3_p2_a4 + c[97] * a3_p2_a5 + c[115] * a4_a5_p2
+        + c[114] * a4_p2_a5;
+    let sum_35 = c[111] * a4_p3 + c[97] * a5_p3;
+    let entry_36 = sum_34 + sum_35;
+    p3[4] = entry_36;
+    p3[24] = entry_36;
+    let sum_37 = c[97] * a0_a1_a3 + c[98] * a0_a1_a4 + c[116] * a0_a1_a5
+        + c[101] * a0_a2_a3 + c[102] * a0_a2_a4 + c[117] * a0_a2_a5 + c[95] * a0_p2_a4
+        + c[96] * a0_p2_a5 + c[105] * a1_a2_a3 + c[106] * a1_a2_a4 + c[94] * a1_a2_a5
+        + c[111] * a1_p2_a3 + c[114] * a1_p2_a4 + c[104] * a1_p2_a5 + c[112] * a2_p2_a3
+        + c[99] * a2_p2_a4 + c[109] * a2_p2_a5 + c[96] * a3_a4_a5 + c[103] * a3_a4_p2
+        + c[118] * a3_a5_p2 + c[97] * a3_p2_a4 + c[101] * a3_p2_a5 + c[95] * a4_a5_p2
+        + c[115] * a4_p2_a5;
+    let sum_38 = c[119] * a4_p3 + c[120] * a5_p3;
+    let entry_39 = sum_37 + sum_38;
+    p3[5] = entry_39;
+    p3[30] = entry_39;
+    p3[7] = c[97] * a0_a3_a4 + c[101] * a0_a3_a5 + c[102] * a0_a4_a5 + c[103] * a0_a4_p2
+        + c[104] * a0_a5_p2 + c[97] * a1_a3_a4 + c[105] * a1_a3_a5 + c[106] * a1_a4_a5
+        + c[105] * a1_a4_p2 + c[95] * a1_a5_p2 + c[97] * a2_a3_a4 + c[107] * a2_a3_a5
+        + c[96] * a2_a4_a5 + c[108] * a2_a4_p2 + c[109] * a2_a5_p2;
+    let entry_40 = c[97] * a0_a3_a4 + c[105] * a0_a3_a5 + c[106] * a0_a4_a5
+        + c[105] * a0_a4_p2 + c[95] * a0_a5_p2 + c[97] * a1_a3_a4 + c[107] * a1_a3_a5
+        + c[96] * a1_a4_a5 + c[108] * a1_a4_p2 + c[109] * a1_a5_p2 + c[97] * a2_a3_a4
+        + c[103] * a2_a3_a5 + c[121] * a2_a4_a5 + c[101] * a2_a4_p2 + c[122] * a2_a5_p2;
+    p3[8] = entry_40;
+    p3[13] = entry_40;
+    let entry_41 = c[97] * a0_a1_a4 + c[101] * a0_a1_a5 + c[97] * a0_a2_a4
+        + c[105] * a0_a2_a5 + c[110] * a0_p2_a4 + c[110] * a0_p2_a5 + c[97] * a1_a2_a4
+        + c[107] * a1_a2_a5 + c[110] * a1_p2_a4 + c[119] * a1_p2_a5 + c[110] * a2_p2_a4
+        + c[123] * a2_p2_a5 + c[124] * a3_a4_a5 + c[99] * a3_a4_p2 + c[125] * a3_a5_p2
+        + c[105] * a3_p2_a4 + c[105] * a3_p2_a5 + c[126] * a4_a5_p2 + c[122] * a4_p2_a5
+        + c[123] * a4_p3 + c[127] * a5_p3;
+    p3[9] = entry_41;
+    p3[19] = entry_41;
+    let sum_42 = c[97] * a0_a1_a3 + c[113] * a0_a1_a4 + c[102] * a0_a1_a5
+        + c[97] * a0_a2_a3 + c[95] * a0_a2_a4 + c[106] * a0_a2_a5 + c[110] * a0_p2_a3
+        + c[99] * a0_p2_a4 + c[125] * a0_p2_a5 + c[97] * a1_a2_a3 + c[128] * a1_a2_a4
+        + c[96] * a1_a2_a5 + c[110] * a1_p2_a3 + c[105] * a1_p2_a4 + c[129] * a1_p2_a5
+        + c[110] * a2_p2_a3 + c[101] * a2_p2_a4 + c[130] * a2_p2_a5 + c[131] * a3_a4_a5
+        + c[125] * a3_a4_p2 + c[126] * a3_a5_p2 + c[99] * a3_p2_a4 + c[132] * a3_p2_a5
+        + c[110] * a3_p3;
+    let sum_43 = c[133] * a4_a5_p2 + c[134] * a4_p2_a5 + c[97] * a4_p3 + c[135] * a5_p3;
+    let entry_44 = sum_42 + sum_43;
+    p3[10] = entry_44;
+    p3[25] = entry_44;
+    let sum_45 = c[101] * a0_a1_a3 + c[102] * a0_a1_a4 + c[117] * a0_a1_a5
+        + c[105] * a0_a2_a3 + c[106] * a0_a2_a4 + c[94] * a0_a2_a5 + c[110] * a0_p2_a3
+        + c[125] * a0_p2_a4 + c[100] * a0_p2_a5 + c[107] * a1_a2_a3 + c[96] * a1_a2_a4
+        + c[136] * a1_a2_a5 + c[119] * a1_p2_a3 + c[129] * a1_p2_a4 + c[95] * a1_p2_a5
+        + c[123] * a2_p2_a3 + c[130] * a2_p2_a4 + c[122] * a2_p2_a5 + c[137] * a3_a4_a5
+        + c[122] * a3_a4_p2 + c[100] * a3_a5_p2 + c[132] * a3_p2_a4 + c[125] * a3_p2_a5
+        + c[110] * a3_p3;
+    let sum_46 = c[138] * a4_a5_p2 + c[133] * a4_p2_a5 + c[139] * a4_p3 + c[105] * a5_p3;
+    let entry_47 = sum_45 + sum_46;
+    p3[11] = entry_47;
+    p3[31] = entry_47;
+    p3[14] = c[97] * a0_a3_a4 + c[107] * a0_a3_a5 + c[96] * a0_a4_a5 + c[108] * a0_a4_p2
+        + c[109] * a0_a5_p2 + c[97] * a1_a3_a4 + c[103] * a1_a3_a5 + c[121] * a1_a4_a5
+        + c[101] * a1_a4_p2 + c[122] * a1_a5_p2 + c[97] * a2_a3_a4 + c[140] * a2_a3_a5
+        + c[141] * a2_a4_a5 + c[142] * a2_a4_p2 + c[143] * a2_a5_p2;
+    let entry_48 = c[97] * a0_a1_a4 + c[105] * a0_a1_a5 + c[97] * a0_a2_a4
+        + c[107] * a0_a2_a5 + c[110] * a0_p2_a4 + c[111] * a0_p2_a5 + c[97] * a1_a2_a4
+        + c[103] * a1_a2_a5 + c[110] * a1_p2_a4 + c[112] * a1_p2_a5 + c[110] * a2_p2_a4
+        + c[144] * a2_p2_a5 + c[131] * a3_a4_a5 + c[145] * a3_a4_p2 + c[104] * a3_a5_p2
+        + c[105] * a3_p2_a4 + c[99] * a3_p2_a5 + c[146] * a4_a5_p2 + c[147] * a4_p2_a5
+        + c[97] * a4_p3 + c[148] * a5_p3;
+    p3[15] = entry_48;
+    p3[20] = entry_48;
+    let sum_49 = c[97] * a0_a1_a3 + c[95] * a0_a1_a4 + c[106] * a0_a1_a5
+        + c[97] * a0_a2_a3 + c[128] * a0_a2_a4 + c[96] * a0_a2_a5 + c[110] * a0_p2_a3
+        + c[103] * a0_p2_a4 + c[114] * a0_p2_a5 + c[97] * a1_a2_a3 + c[143] * a1_a2_a4
+        + c[121] * a1_a2_a5 + c[110] * a1_p2_a3 + c[108] * a1_p2_a4 + c[99] * a1_p2_a5
+        + c[110] * a2_p2_a3 + c[142] * a2_p2_a4 + c[149] * a2_p2_a5 + c[150] * a3_a4_a5
+        + c[95] * a3_a4_p2 + c[146] * a3_a5_p2 + c[145] * a3_p2_a4 + c[122] * a3_p2_a5
+        + c[110] * a3_p3;
+    let sum_50 = c[151] * a4_a5_p2 + c[96] * a4_p2_a5 + c[152] * a4_p3 + c[153] * a5_p3;
+    let entry_51 = sum_49 + sum_50;
+    p3[16] = entry_51;
+    p3[26] = entry_51;
+    let sum_52 = c[105] * a0_a1_a3 + c[106] * a0_a1_a4 + c[94] * a0_a1_a5
+        + c[107] * a0_a2_a3 + c[96] * a0_a2_a4 + c[136] * a0_a2_a5 + c[111] * a0_p2_a3
+        + c[114] * a0_p2_a4 + c[104] * a0_p2_a5 + c[103] * a1_a2_a3 + c[121] * a1_a2_a4
+        + c[131] * a1_a2_a5 + c[112] * a1_p2_a3 + c[99] * a1_p2_a4 + c[109] * a1_p2_a5
+        + c[144] * a2_p2_a3 + c[149] * a2_p2_a4 + c[143] * a2_p2_a5 + c[154] * a3_a4_a5
+        + c[147] * a3_a4_p2 + c[155] * a3_a5_p2 + c[122] * a3_p2_a4 + c[104] * a3_p2_a5
+        + c[111] * a3_p3;
+    let sum_53 = c[156] * a4_a5_p2 + c[151] * a4_p2_a5 + c[101] * a4_p3 + c[157] * a5_p3;
+    let entry_54 = sum_52 + sum_53;
+    p3[17] = entry_54;
+    p3[32] = entry_54;
+    p3[21] = c[99] * a0_a4_a5 + c[97] * a0_a4_p2 + c[101] * a0_a5_p2 + c[95] * a1_a3_a4
+        + c[95] * a1_a3_a5 + c[124] * a1_a4_a5 + c[99] * a1_a4_p2 + c[125] * a1_a5_p2
+        + c[95] * a2_a3_a4 + c[96] * a2_a3_a5 + c[131] * a2_a4_a5 + c[145] * a2_a4_p2
+        + c[104] * a2_a5_p2;
+    let sum_55 = c[97] * a0_a1_a2 + c[110] * a0_a1_p2 + c[110] * a0_a2_p2
+        + c[99] * a0_a3_a4 + c[99] * a0_a3_a5 + c[113] * a0_a4_a5 + c[105] * a0_a4_p2
+        + c[99] * a0_a5_p2 + c[110] * a0_p2_a1 + c[110] * a0_p2_a2 + c[110] * a1_a2_p2
+        + c[96] * a1_a3_a4 + c[124] * a1_a3_a5 + c[105] * a1_a3_p2 + c[131] * a1_a4_a5
+        + c[125] * a1_a4_p2 + c[126] * a1_a5_p2 + c[110] * a1_p2_a2 + c[158] * a1_p3
+        + c[159] * a2_a3_a4 + c[131] * a2_a3_a5 + c[105] * a2_a3_p2 + c[150] * a2_a4_a5
+        + c[95] * a2_a4_p2;
+    let sum_56 = c[146] * a2_a5_p2 + c[158] * a2_p3;
+    let entry_57 = sum_55 + sum_56;
+    p3[22] = entry_57;
+    p3[27] = entry_57;
+    let sum_58 = c[105] * a0_a1_a2 + c[111] * a0_a1_p2 + c[112] * a0_a2_p2
+        + c[99] * a0_a3_a4 + c[143] * a0_a3_a5 + c[96] * a0_a4_a5 + c[103] * a0_a4_p2
+        + c[118] * a0_a5_p2 + c[110] * a0_p2_a1 + c[111] * a0_p2_a2 + c[123] * a1_a2_p2
+        + c[124] * a1_a3_a4 + c[98] * a1_a3_a5 + c[105] * a1_a3_p2 + c[137] * a1_a4_a5
+        + c[122] * a1_a4_p2 + c[100] * a1_a5_p2 + c[112] * a1_p2_a2 + c[160] * a1_p3
+        + c[131] * a2_a3_a4 + c[117] * a2_a3_a5 + c[99] * a2_a3_p2 + c[154] * a2_a4_a5
+        + c[147] * a2_a4_p2;
+    let sum_59 = c[155] * a2_a5_p2 + c[161] * a2_p3;
+    let entry_60 = sum_58 + sum_59;
+    p3[23] = entry_60;
+    p3[33] = entry_60;
+    let sum_61 = c[95] * a0_a1_a2 + c[103] * a0_a1_p2 + c[108] * a0_a2_p2
+        + c[95] * a0_a3_a4 + c[113] * a0_a3_a5 + c[97] * a0_a3_p2 + c[102] * a0_a4_a5
+        + c[99] * a0_a4_p2 + c[115] * a0_a5_p2 + c[99] * a0_p2_a1 + c[103] * a0_p2_a2
+        + c[97] * a0_p3 + c[101] * a1_a2_p2 + c[98] * a1_a3_a4 + c[131] * a1_a3_a5
+        + c[99] * a1_a3_p2 + c[162] * a1_a4_a5 + c[95] * a1_a4_p2 + c[133] * a1_a5_p2
+        + c[108] * a1_p2_a2 + c[110] * a1_p3 + c[94] * a2_a3_a4 + c[150] * a2_a3_a5
+        + c[145] * a2_a3_p2;
+    let sum_62 = c[163] * a2_a4_a5 + c[164] * a2_a4_p2 + c[151] * a2_a5_p2
+        + c[165] * a2_p3;
+    p3[28] = sum_61 + sum_62;
+    let sum_63 = c[106] * a0_a1_a2 + c[114] * a0_a1_p2 + c[99] * a0_a2_p2
+        + c[113] * a0_a3_a4 + c[96] * a0_a3_a5 + c[97] * a0_a3_p2 + c[166] * a0_a4_a5
+        + c[114] * a0_a4_p2 + c[95] * a0_a5_p2 + c[125] * a0_p2_a1 + c[114] * a0_p2_a2
+        + c[97] * a0_p3 + c[130] * a1_a2_p2 + c[131] * a1_a3_a4 + c[137] * a1_a3_a5
+        + c[132] * a1_a3_p2 + c[167] * a1_a4_a5 + c[134] * a1_a4_p2 + c[138] * a1_a5_p2
+        + c[99] * a1_p2_a2 + c[168] * a1_p3 + c[150] * a2_a3_a4 + c[154] * a2_a3_a5
+        + c[122] * a2_a3_p2;
+    let sum_64 = c[169] * a2_a4_a5 + c[96] * a2_a4_p2 + c[156] * a2_a5_p2
+        + c[170] * a2_p3;
+    let entry_65 = sum_63 + sum_64;
+    p3[29] = entry_65;
+    p3[34] = entry_65;
+    let sum_66 = c[94] * a0_a1_a2 + c[104] * a0_a1_p2 + c[109] * a0_a2_p2
+        + c[96] * a0_a3_a4 + c[171] * a0_a3_a5 + c[101] * a0_a3_p2 + c[94] * a0_a4_a5
+        + c[115] * a0_a4_p2 + c[172] * a0_a5_p2 + c[100] * a0_p2_a1 + c[104] * a0_p2_a2
+        + c[101] * a0_p3 + c[122] * a1_a2_p2 + c[137] * a1_a3_a4 + c[116] * a1_a3_a5
+        + c[125] * a1_a3_p2 + c[173] * a1_a4_a5 + c[133] * a1_a4_p2 + c[102] * a1_a5_p2
+        + c[109] * a1_p2_a2 + c[97] * a1_p3 + c[154] * a2_a3_a4 + c[174] * a2_a3_a5
+        + c[104] * a2_a3_p2;
+    let sum_67 = c[175] * a2_a4_a5 + c[151] * a2_a4_p2 + c[176] * a2_a5_p2
+        + c[177] * a2_p3;
+    p3[35] = sum_66 + sum_67;
+    let sum_68 = c[117] * a0_a1_a4_a5 + c[118] * a0_a1_a4_p2 + c[171] * a0_a1_a5_p2
+        + c[171] * a0_a2_a4_a5 + c[107] * a0_a2_a4_p2 + c[178] * a0_a2_a5_p2
+        + c[171] * a0_p2_a4_a5 + c[118] * a0_p2_a4_p2 + c[104] * a0_p2_a5_p2
+        + c[178] * a1_a2_a4_a5 + c[152] * a1_a2_a4_p2 + c[104] * a1_a2_a5_p2
+        + c[118] * a1_p2_a4_a5 + c[112] * a1_p2_a4_p2 + c[179] * a1_p2_a5_p2
+        + c[107] * a2_p2_a4_a5 + c[180] * a2_p2_a4_p2 + c[181] * a2_p2_a5_p2
+        + c[104] * a3_a4_a5_p2 + c[143] * a3_a4_p2_a5 + c[112] * a3_a4_p3
+        + c[182] * a3_a5_p3 + c[107] * a3_p2_a4_a5 + c[112] * a3_p2_a4_p2;
+    let sum_69 = c[183] * a3_p2_a5_p2 + c[107] * a4_a5_p3 + c[184] * a4_p2_a5_p2
+        + c[152] * a4_p3_a5 + c[185] * a4_p4 + c[186] * a5_p4;
+    p4[0] = sum_68 + sum_69;
+    let sum_70 = c[171] * a0_a1_a4_a5 + c[107] * a0_a1_a4_p2 + c[178] * a0_a1_a5_p2
+        + c[178] * a0_a2_a4_a5 + c[152] * a0_a2_a4_p2 + c[104] * a0_a2_a5_p2
+        + c[104] * a0_p2_a4_a5 + c[152] * a0_p2_a4_p2 + c[118] * a0_p2_a5_p2
+        + c[104] * a1_a2_a4_a5 + c[187] * a1_a2_a4_p2 + c[188] * a1_a2_a5_p2
+        + c[179] * a1_p2_a4_a5 + c[189] * a1_p2_a4_p2 + c[107] * a1_p2_a5_p2
+        + c[181] * a2_p2_a4_a5 + c[190] * a2_p2_a4_p2 + c[152] * a2_p2_a5_p2
+        + c[191] * a3_a4_a5_p2 + c[99] * a3_a4_p2_a5 + c[192] * a3_a4_p3
+        + c[183] * a3_a5_p3 + c[183] * a3_p2_a4_a5 + c[190] * a3_p2_a4_p2;
+    let sum_71 = c[112] * a3_p2_a5_p2 + c[181] * a4_a5_p3 + c[193] * a4_p2_a5_p2
+        + c[187] * a4_p3_a5 + c[194] * a4_p4 + c[190] * a5_p4;
+    let entry_72 = sum_70 + sum_71;
+    p4[1] = entry_72;
+    p4[6] = entry_72;
+    let sum_73 = c[178] * a0_a1_a4_a5 + c[152] * a0_a1_a4_p2 + c[104] * a0_a1_a5_p2
+        + c[104] * a0_a2_a4_a5 + c[187] * a0_a2_a4_p2 + c[188] * a0_a2_a5_p2
+        + c[118] * a0_p2_a4_a5 + c[112] * a0_p2_a4_p2 + c[179] * a0_p2_a5_p2
+        + c[188] * a1_a2_a4_a5 + c[112] * a1_a2_a4_p2 + c[118] * a1_a2_a5_p2
+        + c[107] * a1_p2_a4_a5 + c[180] * a1_p2_a4_p2 + c[181] * a1_p2_a5_p2
+        + c[152] * a2_p2_a4_a5 + c[195] * a2_p2_a4_p2 + c[183] * a2_p2_a5_p2
+        + c[196] * a3_a4_a5_p2 + c[107] * a3_a4_p2_a5 + c[190] * a3_a4_p3
+        + c[197] * a3_a5_p3 + c[112] * a3_p2_a4_a5 + c[185] * a3_p2_a4_p2;
+    let sum_74 = c[198] * a3_p2_a5_p2 + c[152] * a4_a5_p3 + c[199] * a4_p2_a5_p2
+        + c[112] * a4_p3_a5 + c[200] * a4_p4 + c[201] * a5_p4;
+    let entry_75 = sum_73 + sum_74;
+    p4[2] = entry_75;
+    p4[12] = entry_75;
+    let entry_76 = c[104] * a0_a3_a4_a5 + c[107] * a0_a3_a4_p2 + c[196] * a0_a3_a5_p2
+        + c[104] * a0_a4_a5_p2 + c[143] * a0_a4_p2_a5 + c[112] * a0_a4_p3
+        + c[182] * a0_a5_p3 + c[196] * a1_a3_a4_a5 + c[112] * a1_a3_a4_p2
+        + c[107] * a1_a3_a5_p2 + c[191] * a1_a4_a5_p2 + c[99] * a1_a4_p2_a5
+        + c[192] * a1_a4_p3 + c[183] * a1_a5_p3 + c[107] * a2_a3_a4_a5
+        + c[192] * a2_a3_a4_p2 + c[182] * a2_a3_a5_p2 + c[196] * a2_a4_a5_p2
+        + c[107] * a2_a4_p2_a5 + c[190] * a2_a4_p3 + c[197] * a2_a5_p3;
+    p4[3] = entry_76;
+    p4[18] = entry_76;
+    let sum_77 = c[118] * a0_a1_a2_a4 + c[178] * a0_a1_a2_a5 + c[107] * a0_a1_p2_a4
+        + c[118] * a0_a1_p2_a5 + c[187] * a0_a2_p2_a4 + c[107] * a0_a2_p2_a5
+        + c[176] * a0_a3_a4_a5 + c[118] * a0_a3_a4_p2 + c[104] * a0_a3_a5_p2
+        + c[107] * a0_a3_p2_a4 + c[107] * a0_a3_p2_a5 + c[202] * a0_a4_a5_p2
+        + c[164] * a0_a4_p2_a5 + c[183] * a0_a4_p3 + c[107] * a0_a5_p3
+        + c[118] * a0_p2_a1_a4 + c[104] * a0_p2_a1_a5 + c[107] * a0_p2_a2_a4
+        + c[118] * a0_p2_a2_a5 + c[107] * a0_p3_a4 + c[107] * a0_p3_a5
+        + c[112] * a1_a2_p2_a4 + c[181] * a1_a2_p2_a5 + c[96] * a1_a3_a4_a5;
+    let sum_78 = c[107] * a1_a3_a4_p2 + c[191] * a1_a3_a5_p2 + c[112] * a1_a3_p2_a4
+        + c[183] * a1_a3_p2_a5 + c[203] * a1_a4_a5_p2 + c[204] * a1_a4_p2_a5
+        + c[112] * a1_a4_p3 + c[181] * a1_a5_p3 + c[187] * a1_p2_a2_a4
+        + c[107] * a1_p2_a2_a5 + c[190] * a1_p3_a4 + c[198] * a1_p3_a5
+        + c[104] * a2_a3_a4_a5 + c[152] * a2_a3_a4_p2 + c[196] * a2_a3_a5_p2
+        + c[192] * a2_a3_p2_a4 + c[112] * a2_a3_p2_a5 + c[205] * a2_a4_a5_p2
+        + c[118] * a2_a4_p2_a5 + c[198] * a2_a4_p3 + c[152] * a2_a5_p3
+        + c[206] * a2_p3_a4 + c[190] * a2_p3_a5;
+    let entry_79 = sum_77 + sum_78;
+    p4[4] = entry_79;
+    p4[24] = entry_79;
+    let sum_80 = c[178] * a0_a1_a2_a4 + c[117] * a0_a1_a2_a5 + c[118] * a0_a1_p2_a4
+        + c[178] * a0_a1_p2_a5 + c[107] * a0_a2_p2_a4 + c[188] * a0_a2_p2_a5
+        + c[117] * a0_a3_a4_a5 + c[143] * a0_a3_a4_p2 + c[178] * a0_a3_a5_p2
+        + c[107] * a0_a3_p2_a4 + c[196] * a0_a3_p2_a5 + c[171] * a0_a4_a5_p2
+        + c[202] * a0_a4_p2_a5 + c[152] * a0_a4_p3 + c[207] * a0_a5_p3
+        + c[104] * a0_p2_a1_a4 + c[171] * a0_p2_a1_a5 + c[118] * a0_p2_a2_a4
+        + c[178] * a0_p2_a2_a5 + c[107] * a0_p3_a4 + c[196] * a0_p3_a5
+        + c[181] * a1_a2_p2_a4 + c[118] * a1_a2_p2_a5 + c[208] * a1_a3_a4_a5;
+    let sum_81 = c[99] * a1_a3_a4_p2 + c[104] * a1_a3_a5_p2 + c[183] * a1_a3_p2_a4
+        + c[107] * a1_a3_p2_a5 + c[209] * a1_a4_a5_p2 + c[203] * a1_a4_p2_a5
+        + c[187] * a1_a4_p3 + c[107] * a1_a5_p3 + c[107] * a1_p2_a2_a4
+        + c[188] * a1_p2_a2_a5 + c[198] * a1_p3_a4 + c[183] * a1_p3_a5
+        + c[210] * a2_a3_a4_a5 + c[107] * a2_a3_a4_p2 + c[188] * a2_a3_a5_p2
+        + c[112] * a2_a3_p2_a4 + c[182] * a2_a3_p2_a5 + c[164] * a2_a4_a5_p2
+        + c[205] * a2_a4_p2_a5 + c[112] * a2_a4_p3 + c[211] * a2_a5_p3
+        + c[190] * a2_p3_a4 + c[212] * a2_p3_a5;
+    let entry_82 = sum_80 + sum_81;
+    p4[5] = entry_82;
+    p4[30] = entry_82;
+    let sum_83 = c[178] * a0_a1_a4_a5 + c[152] * a0_a1_a4_p2 + c[104] * a0_a1_a5_p2
+        + c[104] * a0_a2_a4_a5 + c[187] * a0_a2_a4_p2 + c[188] * a0_a2_a5_p2
+        + c[118] * a0_p2_a4_a5 + c[112] * a0_p2_a4_p2 + c[179] * a0_p2_a5_p2
+        + c[188] * a1_a2_a4_a5 + c[112] * a1_a2_a4_p2 + c[118] * a1_a2_a5_p2
+        + c[107] * a1_p2_a4_a5 + c[180] * a1_p2_a4_p2 + c[181] * a1_p2_a5_p2
+        + c[152] * a2_p2_a4_a5 + c[195] * a2_p2_a4_p2 + c[183] * a2_p2_a5_p2
+        + c[196] * a3_a4_a5_p2 + c[107] * a3_a4_p2_a5 + c[190] * a3_a4_p3
+        + c[197] * a3_a5_p3 + c[112] * a3_p2_a4_a5 + c[185] * a3_p2_a4_p2;
+    let sum_84 = c[198] * a3_p2_a5_p2 + c[152] * a4_a5_p3 + c[199] * a4_p2_a5_p2
+        + c[112] * a4_p3_a5 + c[200] * a4_p4 + c[201] * a5_p4;
+    p4[7] = sum_83 + sum_84;
+    let sum_85 = c[104] * a0_a1_a4_a5 + c[187] * a0_a1_a4_p2 + c[188] * a0_a1_a5_p2
+        + c[188] * a0_a2_a4_a5 + c[112] * a0_a2_a4_p2 + c[118] * a0_a2_a5_p2
+        + c[179] * a0_p2_a4_a5 + c[189] * a0_p2_a4_p2 + c[107] * a0_p2_a5_p2
+        + c[118] * a1_a2_a4_a5 + c[213] * a1_a2_a4_p2 + c[196] * a1_a2_a5_p2
+        + c[181] * a1_p2_a4_a5 + c[190] * a1_p2_a4_p2 + c[152] * a1_p2_a5_p2
+        + c[183] * a2_p2_a4_a5 + c[214] * a2_p2_a4_p2 + c[187] * a2_p2_a5_p2
+        + c[207] * a3_a4_a5_p2 + c[101] * a3_a4_p2_a5 + c[215] * a3_a4_p3
+        + c[112] * a3_a5_p3 + c[198] * a3_p2_a4_a5 + c[194] * a3_p2_a4_p2;
+    let sum_86 = c[192] * a3_p2_a5_p2 + c[183] * a4_a5_p3 + c[216] * a4_p2_a5_p2
+        + c[213] * a4_p3_a5 + c[217] * a4_p4 + c[215] * a5_p4;
+    let entry_87 = sum_85 + sum_86;
+    p4[8] = entry_87;
+    p4[13] = entry_87;
+    let entry_88 = c[196] * a0_a3_a4_a5 + c[112] * a0_a3_a4_p2 + c[107] * a0_a3_a5_p2
+        + c[191] * a0_a4_a5_p2 + c[99] * a0_a4_p2_a5 + c[192] * a0_a4_p3
+        + c[183] * a0_a5_p3 + c[107] * a1_a3_a4_a5 + c[192] * a1_a3_a4_p2
+        + c[182] * a1_a3_a5_p2 + c[196] * a1_a4_a5_p2 + c[107] * a1_a4_p2_a5
+        + c[190] * a1_a4_p3 + c[197] * a1_a5_p3 + c[182] * a2_a3_a4_a5
+        + c[190] * a2_a3_a4_p2 + c[183] * a2_a3_a5_p2 + c[207] * a2_a4_a5_p2
+        + c[101] * a2_a4_p2_a5 + c[215] * a2_a4_p3 + c[112] * a2_a5_p3;
+    p4[9] = entry_88;
+    p4[19] = entry_88;
+    let sum_89 = c[179] * a0_a1_a2_a4 + c[104] * a0_a1_a2_a5 + c[152] * a0_a1_p2_a4
+        + c[179] * a0_a1_p2_a5 + c[112] * a0_a2_p2_a4 + c[181] * a0_a2_p2_a5
+        + c[96] * a0_a3_a4_a5 + c[107] * a0_a3_a4_p2 + c[191] * a0_a3_a5_p2
+        + c[112] * a0_a3_p2_a4 + c[183] * a0_a3_p2_a5 + c[203] * a0_a4_a5_p2
+        + c[204] * a0_a4_p2_a5 + c[112] * a0_a4_p3 + c[181] * a0_a5_p3
+        + c[107] * a0_p2_a1_a4 + c[118] * a0_p2_a1_a5 + c[152] * a0_p2_a2_a4
+        + c[179] * a0_p2_a2_a5 + c[112] * a0_p3_a4 + c[183] * a0_p3_a5
+        + c[213] * a1_a2_p2_a4 + c[152] * a1_a2_p2_a5 + c[104] * a1_a3_a4_a5;
+    let sum_90 = c[152] * a1_a3_a4_p2 + c[196] * a1_a3_a5_p2 + c[192] * a1_a3_p2_a4
+        + c[112] * a1_a3_p2_a5 + c[205] * a1_a4_a5_p2 + c[118] * a1_a4_p2_a5
+        + c[198] * a1_a4_p3 + c[152] * a1_a5_p3 + c[112] * a1_p2_a2_a4
+        + c[181] * a1_p2_a2_a5 + c[215] * a1_p3_a4 + c[192] * a1_p3_a5
+        + c[143] * a2_a3_a4_a5 + c[187] * a2_a3_a4_p2 + c[207] * a2_a3_a5_p2
+        + c[190] * a2_a3_p2_a4 + c[198] * a2_a3_p2_a5 + c[115] * a2_a4_a5_p2
+        + c[218] * a2_a4_p2_a5 + c[192] * a2_a4_p3 + c[183] * a2_a5_p3
+        + c[194] * a2_p3_a4 + c[201] * a2_p3_a5;
+    let entry_91 = sum_89 + sum_90;
+    p4[10] = entry_91;
+    p4[25] = entry_91;
+    let sum_92 = c[104] * a0_a1_a2_a4 + c[219] * a0_a1_a2_a5 + c[179] * a0_a1_p2_a4
+        + c[104] * a0_a1_p2_a5 + c[181] * a0_a2_p2_a4 + c[118] * a0_a2_p2_a5
+        + c[208] * a0_a3_a4_a5 + c[99] * a0_a3_a4_p2 + c[104] * a0_a3_a5_p2
+        + c[183] * a0_a3_p2_a4 + c[107] * a0_a3_p2_a5 + c[209] * a0_a4_a5_p2
+        + c[203] * a0_a4_p2_a5 + c[187] * a0_a4_p3 + c[107] * a0_a5_p3
+        + c[118] * a0_p2_a1_a4 + c[178] * a0_p2_a1_a5 + c[179] * a0_p2_a2_a4
+        + c[104] * a0_p2_a2_a5 + c[183] * a0_p3_a4 + c[107] * a0_p3_a5
+        + c[152] * a1_a2_p2_a4 + c[196] * a1_a2_p2_a5 + c[210] * a1_a3_a4_a5;
+    let sum_93 = c[107] * a1_a3_a4_p2 + c[188] * a1_a3_a5_p2 + c[112] * a1_a3_p2_a4
+        + c[182] * a1_a3_p2_a5 + c[164] * a1_a4_a5_p2 + c[205] * a1_a4_p2_a5
+        + c[112] * a1_a4_p3 + c[211] * a1_a5_p3 + c[181] * a1_p2_a2_a4
+        + c[118] * a1_p2_a2_a5 + c[192] * a1_p3_a4 + c[197] * a1_p3_a5
+        + c[220] * a2_a3_a4_a5 + c[101] * a2_a3_a4_p2 + c[118] * a2_a3_a5_p2
+        + c[198] * a2_a3_p2_a4 + c[183] * a2_a3_p2_a5 + c[104] * a2_a4_a5_p2
+        + c[115] * a2_a4_p2_a5 + c[213] * a2_a4_p3 + c[182] * a2_a5_p3
+        + c[201] * a2_p3_a4 + c[198] * a2_p3_a5;
+    let entry_94 = sum_92 + sum_93;
+    p4[11] = entry_94;
+    p4[31] = entry_94;
+    let sum_95 = c[188] * a0_a1_a4_a5 + c[112] * a0_a1_a4_p2 + c[118] * a0_a1_a5_p2
+        + c[118] * a0_a2_a4_a5 + c[213] * a0_a2_a4_p2 + c[196] * a0_a2_a5_p2
+        + c[107] * a0_p2_a4_a5 + c[180] * a0_p2_a4_p2 + c[181] * a0_p2_a5_p2
+        + c[196] * a1_a2_a4_a5 + c[189] * a1_a2_a4_p2 + c[179] * a1_a2_a5_p2
+        + c[152] * a1_p2_a4_a5 + c[195] * a1_p2_a4_p2 + c[183] * a1_p2_a5_p2
+        + c[187] * a2_p2_a4_a5 + c[185] * a2_p2_a4_p2 + c[221] * a2_p2_a5_p2
+        + c[107] * a3_a4_a5_p2 + c[120] * a3_a4_p2_a5 + c[185] * a3_a4_p3
+        + c[212] * a3_a5_p3 + c[192] * a3_p2_a4_a5 + c[200] * a3_p2_a4_p2;
+    let sum_96 = c[186] * a3_p2_a5_p2 + c[187] * a4_a5_p3 + c[222] * a4_p2_a5_p2
+        + c[189] * a4_p3_a5 + c[223] * a4_p4 + c[224] * a5_p4;
+    p4[14] = sum_95 + sum_96;
+    let entry_97 = c[107] * a0_a3_a4_a5 + c[192] * a0_a3_a4_p2 + c[182] * a0_a3_a5_p2
+        + c[196] * a0_a4_a5_p2 + c[107] * a0_a4_p2_a5 + c[190] * a0_a4_p3
+        + c[197] * a0_a5_p3 + c[182] * a1_a3_a4_a5 + c[190] * a1_a3_a4_p2
+        + c[183] * a1_a3_a5_p2 + c[207] * a1_a4_a5_p2 + c[101] * a1_a4_p2_a5
+        + c[215] * a1_a4_p3 + c[112] * a1_a5_p3 + c[183] * a2_a3_a4_a5
+        + c[215] * a2_a3_a4_p2 + c[197] * a2_a3_a5_p2 + c[107] * a2_a4_a5_p2
+        + c[120] * a2_a4_p2_a5 + c[185] * a2_a4_p3 + c[212] * a2_a5_p3;
+    p4[15] = entry_97;
+    p4[20] = entry_97;
+    let sum_98 = c[107] * a0_a1_a2_a4 + c[188] * a0_a1_a2_a5 + c[187] * a0_a1_p2_a4
+        + c[107] * a0_a1_p2_a5 + c[213] * a0_a2_p2_a4 + c[152] * a0_a2_p2_a5
+        + c[104] * a0_a3_a4_a5 + c[152] * a0_a3_a4_p2 + c[196] * a0_a3_a5_p2
+        + c[192] * a0_a3_p2_a4 + c[112] * a0_a3_p2_a5 + c[205] * a0_a4_a5_p2
+        + c[118] * a0_a4_p2_a5 + c[198] * a0_a4_p3 + c[152] * a0_a5_p3
+        + c[152] * a0_p2_a1_a4 + c[179] * a0_p2_a1_a5 + c[187] * a0_p2_a2_a4
+        + c[107] * a0_p2_a2_a5 + c[192] * a0_p3_a4 + c[112] * a0_p3_a5
+        + c[189] * a1_a2_p2_a4 + c[183] * a1_a2_p2_a5 + c[143] * a1_a3_a4_a5;
+    let sum_99 = c[187] * a1_a3_a4_p2 + c[207] * a1_a3_a5_p2 + c[190] * a1_a3_p2_a4
+        + c[198] * a1_a3_p2_a5 + c[115] * a1_a4_a5_p2 + c[218] * a1_a4_p2_a5
+        + c[192] * a1_a4_p3 + c[183] * a1_a5_p3 + c[213] * a1_p2_a2_a4
+        + c[152] * a1_p2_a2_a5 + c[185] * a1_p3_a4 + c[186] * a1_p3_a5
+        + c[225] * a2_a3_a4_a5 + c[112] * a2_a3_a4_p2 + c[107] * a2_a3_a5_p2
+        + c[215] * a2_a3_p2_a4 + c[192] * a2_a3_p2_a5 + c[226] * a2_a4_a5_p2
+        + c[227] * a2_a4_p2_a5 + c[186] * a2_a4_p3 + c[187] * a2_a5_p3
+        + c[228] * a2_p3_a4 + c[215] * a2_p3_a5;
+    let entry_100 = sum_98 + sum_99;
+    p4[16] = entry_100;
+    p4[26] = entry_100;
+    let sum_101 = c[188] * a0_a1_a2_a4 + c[171] * a0_a1_a2_a5 + c[107] * a0_a1_p2_a4
+        + c[188] * a0_a1_p2_a5 + c[152] * a0_a2_p2_a4 + c[196] * a0_a2_p2_a5
+        + c[210] * a0_a3_a4_a5 + c[107] * a0_a3_a4_p2 + c[188] * a0_a3_a5_p2
+        + c[112] * a0_a3_p2_a4 + c[182] * a0_a3_p2_a5 + c[164] * a0_a4_a5_p2
+        + c[205] * a0_a4_p2_a5 + c[112] * a0_a4_p3 + c[211] * a0_a5_p3
+        + c[179] * a0_p2_a1_a4 + c[104] * a0_p2_a1_a5 + c[107] * a0_p2_a2_a4
+        + c[188] * a0_p2_a2_a5 + c[112] * a0_p3_a4 + c[182] * a0_p3_a5
+        + c[183] * a1_a2_p2_a4 + c[179] * a1_a2_p2_a5 + c[220] * a1_a3_a4_a5;
+    let sum_102 = c[101] * a1_a3_a4_p2 + c[118] * a1_a3_a5_p2 + c[198] * a1_a3_p2_a4
+        + c[183] * a1_a3_p2_a5 + c[104] * a1_a4_a5_p2 + c[115] * a1_a4_p2_a5
+        + c[213] * a1_a4_p3 + c[182] * a1_a5_p3 + c[152] * a1_p2_a2_a4
+        + c[196] * a1_p2_a2_a5 + c[186] * a1_p3_a4 + c[112] * a1_p3_a5
+        + c[104] * a2_a3_a4_a5 + c[120] * a2_a3_a4_p2 + c[196] * a2_a3_a5_p2
+        + c[192] * a2_a3_p2_a4 + c[197] * a2_a3_p2_a5 + c[204] * a2_a4_a5_p2
+        + c[226] * a2_a4_p2_a5 + c[189] * a2_a4_p3 + c[229] * a2_a5_p3
+        + c[215] * a2_p3_a4 + c[230] * a2_p3_a5;
+    let entry_103 = sum_101 + sum_102;
+    p4[17] = entry_103;
+    p4[32] = entry_103;
+    let sum_104 = c[196] * a0_a1_a4_a5 + c[112] * a0_a1_a4_p2 + c[107] * a0_a1_a5_p2
+        + c[107] * a0_a2_a4_a5 + c[192] * a0_a2_a4_p2 + c[182] * a0_a2_a5_p2
+        + c[107] * a0_p2_a4_a5 + c[112] * a0_p2_a4_p2 + c[183] * a0_p2_a5_p2
+        + c[182] * a1_a2_a4_a5 + c[190] * a1_a2_a4_p2 + c[183] * a1_a2_a5_p2
+        + c[112] * a1_p2_a4_a5 + c[185] * a1_p2_a4_p2 + c[198] * a1_p2_a5_p2
+        + c[192] * a2_p2_a4_a5 + c[200] * a2_p2_a4_p2 + c[186] * a2_p2_a5_p2
+        + c[231] * a3_a4_a5_p2 + c[163] * a3_a4_p2_a5 + c[118] * a3_a4_p3
+        + c[178] * a3_a5_p3 + c[171] * a3_p2_a4_a5 + c[118] * a3_p2_a4_p2;
+    let sum_105 = c[104] * a3_p2_a5_p2 + c[171] * a4_a5_p3 + c[232] * a4_p2_a5_p2
+        + c[164] * a4_p3_a5 + c[112] * a4_p4 + c[181] * a5_p4;
+    p4[21] = sum_104 + sum_105;
+    let sum_106 = c[107] * a0_a1_a3_a4 + c[196] * a0_a1_a3_a5 + c[96] * a0_a1_a4_a5
+        + c[107] * a0_a1_a4_p2 + c[191] * a0_a1_a5_p2 + c[183] * a0_a2_a3_a4
+        + c[107] * a0_a2_a3_a5 + c[104] * a0_a2_a4_a5 + c[152] * a0_a2_a4_p2
+        + c[196] * a0_a2_a5_p2 + c[107] * a0_p2_a3_a4 + c[107] * a0_p2_a3_a5
+        + c[143] * a0_p2_a4_a5 + c[152] * a0_p2_a4_p2 + c[107] * a0_p2_a5_p2
+        + c[112] * a1_a2_a3_a4 + c[182] * a1_a2_a3_a5 + c[143] * a1_a2_a4_a5
+        + c[187] * a1_a2_a4_p2 + c[207] * a1_a2_a5_p2 + c[192] * a1_p2_a3_a4
+        + c[112] * a1_p2_a3_a5 + c[107] * a1_p2_a4_a5 + c[189] * a1_p2_a4_p2;
+    let sum_107 = c[183] * a1_p2_a5_p2 + c[215] * a2_p2_a3_a4 + c[192] * a2_p2_a3_a5
+        + c[120] * a2_p2_a4_a5 + c[190] * a2_p2_a4_p2 + c[112] * a2_p2_a5_p2
+        + c[233] * a3_a4_a5_p2 + c[234] * a3_a4_p2_a5 + c[104] * a3_a4_p3
+        + c[171] * a3_a5_p3 + c[163] * a3_p2_a4_a5 + c[164] * a3_p2_a4_p2
+        + c[171] * a3_p2_a5_p2 + c[107] * a3_p3_a4 + c[107] * a3_p3_a5
+        + c[136] * a4_a5_p3 + c[235] * a4_p2_a5_p2 + c[236] * a4_p3_a5 + c[97] * a4_p4
+        + c[107] * a5_p4;
+    let entry_108 = sum_106 + sum_107;
+    p4[22] = entry_108;
+    p4[27] = entry_108;
+    let sum_109 = c[196] * a0_a1_a3_a4 + c[104] * a0_a1_a3_a5 + c[208] * a0_a1_a4_a5
+        + c[99] * a0_a1_a4_p2 + c[104] * a0_a1_a5_p2 + c[107] * a0_a2_a3_a4
+        + c[191] * a0_a2_a3_a5 + c[210] * a0_a2_a4_a5 + c[107] * a0_a2_a4_p2
+        + c[188] * a0_a2_a5_p2 + c[107] * a0_p2_a3_a4 + c[196] * a0_p2_a3_a5
+        + c[104] * a0_p2_a4_a5 + c[101] * a0_p2_a4_p2 + c[179] * a0_p2_a5_p2
+        + c[182] * a1_a2_a3_a4 + c[196] * a1_a2_a3_a5 + c[220] * a1_a2_a4_a5
+        + c[101] * a1_a2_a4_p2 + c[118] * a1_a2_a5_p2 + c[112] * a1_p2_a3_a4
+        + c[182] * a1_p2_a3_a5 + c[196] * a1_p2_a4_a5 + c[112] * a1_p2_a4_p2;
+    let sum_110 = c[181] * a1_p2_a5_p2 + c[192] * a2_p2_a3_a4 + c[197] * a2_p2_a3_a5
+        + c[107] * a2_p2_a4_a5 + c[237] * a2_p2_a4_p2 + c[183] * a2_p2_a5_p2
+        + c[238] * a3_a4_a5_p2 + c[233] * a3_a4_p2_a5 + c[164] * a3_a4_p3
+        + c[219] * a3_a5_p3 + c[231] * a3_p2_a4_a5 + c[96] * a3_p2_a4_p2
+        + c[239] * a3_p2_a5_p2 + c[107] * a3_p3_a4 + c[196] * a3_p3_a5
+        + c[117] * a4_a5_p3 + c[174] * a4_p2_a5_p2 + c[240] * a4_p3_a5 + c[241] * a4_p4
+        + c[157] * a5_p4;
+    let entry_111 = sum_109 + sum_110;
+    p4[23] = entry_111;
+    p4[33] = entry_111;
+    let sum_112 = c[112] * a0_a1_a2_p2 + c[104] * a0_a1_a3_a4 + c[96] * a0_a1_a3_a5
+        + c[112] * a0_a1_a3_p2 + c[239] * a0_a1_a4_a5 + c[118] * a0_a1_a4_p2
+        + c[203] * a0_a1_a5_p2 + c[187] * a0_a1_p2_a2 + c[190] * a0_a1_p3
+        + c[118] * a0_a2_a3_a4 + c[104] * a0_a2_a3_a5 + c[192] * a0_a2_a3_p2
+        + c[171] * a0_a2_a4_a5 + c[179] * a0_a2_a4_p2 + c[205] * a0_a2_a5_p2
+        + c[206] * a0_a2_p3 + c[152] * a0_p2_a1_a2 + c[112] * a0_p2_a1_p2
+        + c[180] * a0_p2_a2_p2 + c[118] * a0_p2_a3_a4 + c[143] * a0_p2_a3_a5
+        + c[112] * a0_p2_a3_p2 + c[164] * a0_p2_a4_a5 + c[107] * a0_p2_a4_p2;
+    let sum_113 = c[184] * a0_p2_a5_p2 + c[112] * a0_p3_a1 + c[192] * a0_p3_a2
+        + c[190] * a0_p4 + c[179] * a1_a2_a3_a4 + c[143] * a1_a2_a3_a5
+        + c[190] * a1_a2_a3_p2 + c[209] * a1_a2_a4_a5 + c[107] * a1_a2_a4_p2
+        + c[115] * a1_a2_a5_p2 + c[194] * a1_a2_p3 + c[195] * a1_p2_a2_p2
+        + c[152] * a1_p2_a3_a4 + c[107] * a1_p2_a3_a5 + c[185] * a1_p2_a3_p2
+        + c[118] * a1_p2_a4_a5 + c[187] * a1_p2_a4_p2 + c[199] * a1_p2_a5_p2
+        + c[185] * a1_p3_a2 + c[242] * a1_p4 + c[112] * a2_p2_a3_a4
+        + c[120] * a2_p2_a3_a5 + c[200] * a2_p2_a3_p2 + c[227] * a2_p2_a4_a5;
+    let sum_114 = c[213] * a2_p2_a4_p2 + c[222] * a2_p2_a5_p2 + c[243] * a2_p4
+        + c[244] * a3_a4_a5_p2 + c[245] * a3_a4_p2_a5 + c[96] * a3_a4_p3
+        + c[136] * a3_a5_p3 + c[234] * a3_p2_a4_a5 + c[171] * a3_p2_a4_p2
+        + c[232] * a3_p2_a5_p2 + c[118] * a3_p3_a4 + c[143] * a3_p3_a5 + c[190] * a3_p4
+        + c[162] * a4_a5_p3 + c[246] * a4_p2_a5_p2 + c[176] * a4_p3_a5 + c[152] * a4_p4
+        + c[247] * a5_p4;
+    p4[28] = sum_112 + sum_113 + sum_114;
+    let sum_115 = c[181] * a0_a1_a2_p2 + c[96] * a0_a1_a3_a4 + c[208] * a0_a1_a3_a5
+        + c[183] * a0_a1_a3_p2 + c[248] * a0_a1_a4_a5 + c[204] * a0_a1_a4_p2
+        + c[209] * a0_a1_a5_p2 + c[107] * a0_a1_p2_a2 + c[198] * a0_a1_p3
+        + c[104] * a0_a2_a3_a4 + c[210] * a0_a2_a3_a5 + c[112] * a0_a2_a3_p2
+        + c[249] * a0_a2_a4_a5 + c[118] * a0_a2_a4_p2 + c[164] * a0_a2_a5_p2
+        + c[190] * a0_a2_p3 + c[179] * a0_p2_a1_a2 + c[152] * a0_p2_a1_p2
+        + c[112] * a0_p2_a2_p2 + c[143] * a0_p2_a3_a4 + c[104] * a0_p2_a3_a5
+        + c[112] * a0_p2_a3_p2 + c[202] * a0_p2_a4_a5 + c[227] * a0_p2_a4_p2;
+    let sum_116 = c[118] * a0_p2_a5_p2 + c[183] * a0_p3_a1 + c[112] * a0_p3_a2
+        + c[190] * a0_p4 + c[143] * a1_a2_a3_a4 + c[220] * a1_a2_a3_a5
+        + c[198] * a1_a2_a3_p2 + c[166] * a1_a2_a4_a5 + c[218] * a1_a2_a4_p2
+        + c[104] * a1_a2_a5_p2 + c[201] * a1_a2_p3 + c[189] * a1_p2_a2_p2
+        + c[107] * a1_p2_a3_a4 + c[196] * a1_p2_a3_a5 + c[190] * a1_p2_a3_p2
+        + c[205] * a1_p2_a4_a5 + c[152] * a1_p2_a4_p2 + c[227] * a1_p2_a5_p2
+        + c[186] * a1_p3_a2 + c[217] * a1_p4 + c[120] * a2_p2_a3_a4
+        + c[107] * a2_p2_a3_a5 + c[185] * a2_p2_a3_p2 + c[226] * a2_p2_a4_a5;
+    let sum_117 = c[250] * a2_p2_a4_p2 + c[251] * a2_p2_a5_p2 + c[242] * a2_p4
+        + c[252] * a3_a4_a5_p2 + c[244] * a3_a4_p2_a5 + c[236] * a3_a4_p3
+        + c[117] * a3_a5_p3 + c[233] * a3_p2_a4_a5 + c[253] * a3_p2_a4_p2
+        + c[254] * a3_p2_a5_p2 + c[143] * a3_p3_a4 + c[104] * a3_p3_a5 + c[190] * a3_p4
+        + c[255] * a4_a5_p3 + c[256] * a4_p2_a5_p2 + c[249] * a4_p3_a5 + c[101] * a4_p4
+        + c[99] * a5_p4;
+    let entry_118 = sum_115 + sum_116 + sum_117;
+    p4[29] = entry_118;
+    p4[34] = entry_118;
+    let sum_119 = c[118] * a0_a1_a2_p2 + c[208] * a0_a1_a3_a4 + c[117] * a0_a1_a3_a5
+        + c[107] * a0_a1_a3_p2 + c[257] * a0_a1_a4_a5 + c[203] * a0_a1_a4_p2
+        + c[171] * a0_a1_a5_p2 + c[188] * a0_a1_p2_a2 + c[183] * a0_a1_p3
+        + c[210] * a0_a2_a3_a4 + c[219] * a0_a2_a3_a5 + c[182] * a0_a2_a3_p2
+        + c[254] * a0_a2_a4_a5 + c[205] * a0_a2_a4_p2 + c[210] * a0_a2_a5_p2
+        + c[212] * a0_a2_p3 + c[104] * a0_p2_a1_a2 + c[179] * a0_p2_a1_p2
+        + c[181] * a0_p2_a2_p2 + c[104] * a0_p2_a3_a4 + c[178] * a0_p2_a3_a5
+        + c[183] * a0_p2_a3_p2 + c[171] * a0_p2_a4_a5 + c[184] * a0_p2_a4_p2;
+    let sum_120 = c[188] * a0_p2_a5_p2 + c[107] * a0_p3_a1 + c[182] * a0_p3_a2
+        + c[192] * a0_p4 + c[220] * a1_a2_a3_a4 + c[171] * a1_a2_a3_a5
+        + c[183] * a1_a2_a3_p2 + c[117] * a1_a2_a4_a5 + c[115] * a1_a2_a4_p2
+        + c[178] * a1_a2_a5_p2 + c[198] * a1_a2_p3 + c[183] * a1_p2_a2_p2
+        + c[196] * a1_p2_a3_a4 + c[188] * a1_p2_a3_a5 + c[198] * a1_p2_a3_p2
+        + c[164] * a1_p2_a4_a5 + c[199] * a1_p2_a4_p2 + c[196] * a1_p2_a5_p2
+        + c[112] * a1_p3_a2 + c[206] * a1_p4 + c[107] * a2_p2_a3_a4
+        + c[196] * a2_p2_a3_a5 + c[186] * a2_p2_a3_p2 + c[204] * a2_p2_a4_a5;
+    let sum_121 = c[222] * a2_p2_a4_p2 + c[258] * a2_p2_a5_p2 + c[259] * a2_p4
+        + c[260] * a3_a4_a5_p2 + c[252] * a3_a4_p2_a5 + c[240] * a3_a4_p3
+        + c[261] * a3_a5_p3 + c[238] * a3_p2_a4_a5 + c[232] * a3_p2_a4_p2
+        + c[257] * a3_p2_a5_p2 + c[104] * a3_p3_a4 + c[178] * a3_p3_a5 + c[192] * a3_p4
+        + c[163] * a4_a5_p3 + c[262] * a4_p2_a5_p2 + c[162] * a4_p3_a5 + c[199] * a4_p4
+        + c[263] * a5_p4;
+    p4[35] = sum_119 + sum_120 + sum_121;
+    let s_0_0 = p1[0] + p2[0] + p3[0] + p4[0];
+    let h_0_0 = 2.0 * s_0_0 + p2[0] + 2.0 * p3[0] + 3.0 * p4[0];
+    let s_0_1 = p1[1] + p2[1] + p3[1] + p4[1];
+    let h_0_1 = 2.0 * s_0_1 + p2[1] + 2.0 * p3[1] + 3.0 * p4[1];
+    let s_0_2 = p1[2] + p2[2] + p3[2] + p4[2];
+    let h_0_2 = 2.0 * s_0_2 + p2[2] + 2.0 * p3[2] + 3.0 * p4[2];
+    let s_0_3 = p1[3] + p2[3] + p3[3] + p4[3];
+    let h_0_3 = 2.0 * s_0_3 + p2[3] + 2.0 * p3[3] + 3.0 * p4[3];
+    let s_0_4 = p1[4] + p2[4] + p3[4] + p4[4];
+    let h_0_4 = 2.0 * s_0_4 + p2[4] + 2.0 * p3[4] + 3.0 * p4[4];
+    let s_0_5 = p1[5] + p2[5] + p3[5] + p4[5];
+    let h_0_5 = 2.0 * s_0_5 + p2[5] + 2.0 * p3[5] + 3.0 * p4[5];
+    let s_1_1 = p1[7] + p2[7] + p3[7] + p4[7];
+    let h_1_1 = 2.0 * s_1_1 + p2[7] + 2.0 * p3[7] + 3.0 * p4[7];
+    let s_1_2 = p1[8] + p2[8] + p3[8] + p4[8];
+    let h_1_2 = 2.0 * s_1_2 + p2[8] + 2.0 * p3[8] + 3.0 * p4[8];
+    let s_1_3 = p1[9] + p2[9] + p3[9] + p4[9];
+    let h_1_3 = 2.0 * s_1_3 + p2[9] + 2.0 * p3[9] + 3.0 * p4[9];
+    let s_1_4 = p1[10] + p2[10] + p3[10] + p4[10];
+    let h_1_4 = 2.0 * s_1_4 + p2[10] + 2.0 * p3[10] + 3.0 * p4[10];
+    let s_1_5 = p1[11] + p2[11] + p3[11] + p4[11];
+    let h_1_5 = 2.0 * s_1_5 + p2[11] + 2.0 * p3[11] + 3.0 * p4[11];
+    let s_2_2 = p1[14] + p2[14] + p3[14] + p4[14];
+    let h_2_2 = 2.0 * s_2_2 + p2[14] + 2.0 * p3[14] + 3.0 * p4[14];
+    let s_2_3 = p1[15] + p2[15] + p3[15] + p4[15];
+    let h_2_3 = 2.0 * s_2_3 + p2[15] + 2.0 * p3[15] + 3.0 * p4[15];
+    let s_2_4 = p1[16] + p2[16] + p3[16] + p4[16];
+    let h_2_4 = 2.0 * s_2_4 + p2[16] + 2.0 * p3[16] + 3.0 * p4[16];
+    let s_2_5 = p1[17] + p2[17] + p3[17] + p4[17];
+    let h_2_5 = 2.0 * s_2_5 + p2[17] + 2.0 * p3[17] + 3.0 * p4[17];
+    let s_3_3 = p1[21] + p2[21] + p3[21] + p4[21];
+    let h_3_3 = 2.0 * s_3_3 + p2[21] + 2.0 * p3[21] + 3.0 * p4[21];
+    let s_3_4 = p1[22] + p2[22] + p3[22] + p4[22];
+    let h_3_4 = 2.0 * s_3_4 + p2[22] + 2.0 * p3[22] + 3.0 * p4[22];
+    let s_3_5 = p1[23] + p2[23] + p3[23] + p4[23];
+    let h_3_5 = 2.0 * s_3_5 + p2[23] + 2.0 * p3[23] + 3.0 * p4[23];
+    let s_4_4 = p1[28] + p2[28] + p3[28] + p4[28];
+    let h_4_4 = 2.0 * s_4_4 + p2[28] + 2.0 * p3[28] + 3.0 * p4[28];
+    let s_4_5 = p1[29] + p2[29] + p3[29] + p4[29];
+    let h_4_5 = 2.0 * s_4_5 + p2[29] + 2.0 * p3[29] + 3.0 * p4[29];
+    let s_5_5 = p1[35] + p2[35] + p3[35] + p4[35];
+    let h_5_5 = 2.0 * s_5_5 + p2[35] + 2.0 * p3[35] + 3.0 * p4[35];
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3 + s_0_4 * a_q4
+        + s_0_5 * a_q5;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3 + s_1_4 * a_q4
+        + s_1_5 * a_q5;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3 + s_2_4 * a_q4
+        + s_2_5 * a_q5;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3 + s_3_4 * a_q4
+        + s_3_5 * a_q5;
+    let g_4 = s_0_4 * a_q0 + s_1_4 * a_q1 + s_2_4 * a_q2 + s_3_4 * a_q3 + s_4_4 * a_q4
+        + s_4_5 * a_q5;
+    let g_5 = s_0_5 * a_q0 + s_1_5 * a_q1 + s_2_5 * a_q2 + s_3_5 * a_q3 + s_4_5 * a_q4
+        + s_5_5 * a_q5;
+    r[0] += c[0] * g_1 - c[0] * g_2;
+    r[1] += g_0 - 4.0 * g_1 + 3.0 * g_2;
+    r[2] += c[0] * g_4 - c[0] * g_5;
+    r[3] += g_3 - 4.0 * g_4 + 3.0 * g_5;
+    r[4] += -c[0] * g_1 + c[0] * g_2;
+    r[5] += -2.0 * g_1 + 3.0 * g_2;
+    r[6] += -c[0] * g_4 + c[0] * g_5;
+    r[7] += -2.0 * g_4 + 3.0 * g_5;
+    let hj_0_0 = c[0] * h_0_1 - c[0] * h_0_2;
+    let hj_0_1 = h_0_0 - 4.0 * h_0_1 + 3.0 * h_0_2;
+    let hj_0_2 = c[0] * h_0_4 - c[0] * h_0_5;
+    let hj_0_3 = h_0_3 - 4.0 * h_0_4 + 3.0 * h_0_5;
+    let hj_0_4 = -c[0] * h_0_1 + c[0] * h_0_2;
+    let hj_0_5 = -2.0 * h_0_1 + 3.0 * h_0_2;
+    let hj_0_6 = -c[0] * h_0_4 + c[0] * h_0_5;
+    let hj_0_7 = -2.0 * h_0_4 + 3.0 * h_0_5;
+    let hj_1_0 = c[0] * h_1_1 - c[0] * h_1_2;
+    let hj_1_1 = h_0_1 - 4.0 * h_1_1 + 3.0 * h_1_2;
+    let hj_1_2 = c[0] * h_1_4 - c[0] * h_1_5;
+    let hj_1_3 = h_1_3 - 4.0 * h_1_4 + 3.0 * h_1_5;
+    let hj_1_4 = -c[0] * h_1_1 + c[0] * h_1_2;
+    let hj_1_5 = -2.0 * h_1_1 + 3.0 * h_1_2;
+    let hj_1_6 = -c[0] * h_1_4 + c[0] * h_1_5;
+    let hj_1_7 = -2.0 * h_1_4 + 3.0 * h_1_5;
+    let hj_2_0 = c[0] * h_1_2 - c[0] * h_2_2;
+    let hj_2_1 = h_0_2 - 4.0 * h_1_2 + 3.0 * h_2_2;
+    let hj_2_2 = c[0] * h_2_4 - c[0] * h_2_5;
+    let hj_2_3 = h_2_3 - 4.0 * h_2_4 + 3.0 * h_2_5;
+    let hj_2_4 = -c[0] * h_1_2 + c[0] * h_2_2;
+    let hj_2_5 = -2.0 * h_1_2 + 3.0 * h_2_2;
+    let hj_2_6 = -c[0] * h_2_4 + c[0] * h_2_5;
+    let hj_2_7 = -2.0 * h_2_4 + 3.0 * h_2_5;
+    let hj_3_0 = c[0] * h_1_3 - c[0] * h_2_3;
+    let hj_3_1 = h_0_3 - 4.0 * h_1_3 + 3.0 * h_2_3;
+    let hj_3_2 = c[0] * h_3_4 - c[0] * h_3_5;
+    let hj_3_3 = h_3_3 - 4.0 * h_3_4 + 3.0 * h_3_5;
+    let hj_3_4 = -c[0] * h_1_3 + c[0] * h_2_3;
+    let hj_3_5 = -2.0 * h_1_3 + 3.0 * h_2_3;
+    let hj_3_6 = -c[0] * h_3_4 + c[0] * h_3_5;
+    let hj_3_7 = -2.0 * h_3_4 + 3.0 * h_3_5;
+    let hj_4_0 = c[0] * h_1_4 - c[0] * h_2_4;
+    let hj_4_1 = h_0_4 - 4.0 * h_1_4 + 3.0 * h_2_4;
+    let hj_4_2 = c[0] * h_4_4 - c[0] * h_4_5;
+    let hj_4_3 = h_3_4 - 4.0 * h_4_4 + 3.0 * h_4_5;
+    let hj_4_4 = -c[0] * h_1_4 + c[0] * h_2_4;
+    let hj_4_5 = -2.0 * h_1_4 + 3.0 * h_2_4;
+    let hj_4_6 = -c[0] * h_4_4 + c[0] * h_4_5;
+    let hj_4_7 = -2.0 * h_4_4 + 3.0 * h_4_5;
+    let hj_5_0 = c[0] * h_1_5 - c[0] * h_2_5;
+    let hj_5_1 = h_0_5 - 4.0 * h_1_5 + 3.0 * h_2_5;
+    let hj_5_2 = c[0] * h_4_5 - c[0] * h_5_5;
+    let hj_5_3 = h_3_5 - 4.0 * h_4_5 + 3.0 * h_5_5;
+    let hj_5_4 = -c[0] * h_1_5 + c[0] * h_2_5;
+    let hj_5_5 = -2.0 * h_1_5 + 3.0 * h_2_5;
+    let hj_5_6 = -c[0] * h_4_5 + c[0] * h_5_5;
+    let hj_5_7 = -2.0 * h_4_5 + 3.0 * h_5_5;
+    k[0] += c[0] * hj_1_0 - c[0] * hj_2_0;
+    let k_0_1 = c[0] * hj_1_1 - c[0] * hj_2_1;
+    k[1] += k_0_1;
+    k[8] += k_0_1;
+    let k_0_2 = c[0] * hj_1_2 - c[0] * hj_2_2;
+    k[2] += k_0_2;
+    k[16] += k_0_2;
+    let k_0_3 = c[0] * hj_1_3 - c[0] * hj_2_3;
+    k[3] += k_0_3;
+    k[24] += k_0_3;
+    let k_0_4 = c[0] * hj_1_4 - c[0] * hj_2_4;
+    k[4] += k_0_4;
+    k[32] += k_0_4;
+    let k_0_5 = c[0] * hj_1_5 - c[0] * hj_2_5;
+    k[5] += k_0_5;
+    k[40] += k_0_5;
+    let k_0_6 = c[0] * hj_1_6 - c[0] * hj_2_6;
+    k[6] += k_0_6;
+    k[48] += k_0_6;
+    let k_0_7 = c[0] * hj_1_7 - c[0] * hj_2_7;
+    k[7] += k_0_7;
+    k[56] += k_0_7;
+    k[9] += hj_0_1 - 4.0 * hj_1_1 + 3.0 * hj_2_1;
+    let k_1_2 = hj_0_2 - 4.0 * hj_1_2 + 3.0 * hj_2_2;
+    k[10] += k_1_2;
+    k[17] += k_1_2;
+    let k_1_3 = hj_0_3 - 4.0 * hj_1_3 + 3.0 * hj_2_3;
+    k[11] += k_1_3;
+    k[25] += k_1_3;
+    let k_1_4 = hj_0_4 - 4.0 * hj_1_4 + 3.0 * hj_2_4;
+    k[12] += k_1_4;
+    k[33] += k_1_4;
+    let k_1_5 = hj_0_5 - 4.0 * hj_1_5 + 3.0 * hj_2_5;
+    k[13] += k_1_5;
+    k[41] += k_1_5;
+    let k_1_6 = hj_0_6 - 4.0 * hj_1_6 + 3.0 * hj_2_6;
+    k[14] += k_1_6;
+    k[49] += k_1_6;
+    let k_1_7 = hj_0_7 - 4.0 * hj_1_7 + 3.0 * hj_2_7;
+    k[15] += k_1_7;
+    k[57] += k_1_7;
+    k[18] += c[0] * hj_4_2 - c[0] * hj_5_2;
+    let k_2_3 = c[0] * hj_4_3 - c[0] * hj_5_3;
+    k[19] += k_2_3;
+    k[26] += k_2_3;
+    let k_2_4 = c[0] * hj_4_4 - c[0] * hj_5_4;
+    k[20] += k_2_4;
+    k[34] += k_2_4;
+    let k_2_5 = c[0] * hj_4_5 - c[0] * hj_5_5;
+    k[21] += k_2_5;
+    k[42] += k_2_5;
+    let k_2_6 = c[0] * hj_4_6 - c[0] * hj_5_6;
+    k[22] += k_2_6;
+    k[50] += k_2_6;
+    let k_2_7 = c[0] * hj_4_7 - c[0] * hj_5_7;
+    k[23] += k_2_7;
+    k[58] += k_2_7;
+    k[27] += hj_3_3 - 4.0 * hj_4_3 + 3.0 * hj_5_3;
+    let k_3_4 = hj_3_4 - 4.0 * hj_4_4 + 3.0 * hj_5_4;
+    k[28] += k_3_4;
+    k[35] += k_3_4;
+    let k_3_5 = hj_3_5 - 4.0 * hj_4_5 + 3.0 * hj_5_5;
+    k[29] += k_3_5;
+    k[43] += k_3_5;
+    let k_3_6 = hj_3_6 - 4.0 * hj_4_6 + 3.0 * hj_5_6;
+    k[30] += k_3_6;
+    k[51] += k_3_6;
+    let k_3_7 = hj_3_7 - 4.0 * hj_4_7 + 3.0 * hj_5_7;
+    k[31] += k_3_7;
+    k[59] += k_3_7;
+    k[36] += -c[0] * hj_1_4 + c[0] * hj_2_4;
+    let k_4_5 = -c[0] * hj_1_5 + c[0] * hj_2_5;
+    k[37] += k_4_5;
+    k[44] += k_4_5;
+    let k_4_6 = -c[0] * hj_1_6 + c[0] * hj_2_6;
+    k[38] += k_4_6;
+    k[52] += k_4_6;
+    let k_4_7 = -c[0] * hj_1_7 + c[0] * hj_2_7;
+    k[39] += k_4_7;
+    k[60] += k_4_7;
+    k[45] += -2.0 * hj_1_5 + 3.0 * hj_2_5;
+    let k_5_6 = -2.0 * hj_1_6 + 3.0 * hj_2_6;
+    k[46] += k_5_6;
+    k[53] += k_5_6;
+    let k_5_7 = -2.0 * hj_1_7 + 3.0 * hj_2_7;
+    k[47] += k_5_7;
+    k[61] += k_5_7;
+    k[54] += -c[0] * hj_4_6 + c[0] * hj_5_6;
+    let k_6_7 = -c[0] * hj_4_7 + c[0] * hj_5_7;
+    k[55] += k_6_7;
+    k[62] += k_6_7;
+    k[63] += -2.0 * hj_4_7 + 3.0 * hj_5_7;
+}
+/// `nonlinear_residual_prepared_o6` over L elements at once, the strain residual beyond linear without its tangent, small-strain measures, model order 6: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o6` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o6_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 394, "c must hold 394 entries");
+    assert_eq!(q.len(), 8, "q must hold 8 entries");
+    assert_eq!(r.len(), 8, "r must hold 8 entries");
+    let a_q0 = q[1];
+    let a_q1 = c[0] * q[0] - 4.0 * q[1] - c[0] * q[4] - 2.0 * q[5];
+    let a_q2 = -c[0] * q[0] + 3.0 * q[1] + c[0] * q[4] + 3.0 * q[5];
+    let a_q3 = q[3];
+    let a_q4 = c[0] * q[2] - 4.0 * q[3] - c[0] * q[6] - 2.0 * q[7];
+    let a_q5 = -c[0] * q[2] + 3.0 * q[3] + c[0] * q[6] + 3.0 * q[7];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
     let a0 = a_q0;
     let a1 = a_q1;
     let a0_a1 = a0 * a1;

@@ -343,6 +343,183 @@ pub fn nonlinear_residual_prepared_o3(c: &[f64], q: &[f64], r: &mut [f64]) {
     r[4] += -c[0] * g[1];
     r[5] += g[3];
 }
+/// `nonlinear_prepared_o3` over L elements at once, the strain residual beyond linear and its tangent, second-order measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o3` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o3_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 9, "c must hold 9 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    assert_eq!(k.len(), 36, "k must hold 36 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = c[0] * q[1] - c[0] * q[4];
+    let a_q2 = q[2];
+    let a_q3 = q[5];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a0 = a_q0;
+    let entry_1 = c[1] * a1 + c[2] * a2 + c[2] * a3;
+    p1[1] = entry_1;
+    p1[4] = entry_1;
+    let entry_2 = c[2] * a1 + c[3] * a2 + c[4] * a3;
+    p1[2] = entry_2;
+    p1[8] = entry_2;
+    let entry_3 = c[2] * a1 + c[4] * a2 + c[3] * a3;
+    p1[3] = entry_3;
+    p1[12] = entry_3;
+    p1[5] = c[1] * a0;
+    let entry_4 = c[2] * a0;
+    p1[6] = entry_4;
+    p1[9] = entry_4;
+    let entry_5 = c[2] * a0;
+    p1[7] = entry_5;
+    p1[13] = entry_5;
+    p1[10] = c[3] * a0;
+    let entry_6 = c[4] * a0;
+    p1[11] = entry_6;
+    p1[14] = entry_6;
+    p1[15] = c[3] * a0;
+    let s_0_1 = p1[1];
+    let h_0_1 = 2.0 * s_0_1;
+    let s_0_2 = p1[2];
+    let h_0_2 = 2.0 * s_0_2;
+    let s_0_3 = p1[3];
+    let h_0_3 = 2.0 * s_0_3;
+    let s_1_1 = p1[5];
+    let h_1_1 = 2.0 * s_1_1;
+    let s_1_2 = p1[6];
+    let h_1_2 = 2.0 * s_1_2;
+    let s_1_3 = p1[7];
+    let h_1_3 = 2.0 * s_1_3;
+    let s_2_2 = p1[10];
+    let h_2_2 = 2.0 * s_2_2;
+    let s_2_3 = p1[11];
+    let h_2_3 = 2.0 * s_2_3;
+    let s_3_3 = p1[15];
+    let h_3_3 = 2.0 * s_3_3;
+    let g_0 = s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3;
+    r[0] += c[0] * g_0;
+    r[1] += c[0] * g_1;
+    r[2] += g_2;
+    r[3] += -c[0] * g_0;
+    r[4] += -c[0] * g_1;
+    r[5] += g_3;
+    let hj_0_1 = c[0] * h_0_1;
+    let hj_0_2 = h_0_2;
+    let hj_0_4 = -c[0] * h_0_1;
+    let hj_0_5 = h_0_3;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = c[0] * h_1_1;
+    let hj_1_2 = h_1_2;
+    let hj_1_3 = -c[0] * h_0_1;
+    let hj_1_4 = -c[0] * h_1_1;
+    let hj_1_5 = h_1_3;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = c[0] * h_1_2;
+    let hj_2_2 = h_2_2;
+    let hj_2_3 = -c[0] * h_0_2;
+    let hj_2_4 = -c[0] * h_1_2;
+    let hj_2_5 = h_2_3;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = c[0] * h_1_3;
+    let hj_3_2 = h_2_3;
+    let hj_3_3 = -c[0] * h_0_3;
+    let hj_3_4 = -c[0] * h_1_3;
+    let hj_3_5 = h_3_3;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[6] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[12] += k_0_2;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[24] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[30] += k_0_5;
+    k[7] += c[0] * hj_1_1;
+    let k_1_2 = c[0] * hj_1_2;
+    k[8] += k_1_2;
+    k[13] += k_1_2;
+    let k_1_3 = c[0] * hj_1_3;
+    k[9] += k_1_3;
+    k[19] += k_1_3;
+    let k_1_4 = c[0] * hj_1_4;
+    k[10] += k_1_4;
+    k[25] += k_1_4;
+    let k_1_5 = c[0] * hj_1_5;
+    k[11] += k_1_5;
+    k[31] += k_1_5;
+    k[14] += hj_2_2;
+    let k_2_3 = hj_2_3;
+    k[15] += k_2_3;
+    k[20] += k_2_3;
+    let k_2_4 = hj_2_4;
+    k[16] += k_2_4;
+    k[26] += k_2_4;
+    let k_2_5 = hj_2_5;
+    k[17] += k_2_5;
+    k[32] += k_2_5;
+    let k_3_4 = -c[0] * hj_0_4;
+    k[22] += k_3_4;
+    k[27] += k_3_4;
+    let k_3_5 = -c[0] * hj_0_5;
+    k[23] += k_3_5;
+    k[33] += k_3_5;
+    k[28] += -c[0] * hj_1_4;
+    let k_4_5 = -c[0] * hj_1_5;
+    k[29] += k_4_5;
+    k[34] += k_4_5;
+    k[35] += hj_3_5;
+}
+/// `nonlinear_residual_prepared_o3` over L elements at once, the strain residual beyond linear without its tangent, second-order measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o3` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 9, "c must hold 9 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = c[0] * q[1] - c[0] * q[4];
+    let a_q2 = q[2];
+    let a_q3 = q[5];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 4];
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a1_a2 = a1 * a2;
+    let a3 = a_q3;
+    let a1_a3 = a1 * a3;
+    let a1_p2 = a1 * a1;
+    let a2_a3 = a2 * a3;
+    let a2_p2 = a2 * a2;
+    let a3_p2 = a3 * a3;
+    let a0 = a_q0;
+    let a0_a1 = a0 * a1;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    g[0] = c[5] * a1_a2 + c[5] * a1_a3 + c[1] * a1_p2 + c[6] * a2_a3 + c[3] * a2_p2
+        + c[3] * a3_p2;
+    g[1] = c[7] * a0_a1 + c[5] * a0_a2 + c[5] * a0_a3;
+    g[2] = c[5] * a0_a1 + c[8] * a0_a2 + c[6] * a0_a3;
+    g[3] = c[5] * a0_a1 + c[6] * a0_a2 + c[8] * a0_a3;
+    r[0] += c[0] * g[0];
+    r[1] += c[0] * g[1];
+    r[2] += g[2];
+    r[3] += -c[0] * g[0];
+    r[4] += -c[0] * g[1];
+    r[5] += g[3];
+}
 /// Strain energy V(a) of the element in its strain coordinates a, second-order measures, model order 4.
 pub fn energy_o4(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {
     assert_eq!(a.len(), 4, "a must hold 4 entries");
@@ -854,6 +1031,262 @@ pub fn nonlinear_residual_prepared_o4(c: &[f64], q: &[f64], r: &mut [f64]) {
     let a_q2 = q[2];
     let a_q3 = q[5];
     let mut g = [0.0; 4];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a0_a1 = a0 * a1;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a3 = a_q3;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a1_p2 = a1 * a1;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a0_a2 = a0 * a2;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a2_p2 = a2 * a2;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a3_p2 = a3 * a3;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a2_a3 = a2 * a3;
+    let a0_a3 = a0 * a3;
+    let a0_p2 = a0 * a0;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a1_p3 = a1_p2 * a1;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a2_p3 = a2_p2 * a2;
+    let a3_p3 = a3_p2 * a3;
+    let a1_a2_a3 = a1_a2 * a3;
+    g[0] = c[21] * a0_a1_a2 + c[21] * a0_a1_a3 - c[21] * a0_a1_p2 - c[5] * a0_a2_a3
+        - c[5] * a0_a2_p2 - c[5] * a0_a3_p2 + c[22] * a1_a2 + c[22] * a1_a3
+        + c[1] * a1_p2 + c[23] * a2_a3 + c[3] * a2_p2 + c[3] * a3_p2;
+    g[1] = c[24] * a0_a1 + c[22] * a0_a2 + c[22] * a0_a3 - c[21] * a0_p2_a1
+        + c[25] * a0_p2_a2 + c[25] * a0_p2_a3 - c[14] * a1_a2_p2 - c[14] * a1_a3_p2
+        + c[26] * a1_p2_a2 + c[26] * a1_p2_a3 + c[10] * a1_p3 + c[27] * a2_a3_p2
+        + c[27] * a2_p2_a3 + c[16] * a2_p3 + c[16] * a3_p3;
+    g[2] = c[22] * a0_a1 + c[28] * a0_a2 + c[23] * a0_a3 + c[25] * a0_p2_a1
+        - c[5] * a0_p2_a2 - c[12] * a0_p2_a3 + c[29] * a1_a2_a3 - c[27] * a1_a2_p2
+        + c[27] * a1_a3_p2 - c[14] * a1_p2_a2 + c[14] * a1_p3 - c[15] * a2_a3_p2
+        + c[27] * a2_p2_a3 + c[17] * a2_p3 - c[16] * a3_p3;
+    g[3] = c[22] * a0_a1 + c[23] * a0_a2 + c[28] * a0_a3 + c[25] * a0_p2_a1
+        - c[12] * a0_p2_a2 - c[5] * a0_p2_a3 + c[29] * a1_a2_a3 + c[27] * a1_a2_p2
+        - c[27] * a1_a3_p2 - c[14] * a1_p2_a3 + c[14] * a1_p3 + c[27] * a2_a3_p2
+        - c[15] * a2_p2_a3 - c[16] * a2_p3 + c[17] * a3_p3;
+    r[0] += c[0] * g[0];
+    r[1] += c[0] * g[1];
+    r[2] += g[2];
+    r[3] += -c[0] * g[0];
+    r[4] += -c[0] * g[1];
+    r[5] += g[3];
+}
+/// `nonlinear_prepared_o4` over L elements at once, the strain residual beyond linear and its tangent, second-order measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o4` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o4_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 30, "c must hold 30 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    assert_eq!(k.len(), 36, "k must hold 36 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = c[0] * q[1] - c[0] * q[4];
+    let a_q2 = q[2];
+    let a_q3 = q[5];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a0 = a_q0;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a1_p2 = a1 * a1;
+    let a2_a3 = a2 * a3;
+    let a2_p2 = a2 * a2;
+    let a3_p2 = a3 * a3;
+    let a0_a1 = a0 * a1;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    let a0_p2 = a0 * a0;
+    let entry_1 = c[1] * a1 + c[2] * a2 + c[2] * a3;
+    p1[1] = entry_1;
+    p1[4] = entry_1;
+    let entry_2 = c[2] * a1 + c[3] * a2 + c[4] * a3;
+    p1[2] = entry_2;
+    p1[8] = entry_2;
+    let entry_3 = c[2] * a1 + c[4] * a2 + c[3] * a3;
+    p1[3] = entry_3;
+    p1[12] = entry_3;
+    p1[5] = c[1] * a0;
+    let entry_4 = c[2] * a0;
+    p1[6] = entry_4;
+    p1[9] = entry_4;
+    let entry_5 = c[2] * a0;
+    p1[7] = entry_5;
+    p1[13] = entry_5;
+    p1[10] = c[3] * a0;
+    let entry_6 = c[4] * a0;
+    p1[11] = entry_6;
+    p1[14] = entry_6;
+    p1[15] = c[3] * a0;
+    p2[0] = c[5] * a1_a2 + c[5] * a1_a3 - c[5] * a1_p2 + c[6] * a2_a3 + c[6] * a2_p2
+        + c[6] * a3_p2;
+    let entry_7 = c[7] * a0_a1 + c[5] * a0_a2 + c[5] * a0_a3;
+    p2[1] = entry_7;
+    p2[4] = entry_7;
+    let entry_8 = c[5] * a0_a1 + c[8] * a0_a2 + c[6] * a0_a3;
+    p2[2] = entry_8;
+    p2[8] = entry_8;
+    let entry_9 = c[5] * a0_a1 + c[6] * a0_a2 + c[8] * a0_a3;
+    p2[3] = entry_9;
+    p2[12] = entry_9;
+    p2[5] = -c[5] * a0_p2 + c[9] * a1_a2 + c[9] * a1_a3 + c[10] * a1_p2 + c[11] * a2_p2
+        + c[11] * a3_p2;
+    let entry_10 = c[12] * a0_p2 + c[13] * a1_a2 + c[14] * a1_p2 + c[15] * a2_a3
+        + c[16] * a2_p2 - c[16] * a3_p2;
+    p2[6] = entry_10;
+    p2[9] = entry_10;
+    let entry_11 = c[12] * a0_p2 + c[13] * a1_a3 + c[14] * a1_p2 + c[15] * a2_a3
+        - c[16] * a2_p2 + c[16] * a3_p2;
+    p2[7] = entry_11;
+    p2[13] = entry_11;
+    p2[10] = c[6] * a0_p2 - c[15] * a1_a2 + c[15] * a1_a3 + c[11] * a1_p2 + c[15] * a2_a3
+        + c[17] * a2_p2 + c[18] * a3_p2;
+    let entry_12 = c[19] * a0_p2 + c[15] * a1_a2 + c[15] * a1_a3 + c[20] * a2_a3
+        - c[16] * a2_p2 - c[16] * a3_p2;
+    p2[11] = entry_12;
+    p2[14] = entry_12;
+    p2[15] = c[6] * a0_p2 + c[15] * a1_a2 - c[15] * a1_a3 + c[11] * a1_p2 + c[15] * a2_a3
+        + c[18] * a2_p2 + c[17] * a3_p2;
+    let s_0_0 = p2[0];
+    let h_0_0 = 2.0 * s_0_0 + p2[0];
+    let s_0_1 = p1[1] + p2[1];
+    let h_0_1 = 2.0 * s_0_1 + p2[1];
+    let s_0_2 = p1[2] + p2[2];
+    let h_0_2 = 2.0 * s_0_2 + p2[2];
+    let s_0_3 = p1[3] + p2[3];
+    let h_0_3 = 2.0 * s_0_3 + p2[3];
+    let s_1_1 = p1[5] + p2[5];
+    let h_1_1 = 2.0 * s_1_1 + p2[5];
+    let s_1_2 = p1[6] + p2[6];
+    let h_1_2 = 2.0 * s_1_2 + p2[6];
+    let s_1_3 = p1[7] + p2[7];
+    let h_1_3 = 2.0 * s_1_3 + p2[7];
+    let s_2_2 = p1[10] + p2[10];
+    let h_2_2 = 2.0 * s_2_2 + p2[10];
+    let s_2_3 = p1[11] + p2[11];
+    let h_2_3 = 2.0 * s_2_3 + p2[11];
+    let s_3_3 = p1[15] + p2[15];
+    let h_3_3 = 2.0 * s_3_3 + p2[15];
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3;
+    r[0] += c[0] * g_0;
+    r[1] += c[0] * g_1;
+    r[2] += g_2;
+    r[3] += -c[0] * g_0;
+    r[4] += -c[0] * g_1;
+    r[5] += g_3;
+    let hj_0_0 = c[0] * h_0_0;
+    let hj_0_1 = c[0] * h_0_1;
+    let hj_0_2 = h_0_2;
+    let hj_0_3 = -c[0] * h_0_0;
+    let hj_0_4 = -c[0] * h_0_1;
+    let hj_0_5 = h_0_3;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = c[0] * h_1_1;
+    let hj_1_2 = h_1_2;
+    let hj_1_3 = -c[0] * h_0_1;
+    let hj_1_4 = -c[0] * h_1_1;
+    let hj_1_5 = h_1_3;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = c[0] * h_1_2;
+    let hj_2_2 = h_2_2;
+    let hj_2_3 = -c[0] * h_0_2;
+    let hj_2_4 = -c[0] * h_1_2;
+    let hj_2_5 = h_2_3;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = c[0] * h_1_3;
+    let hj_3_2 = h_2_3;
+    let hj_3_3 = -c[0] * h_0_3;
+    let hj_3_4 = -c[0] * h_1_3;
+    let hj_3_5 = h_3_3;
+    k[0] += c[0] * hj_0_0;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[6] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[12] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[18] += k_0_3;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[24] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[30] += k_0_5;
+    k[7] += c[0] * hj_1_1;
+    let k_1_2 = c[0] * hj_1_2;
+    k[8] += k_1_2;
+    k[13] += k_1_2;
+    let k_1_3 = c[0] * hj_1_3;
+    k[9] += k_1_3;
+    k[19] += k_1_3;
+    let k_1_4 = c[0] * hj_1_4;
+    k[10] += k_1_4;
+    k[25] += k_1_4;
+    let k_1_5 = c[0] * hj_1_5;
+    k[11] += k_1_5;
+    k[31] += k_1_5;
+    k[14] += hj_2_2;
+    let k_2_3 = hj_2_3;
+    k[15] += k_2_3;
+    k[20] += k_2_3;
+    let k_2_4 = hj_2_4;
+    k[16] += k_2_4;
+    k[26] += k_2_4;
+    let k_2_5 = hj_2_5;
+    k[17] += k_2_5;
+    k[32] += k_2_5;
+    k[21] += -c[0] * hj_0_3;
+    let k_3_4 = -c[0] * hj_0_4;
+    k[22] += k_3_4;
+    k[27] += k_3_4;
+    let k_3_5 = -c[0] * hj_0_5;
+    k[23] += k_3_5;
+    k[33] += k_3_5;
+    k[28] += -c[0] * hj_1_4;
+    let k_4_5 = -c[0] * hj_1_5;
+    k[29] += k_4_5;
+    k[34] += k_4_5;
+    k[35] += hj_3_5;
+}
+/// `nonlinear_residual_prepared_o4` over L elements at once, the strain residual beyond linear without its tangent, second-order measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o4` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 30, "c must hold 30 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = c[0] * q[1] - c[0] * q[4];
+    let a_q2 = q[2];
+    let a_q3 = q[5];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 4];
     let a0 = a_q0;
     let a1 = a_q1;
     let a2 = a_q2;

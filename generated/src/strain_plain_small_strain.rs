@@ -360,6 +360,194 @@ pub fn nonlinear_residual_prepared_o3(c: &[f64], q: &[f64], r: &mut [f64]) {
     r[4] += -c[0] * g[1];
     r[5] += g[3];
 }
+/// `nonlinear_prepared_o3` over L elements at once, the strain residual beyond linear and its tangent, small-strain measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o3` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o3_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 10, "c must hold 10 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    assert_eq!(k.len(), 36, "k must hold 36 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = c[0] * q[1] - c[0] * q[4];
+    let a_q2 = q[2];
+    let a_q3 = q[5];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    p1[0] = c[1] * a0;
+    let entry_1 = c[2] * a1 + c[3] * a2 + c[3] * a3;
+    p1[1] = entry_1;
+    p1[4] = entry_1;
+    let entry_2 = c[3] * a1 + c[4] * a2 + c[5] * a3;
+    p1[2] = entry_2;
+    p1[8] = entry_2;
+    let entry_3 = c[3] * a1 + c[5] * a2 + c[4] * a3;
+    p1[3] = entry_3;
+    p1[12] = entry_3;
+    p1[5] = c[2] * a0;
+    let entry_4 = c[3] * a0;
+    p1[6] = entry_4;
+    p1[9] = entry_4;
+    let entry_5 = c[3] * a0;
+    p1[7] = entry_5;
+    p1[13] = entry_5;
+    p1[10] = c[4] * a0;
+    let entry_6 = c[5] * a0;
+    p1[11] = entry_6;
+    p1[14] = entry_6;
+    p1[15] = c[4] * a0;
+    let s_0_0 = p1[0];
+    let h_0_0 = 2.0 * s_0_0;
+    let s_0_1 = p1[1];
+    let h_0_1 = 2.0 * s_0_1;
+    let s_0_2 = p1[2];
+    let h_0_2 = 2.0 * s_0_2;
+    let s_0_3 = p1[3];
+    let h_0_3 = 2.0 * s_0_3;
+    let s_1_1 = p1[5];
+    let h_1_1 = 2.0 * s_1_1;
+    let s_1_2 = p1[6];
+    let h_1_2 = 2.0 * s_1_2;
+    let s_1_3 = p1[7];
+    let h_1_3 = 2.0 * s_1_3;
+    let s_2_2 = p1[10];
+    let h_2_2 = 2.0 * s_2_2;
+    let s_2_3 = p1[11];
+    let h_2_3 = 2.0 * s_2_3;
+    let s_3_3 = p1[15];
+    let h_3_3 = 2.0 * s_3_3;
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3;
+    r[0] += c[0] * g_0;
+    r[1] += c[0] * g_1;
+    r[2] += g_2;
+    r[3] += -c[0] * g_0;
+    r[4] += -c[0] * g_1;
+    r[5] += g_3;
+    let hj_0_0 = c[0] * h_0_0;
+    let hj_0_1 = c[0] * h_0_1;
+    let hj_0_2 = h_0_2;
+    let hj_0_3 = -c[0] * h_0_0;
+    let hj_0_4 = -c[0] * h_0_1;
+    let hj_0_5 = h_0_3;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = c[0] * h_1_1;
+    let hj_1_2 = h_1_2;
+    let hj_1_3 = -c[0] * h_0_1;
+    let hj_1_4 = -c[0] * h_1_1;
+    let hj_1_5 = h_1_3;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = c[0] * h_1_2;
+    let hj_2_2 = h_2_2;
+    let hj_2_3 = -c[0] * h_0_2;
+    let hj_2_4 = -c[0] * h_1_2;
+    let hj_2_5 = h_2_3;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = c[0] * h_1_3;
+    let hj_3_2 = h_2_3;
+    let hj_3_3 = -c[0] * h_0_3;
+    let hj_3_4 = -c[0] * h_1_3;
+    let hj_3_5 = h_3_3;
+    k[0] += c[0] * hj_0_0;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[6] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[12] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[18] += k_0_3;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[24] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[30] += k_0_5;
+    k[7] += c[0] * hj_1_1;
+    let k_1_2 = c[0] * hj_1_2;
+    k[8] += k_1_2;
+    k[13] += k_1_2;
+    let k_1_3 = c[0] * hj_1_3;
+    k[9] += k_1_3;
+    k[19] += k_1_3;
+    let k_1_4 = c[0] * hj_1_4;
+    k[10] += k_1_4;
+    k[25] += k_1_4;
+    let k_1_5 = c[0] * hj_1_5;
+    k[11] += k_1_5;
+    k[31] += k_1_5;
+    k[14] += hj_2_2;
+    let k_2_3 = hj_2_3;
+    k[15] += k_2_3;
+    k[20] += k_2_3;
+    let k_2_4 = hj_2_4;
+    k[16] += k_2_4;
+    k[26] += k_2_4;
+    let k_2_5 = hj_2_5;
+    k[17] += k_2_5;
+    k[32] += k_2_5;
+    k[21] += -c[0] * hj_0_3;
+    let k_3_4 = -c[0] * hj_0_4;
+    k[22] += k_3_4;
+    k[27] += k_3_4;
+    let k_3_5 = -c[0] * hj_0_5;
+    k[23] += k_3_5;
+    k[33] += k_3_5;
+    k[28] += -c[0] * hj_1_4;
+    let k_4_5 = -c[0] * hj_1_5;
+    k[29] += k_4_5;
+    k[34] += k_4_5;
+    k[35] += hj_3_5;
+}
+/// `nonlinear_residual_prepared_o3` over L elements at once, the strain residual beyond linear without its tangent, small-strain measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o3` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 10, "c must hold 10 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = c[0] * q[1] - c[0] * q[4];
+    let a_q2 = q[2];
+    let a_q3 = q[5];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 4];
+    let a0 = a_q0;
+    let a0_p2 = a0 * a0;
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a1_a2 = a1 * a2;
+    let a3 = a_q3;
+    let a1_a3 = a1 * a3;
+    let a1_p2 = a1 * a1;
+    let a2_a3 = a2 * a3;
+    let a2_p2 = a2 * a2;
+    let a3_p2 = a3 * a3;
+    let a0_a1 = a0 * a1;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    g[0] = c[1] * a0_p2 + c[6] * a1_a2 + c[6] * a1_a3 + c[2] * a1_p2 + c[7] * a2_a3
+        + c[4] * a2_p2 + c[4] * a3_p2;
+    g[1] = c[8] * a0_a1 + c[6] * a0_a2 + c[6] * a0_a3;
+    g[2] = c[6] * a0_a1 + c[9] * a0_a2 + c[7] * a0_a3;
+    g[3] = c[6] * a0_a1 + c[7] * a0_a2 + c[9] * a0_a3;
+    r[0] += c[0] * g[0];
+    r[1] += c[0] * g[1];
+    r[2] += g[2];
+    r[3] += -c[0] * g[0];
+    r[4] += -c[0] * g[1];
+    r[5] += g[3];
+}
 /// Strain energy V(a) of the element in its strain coordinates a, small-strain measures, model order 4.
 pub fn energy_o4(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {
     assert_eq!(a.len(), 4, "a must hold 4 entries");
@@ -974,6 +1162,264 @@ pub fn nonlinear_residual_prepared_o4(c: &[f64], q: &[f64], r: &mut [f64]) {
     let a_q2 = q[2];
     let a_q3 = q[5];
     let mut g = [0.0; 4];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a0_a1 = a0 * a1;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a3 = a_q3;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a1_p2 = a1 * a1;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a0_a2 = a0 * a2;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a2_p2 = a2 * a2;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a3_p2 = a3 * a3;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a0_p2 = a0 * a0;
+    let a0_p3 = a0_p2 * a0;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a2_a3 = a2 * a3;
+    let a0_a3 = a0 * a3;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a1_p3 = a1_p2 * a1;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a2_p3 = a2_p2 * a2;
+    let a3_p3 = a3_p2 * a3;
+    g[0] = c[31] * a0_a1_a2 + c[31] * a0_a1_a3 + c[2] * a0_a1_p2 + c[32] * a0_a2_a3
+        + c[4] * a0_a2_p2 + c[4] * a0_a3_p2 + c[1] * a0_p2 + c[6] * a0_p3 + c[31] * a1_a2
+        + c[31] * a1_a3 + c[2] * a1_p2 + c[32] * a2_a3 + c[4] * a2_p2 + c[4] * a3_p2;
+    g[1] = c[33] * a0_a1 + c[31] * a0_a2 + c[31] * a0_a3 + c[2] * a0_p2_a1
+        + c[3] * a0_p2_a2 + c[3] * a0_p2_a3 + c[34] * a1_a2_a3 + c[35] * a1_a2_p2
+        + c[35] * a1_a3_p2 + c[36] * a1_p2_a2 + c[36] * a1_p2_a3 + c[14] * a1_p3
+        + c[37] * a2_a3_p2 + c[37] * a2_p2_a3 + c[21] * a2_p3 + c[21] * a3_p3;
+    g[2] = c[31] * a0_a1 + c[38] * a0_a2 + c[32] * a0_a3 + c[3] * a0_p2_a1
+        + c[4] * a0_p2_a2 + c[5] * a0_p2_a3 + c[39] * a1_a2_a3 + c[40] * a1_a2_p2
+        + c[37] * a1_a3_p2 + c[35] * a1_p2_a2 + c[41] * a1_p2_a3 + c[19] * a1_p3
+        + c[42] * a2_a3_p2 + c[43] * a2_p2_a3 + c[25] * a2_p3 + c[30] * a3_p3;
+    g[3] = c[31] * a0_a1 + c[32] * a0_a2 + c[38] * a0_a3 + c[3] * a0_p2_a1
+        + c[5] * a0_p2_a2 + c[4] * a0_p2_a3 + c[39] * a1_a2_a3 + c[37] * a1_a2_p2
+        + c[40] * a1_a3_p2 + c[41] * a1_p2_a2 + c[35] * a1_p2_a3 + c[19] * a1_p3
+        + c[43] * a2_a3_p2 + c[42] * a2_p2_a3 + c[30] * a2_p3 + c[25] * a3_p3;
+    r[0] += c[0] * g[0];
+    r[1] += c[0] * g[1];
+    r[2] += g[2];
+    r[3] += -c[0] * g[0];
+    r[4] += -c[0] * g[1];
+    r[5] += g[3];
+}
+/// `nonlinear_prepared_o4` over L elements at once, the strain residual beyond linear and its tangent, small-strain measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o4` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o4_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 44, "c must hold 44 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    assert_eq!(k.len(), 36, "k must hold 36 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = c[0] * q[1] - c[0] * q[4];
+    let a_q2 = q[2];
+    let a_q3 = q[5];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a0_p2 = a0 * a0;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a1_p2 = a1 * a1;
+    let a2_a3 = a2 * a3;
+    let a2_p2 = a2 * a2;
+    let a3_p2 = a3 * a3;
+    let a0_a1 = a0 * a1;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    p1[0] = c[1] * a0;
+    let entry_1 = c[2] * a1 + c[3] * a2 + c[3] * a3;
+    p1[1] = entry_1;
+    p1[4] = entry_1;
+    let entry_2 = c[3] * a1 + c[4] * a2 + c[5] * a3;
+    p1[2] = entry_2;
+    p1[8] = entry_2;
+    let entry_3 = c[3] * a1 + c[5] * a2 + c[4] * a3;
+    p1[3] = entry_3;
+    p1[12] = entry_3;
+    p1[5] = c[2] * a0;
+    let entry_4 = c[3] * a0;
+    p1[6] = entry_4;
+    p1[9] = entry_4;
+    let entry_5 = c[3] * a0;
+    p1[7] = entry_5;
+    p1[13] = entry_5;
+    p1[10] = c[4] * a0;
+    let entry_6 = c[5] * a0;
+    p1[11] = entry_6;
+    p1[14] = entry_6;
+    p1[15] = c[4] * a0;
+    p2[0] = c[6] * a0_p2 + c[7] * a1_a2 + c[7] * a1_a3 + c[8] * a1_p2 + c[9] * a2_a3
+        + c[10] * a2_p2 + c[10] * a3_p2;
+    let entry_7 = c[11] * a0_a1 + c[7] * a0_a2 + c[7] * a0_a3;
+    p2[1] = entry_7;
+    p2[4] = entry_7;
+    let entry_8 = c[7] * a0_a1 + c[12] * a0_a2 + c[9] * a0_a3;
+    p2[2] = entry_8;
+    p2[8] = entry_8;
+    let entry_9 = c[7] * a0_a1 + c[9] * a0_a2 + c[12] * a0_a3;
+    p2[3] = entry_9;
+    p2[12] = entry_9;
+    p2[5] = c[8] * a0_p2 + c[13] * a1_a2 + c[13] * a1_a3 + c[14] * a1_p2 + c[15] * a2_a3
+        + c[16] * a2_p2 + c[16] * a3_p2;
+    let entry_10 = c[17] * a0_p2 + c[18] * a1_a2 + c[15] * a1_a3 + c[19] * a1_p2
+        + c[20] * a2_a3 + c[21] * a2_p2 + c[22] * a3_p2;
+    p2[6] = entry_10;
+    p2[9] = entry_10;
+    let entry_11 = c[17] * a0_p2 + c[15] * a1_a2 + c[18] * a1_a3 + c[19] * a1_p2
+        + c[20] * a2_a3 + c[22] * a2_p2 + c[21] * a3_p2;
+    p2[7] = entry_11;
+    p2[13] = entry_11;
+    p2[10] = c[10] * a0_p2 + c[23] * a1_a2 + c[20] * a1_a3 + c[16] * a1_p2
+        + c[24] * a2_a3 + c[25] * a2_p2 + c[26] * a3_p2;
+    let entry_12 = c[27] * a0_p2 + c[20] * a1_a2 + c[20] * a1_a3 + c[28] * a1_p2
+        + c[29] * a2_a3 + c[30] * a2_p2 + c[30] * a3_p2;
+    p2[11] = entry_12;
+    p2[14] = entry_12;
+    p2[15] = c[10] * a0_p2 + c[20] * a1_a2 + c[23] * a1_a3 + c[16] * a1_p2
+        + c[24] * a2_a3 + c[26] * a2_p2 + c[25] * a3_p2;
+    let s_0_0 = p1[0] + p2[0];
+    let h_0_0 = 2.0 * s_0_0 + p2[0];
+    let s_0_1 = p1[1] + p2[1];
+    let h_0_1 = 2.0 * s_0_1 + p2[1];
+    let s_0_2 = p1[2] + p2[2];
+    let h_0_2 = 2.0 * s_0_2 + p2[2];
+    let s_0_3 = p1[3] + p2[3];
+    let h_0_3 = 2.0 * s_0_3 + p2[3];
+    let s_1_1 = p1[5] + p2[5];
+    let h_1_1 = 2.0 * s_1_1 + p2[5];
+    let s_1_2 = p1[6] + p2[6];
+    let h_1_2 = 2.0 * s_1_2 + p2[6];
+    let s_1_3 = p1[7] + p2[7];
+    let h_1_3 = 2.0 * s_1_3 + p2[7];
+    let s_2_2 = p1[10] + p2[10];
+    let h_2_2 = 2.0 * s_2_2 + p2[10];
+    let s_2_3 = p1[11] + p2[11];
+    let h_2_3 = 2.0 * s_2_3 + p2[11];
+    let s_3_3 = p1[15] + p2[15];
+    let h_3_3 = 2.0 * s_3_3 + p2[15];
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3;
+    r[0] += c[0] * g_0;
+    r[1] += c[0] * g_1;
+    r[2] += g_2;
+    r[3] += -c[0] * g_0;
+    r[4] += -c[0] * g_1;
+    r[5] += g_3;
+    let hj_0_0 = c[0] * h_0_0;
+    let hj_0_1 = c[0] * h_0_1;
+    let hj_0_2 = h_0_2;
+    let hj_0_3 = -c[0] * h_0_0;
+    let hj_0_4 = -c[0] * h_0_1;
+    let hj_0_5 = h_0_3;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = c[0] * h_1_1;
+    let hj_1_2 = h_1_2;
+    let hj_1_3 = -c[0] * h_0_1;
+    let hj_1_4 = -c[0] * h_1_1;
+    let hj_1_5 = h_1_3;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = c[0] * h_1_2;
+    let hj_2_2 = h_2_2;
+    let hj_2_3 = -c[0] * h_0_2;
+    let hj_2_4 = -c[0] * h_1_2;
+    let hj_2_5 = h_2_3;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = c[0] * h_1_3;
+    let hj_3_2 = h_2_3;
+    let hj_3_3 = -c[0] * h_0_3;
+    let hj_3_4 = -c[0] * h_1_3;
+    let hj_3_5 = h_3_3;
+    k[0] += c[0] * hj_0_0;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[6] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[12] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[18] += k_0_3;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[24] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[30] += k_0_5;
+    k[7] += c[0] * hj_1_1;
+    let k_1_2 = c[0] * hj_1_2;
+    k[8] += k_1_2;
+    k[13] += k_1_2;
+    let k_1_3 = c[0] * hj_1_3;
+    k[9] += k_1_3;
+    k[19] += k_1_3;
+    let k_1_4 = c[0] * hj_1_4;
+    k[10] += k_1_4;
+    k[25] += k_1_4;
+    let k_1_5 = c[0] * hj_1_5;
+    k[11] += k_1_5;
+    k[31] += k_1_5;
+    k[14] += hj_2_2;
+    let k_2_3 = hj_2_3;
+    k[15] += k_2_3;
+    k[20] += k_2_3;
+    let k_2_4 = hj_2_4;
+    k[16] += k_2_4;
+    k[26] += k_2_4;
+    let k_2_5 = hj_2_5;
+    k[17] += k_2_5;
+    k[32] += k_2_5;
+    k[21] += -c[0] * hj_0_3;
+    let k_3_4 = -c[0] * hj_0_4;
+    k[22] += k_3_4;
+    k[27] += k_3_4;
+    let k_3_5 = -c[0] * hj_0_5;
+    k[23] += k_3_5;
+    k[33] += k_3_5;
+    k[28] += -c[0] * hj_1_4;
+    let k_4_5 = -c[0] * hj_1_5;
+    k[29] += k_4_5;
+    k[34] += k_4_5;
+    k[35] += hj_3_5;
+}
+/// `nonlinear_residual_prepared_o4` over L elements at once, the strain residual beyond linear without its tangent, small-strain measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o4` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 44, "c must hold 44 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = c[0] * q[1] - c[0] * q[4];
+    let a_q2 = q[2];
+    let a_q3 = q[5];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 4];
     let a0 = a_q0;
     let a1 = a_q1;
     let a2 = a_q2;
@@ -2435,6 +2881,547 @@ pub fn nonlinear_residual_prepared_o6(c: &[f64], q: &[f64], r: &mut [f64]) {
     let a_q2 = c[1] * q[1] - 4.0 * q[2] - c[1] * q[4] - 2.0 * q[5];
     let a_q3 = -c[1] * q[1] + 3.0 * q[2] + c[1] * q[4] + 3.0 * q[5];
     let mut g = [0.0; 4];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a0_a1 = a0 * a1;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a3 = a_q3;
+    let a3_p2 = a3 * a3;
+    let a0_a1_a2_a3_p2 = a0_a1_a2 * a3_p2;
+    let a2_p2 = a2 * a2;
+    let a0_a1_a2_p2 = a0_a1 * a2_p2;
+    let a0_a1_a2_p2_a3 = a0_a1_a2_p2 * a3;
+    let a2_p3 = a2_p2 * a2;
+    let a0_a1_a2_p3 = a0_a1 * a2_p3;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a3_p3 = a3_p2 * a3;
+    let a0_a1_a3_p3 = a0_a1 * a3_p3;
+    let a1_p2 = a1 * a1;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a0_a1_p2_a2 = a0_a1_p2 * a2;
+    let a0_a1_p2_a2_a3 = a0_a1_p2_a2 * a3;
+    let a0_a1_p2_a2_p2 = a0_a1_p2 * a2_p2;
+    let a0_a1_p2_a3_p2 = a0_a1_p2 * a3_p2;
+    let a0_a2 = a0 * a2;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a0_a2_a3_p3 = a0_a2 * a3_p3;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a0_a2_p2_a3_p2 = a0_a2_p2 * a3_p2;
+    let a0_a2_p3 = a0 * a2_p3;
+    let a0_a2_p3_a3 = a0_a2_p3 * a3;
+    let a2_p4 = a2_p3 * a2;
+    let a0_a2_p4 = a0 * a2_p4;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a3_p4 = a3_p3 * a3;
+    let a0_a3_p4 = a0 * a3_p4;
+    let a0_p2 = a0 * a0;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a0_p2_a2_a3 = a0_p2_a2 * a3;
+    let a0_p2_a2_p2 = a0_p2 * a2_p2;
+    let a0_p2_a3_p2 = a0_p2 * a3_p2;
+    let a0_p3 = a0_p2 * a0;
+    let a0_p3_a2 = a0_p3 * a2;
+    let a0_p3_a2_a3 = a0_p3_a2 * a3;
+    let a0_p3_a2_p2 = a0_p3 * a2_p2;
+    let a0_p3_a3_p2 = a0_p3 * a3_p2;
+    let a1_a2 = a1 * a2;
+    let a1_a2_a3_p2 = a1_a2 * a3_p2;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a2_p2_a3 = a1_a2_p2 * a3;
+    let a1_a2_p3 = a1 * a2_p3;
+    let a1_a3 = a1 * a3;
+    let a1_a3_p3 = a1 * a3_p3;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p2_a2_a3 = a1_p2_a2 * a3;
+    let a1_p2_a2_p2 = a1_p2 * a2_p2;
+    let a1_p2_a3_p2 = a1_p2 * a3_p2;
+    let a2_a3 = a2 * a3;
+    let a2_a3_p3 = a2 * a3_p3;
+    let a2_p2_a3_p2 = a2_p2 * a3_p2;
+    let a2_p3_a3 = a2_p3 * a3;
+    let a0_a1_a2_a3 = a0_a1_a2 * a3;
+    let a0_a1_a3_p2 = a0_a1 * a3_p2;
+    let a0_a2_a3_p2 = a0_a2 * a3_p2;
+    let a0_a2_p2_a3 = a0_a2_p2 * a3;
+    let a0_a3 = a0 * a3;
+    let a0_a3_p3 = a0 * a3_p3;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a1_a2 = a0_p2_a1 * a2;
+    let a0_p2_a1_a2_a3 = a0_p2_a1_a2 * a3;
+    let a0_p2_a1_a2_p2 = a0_p2_a1 * a2_p2;
+    let a0_p2_a1_a3_p2 = a0_p2_a1 * a3_p2;
+    let a0_p2_a2_a3_p2 = a0_p2_a2 * a3_p2;
+    let a0_p2_a2_p2_a3 = a0_p2_a2_p2 * a3;
+    let a0_p2_a2_p3 = a0_p2 * a2_p3;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a0_p2_a3_p3 = a0_p2 * a3_p3;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_a2_a3_p3 = a1_a2 * a3_p3;
+    let a1_a2_p2_a3_p2 = a1_a2_p2 * a3_p2;
+    let a1_a2_p3_a3 = a1_a2_p3 * a3;
+    let a1_a2_p4 = a1 * a2_p4;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a1_a3_p4 = a1 * a3_p4;
+    let a1_p2_a2_a3_p2 = a1_p2_a2 * a3_p2;
+    let a1_p2_a2_p2_a3 = a1_p2_a2_p2 * a3;
+    let a1_p2_a2_p3 = a1_p2 * a2_p3;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a1_p2_a3_p3 = a1_p2 * a3_p3;
+    let a1_p3 = a1_p2 * a1;
+    let a1_p3_a2 = a1_p3 * a2;
+    let a1_p3_a2_a3 = a1_p3_a2 * a3;
+    let a1_p3_a2_p2 = a1_p3 * a2_p2;
+    let a1_p3_a3_p2 = a1_p3 * a3_p2;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_a3_p4 = a2 * a3_p4;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a2_p2_a3_p3 = a2_p2 * a3_p3;
+    let a2_p3_a3_p2 = a2_p3 * a3_p2;
+    let a2_p4_a3 = a2_p4 * a3;
+    let a2_p5 = a2_p4 * a2;
+    let a3_p5 = a3_p4 * a3;
+    let a0_a1_p2_a3 = a0_a1_p2 * a3;
+    let a0_p2_a1_p2 = a0_p2 * a1_p2;
+    let a0_p2_a1_p2_a2 = a0_p2_a1_p2 * a2;
+    let a0_p2_a1_p2_a3 = a0_p2_a1_p2 * a3;
+    let a0_p3_a3 = a0_p3 * a3;
+    let a0_p4 = a0_p3 * a0;
+    let a0_p4_a2 = a0_p4 * a2;
+    let a0_p4_a3 = a0_p4 * a3;
+    let a1_p4 = a1_p3 * a1;
+    let a1_p4_a2 = a1_p4 * a2;
+    let a1_p4_a3 = a1_p4 * a3;
+    let sum_1 = c[3] * a0_a1_a2 + c[114] * a0_a1_a2_a3_p2 + c[115] * a0_a1_a2_p2_a3
+        + c[41] * a0_a1_a2_p3 + c[13] * a0_a1_a3 + c[73] * a0_a1_a3_p3 + c[3] * a0_a1_p2
+        + c[77] * a0_a1_p2_a2_a3 + c[41] * a0_a1_p2_a2_p2 + c[70] * a0_a1_p2_a3_p2
+        + c[28] * a0_a2_a3 + c[77] * a0_a2_a3_p3 + c[6] * a0_a2_p2
+        + c[116] * a0_a2_p2_a3_p2 + c[39] * a0_a2_p3_a3 + c[44] * a0_a2_p4
+        + c[8] * a0_a3_p2 + c[117] * a0_a3_p4 + c[2] * a0_p2 + c[118] * a0_p2_a2_a3
+        + c[39] * a0_p2_a2_p2 + c[77] * a0_p2_a3_p2 + c[3] * a0_p3 + c[77] * a0_p3_a2_a3;
+    let sum_2 = c[41] * a0_p3_a2_p2 + c[70] * a0_p3_a3_p2 + c[3] * a1_a2
+        + c[77] * a1_a2_a3_p2 + c[119] * a1_a2_p2_a3 + c[42] * a1_a2_p3 + c[13] * a1_a3
+        + c[61] * a1_a3_p3 + c[3] * a1_p2 + c[41] * a1_p2_a2_a3 + c[42] * a1_p2_a2_p2
+        + c[56] * a1_p2_a3_p2 + c[28] * a2_a3 + c[41] * a2_a3_p3 + c[6] * a2_p2
+        + c[58] * a2_p2_a3_p2 + c[40] * a2_p3_a3 + c[52] * a2_p4 + c[8] * a3_p2
+        + c[55] * a3_p4;
+    g[0] = sum_1 + sum_2;
+    let sum_3 = c[120] * a0_a1 + c[77] * a0_a1_a2_a3 + c[41] * a0_a1_a2_p2
+        + c[70] * a0_a1_a3_p2 + c[3] * a0_a2 + c[77] * a0_a2_a3_p2 + c[119] * a0_a2_p2_a3
+        + c[42] * a0_a2_p3 + c[13] * a0_a3 + c[61] * a0_a3_p3 + c[3] * a0_p2_a1
+        + c[77] * a0_p2_a1_a2_a3 + c[41] * a0_p2_a1_a2_p2 + c[70] * a0_p2_a1_a3_p2
+        + c[4] * a0_p2_a2 + c[77] * a0_p2_a2_a3_p2 + c[119] * a0_p2_a2_p2_a3
+        + c[42] * a0_p2_a2_p3 + c[5] * a0_p2_a3 + c[61] * a0_p2_a3_p3 + c[121] * a1_a2_a3
+        + c[122] * a1_a2_a3_p3 + c[123] * a1_a2_p2 + c[124] * a1_a2_p2_a3_p2;
+    let sum_4 = c[125] * a1_a2_p3_a3 + c[41] * a1_a2_p4 + c[126] * a1_a3_p2
+        + c[127] * a1_a3_p4 + c[128] * a1_p2_a2 + c[122] * a1_p2_a2_a3_p2
+        + c[129] * a1_p2_a2_p2_a3 + c[39] * a1_p2_a2_p3 + c[3] * a1_p2_a3
+        + c[76] * a1_p2_a3_p3 + c[3] * a1_p3 + c[77] * a1_p3_a2_a3 + c[41] * a1_p3_a2_p2
+        + c[70] * a1_p3_a3_p2 + c[130] * a2_a3_p2 + c[77] * a2_a3_p4 + c[131] * a2_p2_a3
+        + c[132] * a2_p2_a3_p3 + c[7] * a2_p3 + c[133] * a2_p3_a3_p2 + c[134] * a2_p4_a3
+        + c[43] * a2_p5 + c[27] * a3_p3 + c[92] * a3_p5;
+    g[1] = sum_3 + sum_4;
+    let sum_5 = c[3] * a0_a1 + c[115] * a0_a1_a2_a3 + c[39] * a0_a1_a2_p2
+        + c[77] * a0_a1_a3_p2 + c[41] * a0_a1_p2_a2 + c[41] * a0_a1_p2_a3
+        + c[135] * a0_a2 + c[116] * a0_a2_a3_p2 + c[136] * a0_a2_p2_a3 + c[56] * a0_a2_p3
+        + c[28] * a0_a3 + c[41] * a0_a3_p3 + c[4] * a0_p2_a1 + c[115] * a0_p2_a1_a2_a3
+        + c[39] * a0_p2_a1_a2_p2 + c[77] * a0_p2_a1_a3_p2 + c[41] * a0_p2_a1_p2_a2
+        + c[41] * a0_p2_a1_p2_a3 + c[6] * a0_p2_a2 + c[116] * a0_p2_a2_a3_p2
+        + c[136] * a0_p2_a2_p2_a3 + c[56] * a0_p2_a2_p3 + c[7] * a0_p2_a3
+        + c[41] * a0_p2_a3_p3;
+    let sum_6 = c[41] * a0_p3_a2 + c[41] * a0_p3_a3 + c[42] * a0_p4_a2 + c[42] * a0_p4_a3
+        + c[137] * a1_a2_a3 + c[138] * a1_a2_a3_p3 + c[139] * a1_a2_p2
+        + c[140] * a1_a2_p2_a3_p2 + c[141] * a1_a2_p3_a3 + c[142] * a1_a2_p4
+        + c[130] * a1_a3_p2 + c[77] * a1_a3_p4 + c[123] * a1_p2_a2
+        + c[124] * a1_p2_a2_a3_p2 + c[143] * a1_p2_a2_p2_a3 + c[77] * a1_p2_a2_p3
+        + c[144] * a1_p2_a3 + c[118] * a1_p2_a3_p3 + c[4] * a1_p3 + c[115] * a1_p3_a2_a3
+        + c[39] * a1_p3_a2_p2 + c[77] * a1_p3_a3_p2 + c[42] * a1_p4_a2
+        + c[42] * a1_p4_a3;
+    let sum_7 = c[145] * a2_a3_p2 + c[146] * a2_a3_p4 + c[147] * a2_p2_a3
+        + c[148] * a2_p2_a3_p3 + c[8] * a2_p3 + c[149] * a2_p3_a3_p2 + c[119] * a2_p4_a3
+        + c[66] * a2_p5 + c[35] * a3_p3 + c[42] * a3_p5;
+    g[2] = sum_5 + sum_6 + sum_7;
+    let sum_8 = c[13] * a0_a1 + c[114] * a0_a1_a2_a3 + c[119] * a0_a1_a2_p2
+        + c[76] * a0_a1_a3_p2 + c[41] * a0_a1_p2_a2 + c[70] * a0_a1_p2_a3 + c[28] * a0_a2
+        + c[118] * a0_a2_a3_p2 + c[116] * a0_a2_p2_a3 + c[40] * a0_a2_p3 + c[150] * a0_a3
+        + c[151] * a0_a3_p3 + c[5] * a0_p2_a1 + c[114] * a0_p2_a1_a2_a3
+        + c[119] * a0_p2_a1_a2_p2 + c[76] * a0_p2_a1_a3_p2 + c[41] * a0_p2_a1_p2_a2
+        + c[70] * a0_p2_a1_p2_a3 + c[7] * a0_p2_a2 + c[118] * a0_p2_a2_a3_p2
+        + c[116] * a0_p2_a2_p2_a3 + c[40] * a0_p2_a2_p3 + c[8] * a0_p2_a3
+        + c[151] * a0_p2_a3_p3;
+    let sum_9 = c[41] * a0_p3_a2 + c[70] * a0_p3_a3 + c[42] * a0_p4_a2 + c[56] * a0_p4_a3
+        + c[152] * a1_a2_a3 + c[153] * a1_a2_a3_p3 + c[131] * a1_a2_p2
+        + c[154] * a1_a2_p2_a3_p2 + c[155] * a1_a2_p3_a3 + c[134] * a1_a2_p4
+        + c[156] * a1_a3_p2 + c[157] * a1_a3_p4 + c[144] * a1_p2_a2
+        + c[158] * a1_p2_a2_a3_p2 + c[124] * a1_p2_a2_p2_a3 + c[136] * a1_p2_a2_p3
+        + c[126] * a1_p2_a3 + c[159] * a1_p2_a3_p3 + c[5] * a1_p3 + c[114] * a1_p3_a2_a3
+        + c[119] * a1_p3_a2_p2 + c[76] * a1_p3_a3_p2 + c[42] * a1_p4_a2
+        + c[56] * a1_p4_a3;
+    let sum_10 = c[160] * a2_a3_p2 + c[161] * a2_a3_p4 + c[145] * a2_p2_a3
+        + c[162] * a2_p2_a3_p3 + c[34] * a2_p3 + c[148] * a2_p3_a3_p2 + c[163] * a2_p4_a3
+        + c[44] * a2_p5 + c[38] * a3_p3 + c[113] * a3_p5;
+    g[3] = sum_8 + sum_9 + sum_10;
+    r[0] += c[0] * g[0];
+    r[1] += c[1] * g[2] - c[1] * g[3];
+    r[2] += g[1] - 4.0 * g[2] + 3.0 * g[3];
+    r[3] += -c[0] * g[0];
+    r[4] += -c[1] * g[2] + c[1] * g[3];
+    r[5] += -2.0 * g[2] + 3.0 * g[3];
+}
+/// `nonlinear_prepared_o6` over L elements at once, the strain residual beyond linear and its tangent, small-strain measures, model order 6: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o6` of lane j's inputs bit for bit.
+pub fn nonlinear_prepared_o6_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+    k: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 164, "c must hold 164 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    assert_eq!(k.len(), 36, "k must hold 36 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = q[2];
+    let a_q2 = c[1] * q[1] - 4.0 * q[2] - c[1] * q[4] - 2.0 * q[5];
+    let a_q3 = -c[1] * q[1] + 3.0 * q[2] + c[1] * q[4] + 3.0 * q[5];
+    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let mut p3 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let mut p4 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let a0 = a_q0;
+    let a1 = a_q1;
+    let a2 = a_q2;
+    let a3 = a_q3;
+    let a0_p2 = a0 * a0;
+    let a1_a2 = a1 * a2;
+    let a1_a3 = a1 * a3;
+    let a1_p2 = a1 * a1;
+    let a2_a3 = a2 * a3;
+    let a2_p2 = a2 * a2;
+    let a3_p2 = a3 * a3;
+    let a0_a1 = a0 * a1;
+    let a0_a2 = a0 * a2;
+    let a0_a3 = a0 * a3;
+    let a0_a2_a3 = a0_a2 * a3;
+    let a0_a2_p2 = a0 * a2_p2;
+    let a0_a3_p2 = a0 * a3_p2;
+    let a1_a2_a3 = a1_a2 * a3;
+    let a1_a2_p2 = a1 * a2_p2;
+    let a1_a3_p2 = a1 * a3_p2;
+    let a2_a3_p2 = a2 * a3_p2;
+    let a2_p2_a3 = a2_p2 * a3;
+    let a2_p3 = a2_p2 * a2;
+    let a3_p3 = a3_p2 * a3;
+    let a0_p2_a2 = a0_p2 * a2;
+    let a0_p2_a3 = a0_p2 * a3;
+    let a1_p2_a2 = a1_p2 * a2;
+    let a1_p2_a3 = a1_p2 * a3;
+    let a0_a1_a2 = a0_a1 * a2;
+    let a0_a1_a3 = a0_a1 * a3;
+    let a0_a1_p2 = a0 * a1_p2;
+    let a0_p3 = a0_p2 * a0;
+    let a0_p2_a2_a3 = a0_p2_a2 * a3;
+    let a0_p2_a2_p2 = a0_p2 * a2_p2;
+    let a0_p2_a3_p2 = a0_p2 * a3_p2;
+    let a1_a2_a3_p2 = a1_a2 * a3_p2;
+    let a1_a2_p2_a3 = a1_a2_p2 * a3;
+    let a1_a2_p3 = a1 * a2_p3;
+    let a1_a3_p3 = a1 * a3_p3;
+    let a1_p2_a2_a3 = a1_p2_a2 * a3;
+    let a1_p2_a2_p2 = a1_p2 * a2_p2;
+    let a1_p2_a3_p2 = a1_p2 * a3_p2;
+    let a2_a3_p3 = a2 * a3_p3;
+    let a2_p2_a3_p2 = a2_p2 * a3_p2;
+    let a2_p3_a3 = a2_p3 * a3;
+    let a2_p4 = a2_p3 * a2;
+    let a3_p4 = a3_p3 * a3;
+    let a0_a1_a2_a3 = a0_a1_a2 * a3;
+    let a0_a1_a2_p2 = a0_a1 * a2_p2;
+    let a0_a1_a3_p2 = a0_a1 * a3_p2;
+    let a0_a2_a3_p2 = a0_a2 * a3_p2;
+    let a0_a2_p2_a3 = a0_a2_p2 * a3;
+    let a0_a2_p3 = a0 * a2_p3;
+    let a0_a3_p3 = a0 * a3_p3;
+    let a0_a1_p2_a2 = a0_a1_p2 * a2;
+    let a0_a1_p2_a3 = a0_a1_p2 * a3;
+    let a0_p3_a2 = a0_p3 * a2;
+    let a0_p3_a3 = a0_p3 * a3;
+    let a0_p2_a1 = a0_p2 * a1;
+    let a0_p2_a1_a2 = a0_p2_a1 * a2;
+    let a0_p2_a1_a3 = a0_p2_a1 * a3;
+    let a1_p3 = a1_p2 * a1;
+    let a1_p3_a2 = a1_p3 * a2;
+    let a1_p3_a3 = a1_p3 * a3;
+    let a0_p2_a1_p2 = a0_p2 * a1_p2;
+    let a0_p4 = a0_p3 * a0;
+    let a1_p4 = a1_p3 * a1;
+    p1[0] = c[2] * a0;
+    let entry_1 = c[3] * a1 + c[4] * a2 + c[5] * a3;
+    p1[1] = entry_1;
+    p1[4] = entry_1;
+    let entry_2 = c[4] * a1 + c[6] * a2 + c[7] * a3;
+    p1[2] = entry_2;
+    p1[8] = entry_2;
+    let entry_3 = c[5] * a1 + c[7] * a2 + c[8] * a3;
+    p1[3] = entry_3;
+    p1[12] = entry_3;
+    p1[5] = c[3] * a0;
+    let entry_4 = c[4] * a0;
+    p1[6] = entry_4;
+    p1[9] = entry_4;
+    let entry_5 = c[5] * a0;
+    p1[7] = entry_5;
+    p1[13] = entry_5;
+    p1[10] = c[6] * a0;
+    let entry_6 = c[7] * a0;
+    p1[11] = entry_6;
+    p1[14] = entry_6;
+    p1[15] = c[8] * a0;
+    p2[0] = c[3] * a0_p2 + c[5] * a1_a2 + c[9] * a1_a3 + c[5] * a1_p2 + c[10] * a2_a3
+        + c[11] * a2_p2 + c[12] * a3_p2;
+    let entry_7 = c[13] * a0_a1 + c[5] * a0_a2 + c[9] * a0_a3;
+    p2[1] = entry_7;
+    p2[4] = entry_7;
+    let entry_8 = c[5] * a0_a1 + c[14] * a0_a2 + c[10] * a0_a3;
+    p2[2] = entry_8;
+    p2[8] = entry_8;
+    let entry_9 = c[9] * a0_a1 + c[10] * a0_a2 + c[15] * a0_a3;
+    p2[3] = entry_9;
+    p2[12] = entry_9;
+    p2[5] = c[5] * a0_p2 + c[3] * a1_a2 + c[13] * a1_a3 + c[3] * a1_p2 + c[16] * a2_a3
+        + c[17] * a2_p2 + c[18] * a3_p2;
+    let entry_10 = c[19] * a0_p2 + c[20] * a1_a2 + c[16] * a1_a3 + c[4] * a1_p2
+        + c[21] * a2_a3 + c[7] * a2_p2 + c[22] * a3_p2;
+    p2[6] = entry_10;
+    p2[9] = entry_10;
+    let entry_11 = c[23] * a0_p2 + c[16] * a1_a2 + c[24] * a1_a3 + c[5] * a1_p2
+        + c[25] * a2_a3 + c[26] * a2_p2 + c[27] * a3_p2;
+    p2[7] = entry_11;
+    p2[13] = entry_11;
+    p2[10] = c[11] * a0_p2 + c[28] * a1_a2 + c[21] * a1_a3 + c[17] * a1_p2
+        + c[29] * a2_a3 + c[8] * a2_p2 + c[30] * a3_p2;
+    let entry_12 = c[31] * a0_p2 + c[21] * a1_a2 + c[25] * a1_a3 + c[32] * a1_p2
+        + c[33] * a2_a3 + c[34] * a2_p2 + c[35] * a3_p2;
+    p2[11] = entry_12;
+    p2[14] = entry_12;
+    p2[15] = c[12] * a0_p2 + c[25] * a1_a2 + c[36] * a1_a3 + c[18] * a1_p2
+        + c[37] * a2_a3 + c[30] * a2_p2 + c[38] * a3_p2;
+    p3[0] = c[39] * a0_a2_a3 + c[40] * a0_a2_p2 + c[41] * a0_a3_p2;
+    let entry_13 = c[42] * a1_a2_a3 + c[43] * a1_a2_p2 + c[44] * a1_a3_p2
+        + c[42] * a2_a3_p2 + c[45] * a2_p2_a3 + c[46] * a2_p3 + c[47] * a3_p3;
+    p3[1] = entry_13;
+    p3[4] = entry_13;
+    let entry_14 = c[40] * a0_p2_a2 + c[40] * a0_p2_a3 + c[48] * a1_a2_a3
+        + c[49] * a1_a2_p2 + c[42] * a1_a3_p2 + c[43] * a1_p2_a2 + c[43] * a1_p2_a3
+        + c[50] * a2_a3_p2 + c[51] * a2_p2_a3 + c[52] * a2_p3 + c[43] * a3_p3;
+    p3[2] = entry_14;
+    p3[8] = entry_14;
+    let entry_15 = c[40] * a0_p2_a2 + c[41] * a0_p2_a3 + c[41] * a1_a2_a3
+        + c[45] * a1_a2_p2 + c[53] * a1_a3_p2 + c[43] * a1_p2_a2 + c[44] * a1_p2_a3
+        + c[40] * a2_a3_p2 + c[50] * a2_p2_a3 + c[54] * a2_p3 + c[55] * a3_p3;
+    p3[3] = entry_15;
+    p3[12] = entry_15;
+    p3[5] = c[42] * a0_a2_a3 + c[43] * a0_a2_p2 + c[44] * a0_a3_p2;
+    let entry_16 = c[42] * a0_a1_a2 + c[42] * a0_a1_a3 + c[48] * a0_a2_a3
+        + c[49] * a0_a2_p2 + c[42] * a0_a3_p2;
+    p3[6] = entry_16;
+    p3[9] = entry_16;
+    let entry_17 = c[42] * a0_a1_a2 + c[56] * a0_a1_a3 + c[41] * a0_a2_a3
+        + c[45] * a0_a2_p2 + c[53] * a0_a3_p2;
+    p3[7] = entry_17;
+    p3[13] = entry_17;
+    p3[10] = c[40] * a0_a1_a2 + c[48] * a0_a1_a3 + c[43] * a0_a1_p2 + c[57] * a0_a2_a3
+        + c[42] * a0_a2_p2 + c[50] * a0_a3_p2 + c[43] * a0_p3;
+    let entry_18 = c[48] * a0_a1_a2 + c[41] * a0_a1_a3 + c[43] * a0_a1_p2
+        + c[58] * a0_a2_a3 + c[51] * a0_a2_p2 + c[40] * a0_a3_p2 + c[43] * a0_p3;
+    p3[11] = entry_18;
+    p3[14] = entry_18;
+    p3[15] = c[41] * a0_a1_a2 + c[59] * a0_a1_a3 + c[44] * a0_a1_p2 + c[39] * a0_a2_a3
+        + c[50] * a0_a2_p2 + c[60] * a0_a3_p2 + c[44] * a0_p3;
+    p4[0] = c[59] * a0_p2_a2_a3 + c[53] * a0_p2_a2_p2 + c[61] * a0_p2_a3_p2
+        + c[61] * a1_a2_a3_p2 + c[56] * a1_a2_p2_a3 + c[47] * a1_a2_p3 + c[62] * a1_a3_p3
+        + c[63] * a1_p2_a2_a3 + c[47] * a1_p2_a2_p2 + c[64] * a1_p2_a3_p2
+        + c[63] * a2_a3_p3 + c[65] * a2_p2_a3_p2 + c[66] * a2_p3_a3 + c[67] * a2_p4
+        + c[68] * a3_p4;
+    let entry_19 = c[61] * a0_a1_a2_a3 + c[63] * a0_a1_a2_p2 + c[69] * a0_a1_a3_p2
+        + c[61] * a0_a2_a3_p2 + c[56] * a0_a2_p2_a3 + c[47] * a0_a2_p3
+        + c[62] * a0_a3_p3;
+    p4[1] = entry_19;
+    p4[4] = entry_19;
+    let entry_20 = c[70] * a0_a1_a2_a3 + c[53] * a0_a1_a2_p2 + c[61] * a0_a1_a3_p2
+        + c[63] * a0_a1_p2_a2 + c[63] * a0_a1_p2_a3 + c[71] * a0_a2_a3_p2
+        + c[72] * a0_a2_p2_a3 + c[64] * a0_a2_p3 + c[63] * a0_a3_p3 + c[63] * a0_p3_a2
+        + c[63] * a0_p3_a3;
+    p4[2] = entry_20;
+    p4[8] = entry_20;
+    let entry_21 = c[73] * a0_a1_a2_a3 + c[56] * a0_a1_a2_p2 + c[74] * a0_a1_a3_p2
+        + c[63] * a0_a1_p2_a2 + c[69] * a0_a1_p2_a3 + c[59] * a0_a2_a3_p2
+        + c[71] * a0_a2_p2_a3 + c[66] * a0_a2_p3 + c[75] * a0_a3_p3 + c[63] * a0_p3_a2
+        + c[69] * a0_p3_a3;
+    p4[3] = entry_21;
+    p4[12] = entry_21;
+    p4[5] = c[63] * a0_p2_a2_a3 + c[47] * a0_p2_a2_p2 + c[64] * a0_p2_a3_p2
+        + c[76] * a1_a2_a3_p2 + c[77] * a1_a2_p2_a3 + c[53] * a1_a2_p3 + c[74] * a1_a3_p3
+        + c[59] * a1_p2_a2_a3 + c[53] * a1_p2_a2_p2 + c[61] * a1_p2_a3_p2
+        + c[59] * a2_a3_p3 + c[78] * a2_p2_a3_p2 + c[72] * a2_p3_a3 + c[47] * a2_p4
+        + c[79] * a3_p4;
+    let entry_22 = c[63] * a0_p2_a1_a2 + c[63] * a0_p2_a1_a3 + c[56] * a0_p2_a2_a3
+        + c[66] * a0_p2_a2_p2 + c[63] * a0_p2_a3_p2 + c[80] * a1_a2_a3_p2
+        + c[81] * a1_a2_p2_a3 + c[61] * a1_a2_p3 + c[59] * a1_a3_p3 + c[77] * a1_p2_a2_a3
+        + c[72] * a1_p2_a2_p2 + c[59] * a1_p2_a3_p2 + c[63] * a1_p3_a2 + c[63] * a1_p3_a3
+        + c[82] * a2_a3_p3 + c[83] * a2_p2_a3_p2 + c[84] * a2_p3_a3 + c[43] * a2_p4
+        + c[63] * a3_p4;
+    p4[6] = entry_22;
+    p4[9] = entry_22;
+    let entry_23 = c[63] * a0_p2_a1_a2 + c[69] * a0_p2_a1_a3 + c[61] * a0_p2_a2_a3
+        + c[44] * a0_p2_a2_p2 + c[85] * a0_p2_a3_p2 + c[86] * a1_a2_a3_p2
+        + c[80] * a1_a2_p2_a3 + c[72] * a1_a2_p3 + c[87] * a1_a3_p3 + c[76] * a1_p2_a2_a3
+        + c[41] * a1_p2_a2_p2 + c[88] * a1_p2_a3_p2 + c[63] * a1_p3_a2 + c[69] * a1_p3_a3
+        + c[73] * a2_a3_p3 + c[89] * a2_p2_a3_p2 + c[90] * a2_p3_a3 + c[91] * a2_p4
+        + c[92] * a3_p4;
+    p4[7] = entry_23;
+    p4[13] = entry_23;
+    p4[10] = c[53] * a0_p2_a1_a2 + c[56] * a0_p2_a1_a3 + c[47] * a0_p2_a1_p2
+        + c[72] * a0_p2_a2_a3 + c[63] * a0_p2_a2_p2 + c[65] * a0_p2_a3_p2 + c[93] * a0_p4
+        + c[94] * a1_a2_a3_p2 + c[95] * a1_a2_p2_a3 + c[41] * a1_a2_p3 + c[82] * a1_a3_p3
+        + c[81] * a1_p2_a2_a3 + c[59] * a1_p2_a2_p2 + c[78] * a1_p2_a3_p2
+        + c[53] * a1_p3_a2 + c[56] * a1_p3_a3 + c[93] * a1_p4 + c[96] * a2_a3_p3
+        + c[97] * a2_p2_a3_p2 + c[70] * a2_p3_a3 + c[66] * a2_p4 + c[98] * a3_p4;
+    let entry_24 = c[56] * a0_p2_a1_a2 + c[61] * a0_p2_a1_a3 + c[47] * a0_p2_a1_p2
+        + c[71] * a0_p2_a2_a3 + c[99] * a0_p2_a2_p2 + c[53] * a0_p2_a3_p2 + c[93] * a0_p4
+        + c[100] * a1_a2_a3_p2 + c[94] * a1_a2_p2_a3 + c[84] * a1_a2_p3
+        + c[73] * a1_a3_p3 + c[80] * a1_p2_a2_a3 + c[101] * a1_p2_a2_p2
+        + c[102] * a1_p2_a3_p2 + c[56] * a1_p3_a2 + c[61] * a1_p3_a3 + c[93] * a1_p4
+        + c[103] * a2_a3_p3 + c[104] * a2_p2_a3_p2 + c[105] * a2_p3_a3 + c[44] * a2_p4
+        + c[42] * a3_p4;
+    p4[11] = entry_24;
+    p4[14] = entry_24;
+    p4[15] = c[61] * a0_p2_a1_a2 + c[74] * a0_p2_a1_a3 + c[64] * a0_p2_a1_p2
+        + c[59] * a0_p2_a2_a3 + c[65] * a0_p2_a2_p2 + c[106] * a0_p2_a3_p2
+        + c[107] * a0_p4 + c[108] * a1_a2_a3_p2 + c[100] * a1_a2_p2_a3 + c[90] * a1_a2_p3
+        + c[109] * a1_a3_p3 + c[86] * a1_p2_a2_a3 + c[78] * a1_p2_a2_p2
+        + c[110] * a1_p2_a3_p2 + c[61] * a1_p3_a2 + c[74] * a1_p3_a3 + c[107] * a1_p4
+        + c[77] * a2_a3_p3 + c[111] * a2_p2_a3_p2 + c[96] * a2_p3_a3 + c[112] * a2_p4
+        + c[113] * a3_p4;
+    let s_0_0 = p1[0] + p2[0] + p3[0] + p4[0];
+    let h_0_0 = 2.0 * s_0_0 + p2[0] + 2.0 * p3[0] + 3.0 * p4[0];
+    let s_0_1 = p1[1] + p2[1] + p3[1] + p4[1];
+    let h_0_1 = 2.0 * s_0_1 + p2[1] + 2.0 * p3[1] + 3.0 * p4[1];
+    let s_0_2 = p1[2] + p2[2] + p3[2] + p4[2];
+    let h_0_2 = 2.0 * s_0_2 + p2[2] + 2.0 * p3[2] + 3.0 * p4[2];
+    let s_0_3 = p1[3] + p2[3] + p3[3] + p4[3];
+    let h_0_3 = 2.0 * s_0_3 + p2[3] + 2.0 * p3[3] + 3.0 * p4[3];
+    let s_1_1 = p1[5] + p2[5] + p3[5] + p4[5];
+    let h_1_1 = 2.0 * s_1_1 + p2[5] + 2.0 * p3[5] + 3.0 * p4[5];
+    let s_1_2 = p1[6] + p2[6] + p3[6] + p4[6];
+    let h_1_2 = 2.0 * s_1_2 + p2[6] + 2.0 * p3[6] + 3.0 * p4[6];
+    let s_1_3 = p1[7] + p2[7] + p3[7] + p4[7];
+    let h_1_3 = 2.0 * s_1_3 + p2[7] + 2.0 * p3[7] + 3.0 * p4[7];
+    let s_2_2 = p1[10] + p2[10] + p3[10] + p4[10];
+    let h_2_2 = 2.0 * s_2_2 + p2[10] + 2.0 * p3[10] + 3.0 * p4[10];
+    let s_2_3 = p1[11] + p2[11] + p3[11] + p4[11];
+    let h_2_3 = 2.0 * s_2_3 + p2[11] + 2.0 * p3[11] + 3.0 * p4[11];
+    let s_3_3 = p1[15] + p2[15] + p3[15] + p4[15];
+    let h_3_3 = 2.0 * s_3_3 + p2[15] + 2.0 * p3[15] + 3.0 * p4[15];
+    let g_0 = s_0_0 * a_q0 + s_0_1 * a_q1 + s_0_2 * a_q2 + s_0_3 * a_q3;
+    let g_1 = s_0_1 * a_q0 + s_1_1 * a_q1 + s_1_2 * a_q2 + s_1_3 * a_q3;
+    let g_2 = s_0_2 * a_q0 + s_1_2 * a_q1 + s_2_2 * a_q2 + s_2_3 * a_q3;
+    let g_3 = s_0_3 * a_q0 + s_1_3 * a_q1 + s_2_3 * a_q2 + s_3_3 * a_q3;
+    r[0] += c[0] * g_0;
+    r[1] += c[1] * g_2 - c[1] * g_3;
+    r[2] += g_1 - 4.0 * g_2 + 3.0 * g_3;
+    r[3] += -c[0] * g_0;
+    r[4] += -c[1] * g_2 + c[1] * g_3;
+    r[5] += -2.0 * g_2 + 3.0 * g_3;
+    let hj_0_0 = c[0] * h_0_0;
+    let hj_0_1 = c[1] * h_0_2 - c[1] * h_0_3;
+    let hj_0_2 = h_0_1 - 4.0 * h_0_2 + 3.0 * h_0_3;
+    let hj_0_3 = -c[0] * h_0_0;
+    let hj_0_4 = -c[1] * h_0_2 + c[1] * h_0_3;
+    let hj_0_5 = -2.0 * h_0_2 + 3.0 * h_0_3;
+    let hj_1_0 = c[0] * h_0_1;
+    let hj_1_1 = c[1] * h_1_2 - c[1] * h_1_3;
+    let hj_1_2 = h_1_1 - 4.0 * h_1_2 + 3.0 * h_1_3;
+    let hj_1_3 = -c[0] * h_0_1;
+    let hj_1_4 = -c[1] * h_1_2 + c[1] * h_1_3;
+    let hj_1_5 = -2.0 * h_1_2 + 3.0 * h_1_3;
+    let hj_2_0 = c[0] * h_0_2;
+    let hj_2_1 = c[1] * h_2_2 - c[1] * h_2_3;
+    let hj_2_2 = h_1_2 - 4.0 * h_2_2 + 3.0 * h_2_3;
+    let hj_2_3 = -c[0] * h_0_2;
+    let hj_2_4 = -c[1] * h_2_2 + c[1] * h_2_3;
+    let hj_2_5 = -2.0 * h_2_2 + 3.0 * h_2_3;
+    let hj_3_0 = c[0] * h_0_3;
+    let hj_3_1 = c[1] * h_2_3 - c[1] * h_3_3;
+    let hj_3_2 = h_1_3 - 4.0 * h_2_3 + 3.0 * h_3_3;
+    let hj_3_3 = -c[0] * h_0_3;
+    let hj_3_4 = -c[1] * h_2_3 + c[1] * h_3_3;
+    let hj_3_5 = -2.0 * h_2_3 + 3.0 * h_3_3;
+    k[0] += c[0] * hj_0_0;
+    let k_0_1 = c[0] * hj_0_1;
+    k[1] += k_0_1;
+    k[6] += k_0_1;
+    let k_0_2 = c[0] * hj_0_2;
+    k[2] += k_0_2;
+    k[12] += k_0_2;
+    let k_0_3 = c[0] * hj_0_3;
+    k[3] += k_0_3;
+    k[18] += k_0_3;
+    let k_0_4 = c[0] * hj_0_4;
+    k[4] += k_0_4;
+    k[24] += k_0_4;
+    let k_0_5 = c[0] * hj_0_5;
+    k[5] += k_0_5;
+    k[30] += k_0_5;
+    k[7] += c[1] * hj_2_1 - c[1] * hj_3_1;
+    let k_1_2 = c[1] * hj_2_2 - c[1] * hj_3_2;
+    k[8] += k_1_2;
+    k[13] += k_1_2;
+    let k_1_3 = c[1] * hj_2_3 - c[1] * hj_3_3;
+    k[9] += k_1_3;
+    k[19] += k_1_3;
+    let k_1_4 = c[1] * hj_2_4 - c[1] * hj_3_4;
+    k[10] += k_1_4;
+    k[25] += k_1_4;
+    let k_1_5 = c[1] * hj_2_5 - c[1] * hj_3_5;
+    k[11] += k_1_5;
+    k[31] += k_1_5;
+    k[14] += hj_1_2 - 4.0 * hj_2_2 + 3.0 * hj_3_2;
+    let k_2_3 = hj_1_3 - 4.0 * hj_2_3 + 3.0 * hj_3_3;
+    k[15] += k_2_3;
+    k[20] += k_2_3;
+    let k_2_4 = hj_1_4 - 4.0 * hj_2_4 + 3.0 * hj_3_4;
+    k[16] += k_2_4;
+    k[26] += k_2_4;
+    let k_2_5 = hj_1_5 - 4.0 * hj_2_5 + 3.0 * hj_3_5;
+    k[17] += k_2_5;
+    k[32] += k_2_5;
+    k[21] += -c[0] * hj_0_3;
+    let k_3_4 = -c[0] * hj_0_4;
+    k[22] += k_3_4;
+    k[27] += k_3_4;
+    let k_3_5 = -c[0] * hj_0_5;
+    k[23] += k_3_5;
+    k[33] += k_3_5;
+    k[28] += -c[1] * hj_2_4 + c[1] * hj_3_4;
+    let k_4_5 = -c[1] * hj_2_5 + c[1] * hj_3_5;
+    k[29] += k_4_5;
+    k[34] += k_4_5;
+    k[35] += -2.0 * hj_2_5 + 3.0 * hj_3_5;
+}
+/// `nonlinear_residual_prepared_o6` over L elements at once, the strain residual beyond linear without its tangent, small-strain measures, model order 6: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o6` of lane j's inputs bit for bit.
+pub fn nonlinear_residual_prepared_o6_lanes<const L: usize>(
+    c: &[crate::lanes::Lanes<L>],
+    q: &[crate::lanes::Lanes<L>],
+    r: &mut [crate::lanes::Lanes<L>],
+) {
+    assert_eq!(c.len(), 164, "c must hold 164 entries");
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(r.len(), 6, "r must hold 6 entries");
+    let a_q0 = c[0] * q[0] - c[0] * q[3];
+    let a_q1 = q[2];
+    let a_q2 = c[1] * q[1] - 4.0 * q[2] - c[1] * q[4] - 2.0 * q[5];
+    let a_q3 = -c[1] * q[1] + 3.0 * q[2] + c[1] * q[4] + 3.0 * q[5];
+    let mut g = [crate::lanes::Lanes::<L>::ZERO; 4];
     let a0 = a_q0;
     let a1 = a_q1;
     let a2 = a_q2;

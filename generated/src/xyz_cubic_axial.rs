@@ -11,6 +11,7 @@ use crate::interface::{
     BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics,
     PointInputs, PointMassEnergy, StrainModel, add_linear_residual,
 };
+use crate::lanes::Lanes;
 use std::marker::PhantomData;
 /// Adds the mass matrix M = ∂r/∂q̈ (row-major).
 pub fn mass(e: &ElementInputs, m: &mut [f64]) {
@@ -33822,6 +33823,24 @@ impl<S: StrainModel> BeamElement for XyzCubicAxial<S> {
         r: &mut [f64],
     ) {
         S::strain_nonlinear_residual_prepared(e, c, q, r)
+    }
+    const STRAIN_LANES: bool = S::STRAIN_LANES;
+    fn strain_nonlinear_lanes<const L: usize>(
+        e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        S::strain_nonlinear_lanes(e, c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        S::strain_nonlinear_residual_lanes(e, c, q, r)
     }
     const COUPLING_GROUPS: u8 = S::COUPLING_GROUPS;
     fn strain_nonlinear_coupled(

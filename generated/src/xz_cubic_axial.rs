@@ -11,6 +11,7 @@ use crate::interface::{
     BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics,
     PointInputs, PointMassEnergy, StrainModel, add_linear_residual,
 };
+use crate::lanes::Lanes;
 use std::marker::PhantomData;
 /// Adds the mass matrix M = ∂r/∂q̈ (row-major).
 pub fn mass(e: &ElementInputs, m: &mut [f64]) {
@@ -6859,6 +6860,24 @@ impl<S: StrainModel> BeamElement for XzCubicAxial<S> {
     ) {
         S::strain_nonlinear_residual_prepared(e, c, q, r)
     }
+    const STRAIN_LANES: bool = S::STRAIN_LANES;
+    fn strain_nonlinear_lanes<const L: usize>(
+        e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        S::strain_nonlinear_lanes(e, c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        S::strain_nonlinear_residual_lanes(e, c, q, r)
+    }
     const COUPLING_GROUPS: u8 = S::COUPLING_GROUPS;
     fn strain_nonlinear_coupled(
         e: &ElementInputs,
@@ -7046,6 +7065,28 @@ impl StrainModel for SmallStrainO3 {
     ) {
         crate::strain_cubic_axial_small_strain::nonlinear_residual_prepared_o3(c, q, r)
     }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_prepared_o3_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_residual_prepared_o3_lanes(
+            c,
+            q,
+            r,
+        )
+    }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(
         e: &ElementInputs,
@@ -7117,6 +7158,28 @@ impl StrainModel for SmallStrainO4 {
         r: &mut [f64],
     ) {
         crate::strain_cubic_axial_small_strain::nonlinear_residual_prepared_o4(c, q, r)
+    }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_prepared_o4_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_residual_prepared_o4_lanes(
+            c,
+            q,
+            r,
+        )
     }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(
@@ -7190,6 +7253,28 @@ impl StrainModel for SmallStrainO6 {
     ) {
         crate::strain_cubic_axial_small_strain::nonlinear_residual_prepared_o6(c, q, r)
     }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_prepared_o6_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_small_strain::nonlinear_residual_prepared_o6_lanes(
+            c,
+            q,
+            r,
+        )
+    }
 }
 /// Variant: xz fields, cubic-axial element: per node [u, u_x, w, w_x], 8 unknowns, small-strain measures (kinematic order p = 3), model order N = 6.
 pub type XzCubicAxialSmallStrainO6 = XzCubicAxial<SmallStrainO6>;
@@ -7254,6 +7339,28 @@ impl StrainModel for SecondOrderO3 {
         r: &mut [f64],
     ) {
         crate::strain_cubic_axial_second_order::nonlinear_residual_prepared_o3(c, q, r)
+    }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_second_order::nonlinear_prepared_o3_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_second_order::nonlinear_residual_prepared_o3_lanes(
+            c,
+            q,
+            r,
+        )
     }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(
@@ -7326,6 +7433,28 @@ impl StrainModel for SecondOrderO4 {
         r: &mut [f64],
     ) {
         crate::strain_cubic_axial_second_order::nonlinear_residual_prepared_o4(c, q, r)
+    }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_second_order::nonlinear_prepared_o4_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_cubic_axial_second_order::nonlinear_residual_prepared_o4_lanes(
+            c,
+            q,
+            r,
+        )
     }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(

@@ -11,6 +11,7 @@ use crate::interface::{
     BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics,
     PointInputs, PointMassEnergy, StrainModel, add_linear_residual,
 };
+use crate::lanes::Lanes;
 use std::marker::PhantomData;
 /// Adds the mass matrix M = ∂r/∂q̈ (row-major).
 pub fn mass(e: &ElementInputs, m: &mut [f64]) {
@@ -4532,6 +4533,24 @@ impl<S: StrainModel> BeamElement for XzPlain<S> {
     ) {
         S::strain_nonlinear_residual_prepared(e, c, q, r)
     }
+    const STRAIN_LANES: bool = S::STRAIN_LANES;
+    fn strain_nonlinear_lanes<const L: usize>(
+        e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        S::strain_nonlinear_lanes(e, c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        S::strain_nonlinear_residual_lanes(e, c, q, r)
+    }
     const COUPLING_GROUPS: u8 = S::COUPLING_GROUPS;
     fn strain_nonlinear_coupled(
         e: &ElementInputs,
@@ -4719,6 +4738,24 @@ impl StrainModel for SmallStrainO3 {
     ) {
         crate::strain_plain_small_strain::nonlinear_residual_prepared_o3(c, q, r)
     }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_small_strain::nonlinear_prepared_o3_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_small_strain::nonlinear_residual_prepared_o3_lanes(c, q, r)
+    }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(
         e: &ElementInputs,
@@ -4790,6 +4827,24 @@ impl StrainModel for SmallStrainO4 {
         r: &mut [f64],
     ) {
         crate::strain_plain_small_strain::nonlinear_residual_prepared_o4(c, q, r)
+    }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_small_strain::nonlinear_prepared_o4_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_small_strain::nonlinear_residual_prepared_o4_lanes(c, q, r)
     }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(
@@ -4863,6 +4918,24 @@ impl StrainModel for SmallStrainO6 {
     ) {
         crate::strain_plain_small_strain::nonlinear_residual_prepared_o6(c, q, r)
     }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_small_strain::nonlinear_prepared_o6_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_small_strain::nonlinear_residual_prepared_o6_lanes(c, q, r)
+    }
 }
 /// Variant: xz fields, plain element: per node [u, w, w_x], 6 unknowns, small-strain measures (kinematic order p = 3), model order N = 6.
 pub type XzPlainSmallStrainO6 = XzPlain<SmallStrainO6>;
@@ -4927,6 +5000,24 @@ impl StrainModel for SecondOrderO3 {
         r: &mut [f64],
     ) {
         crate::strain_plain_second_order::nonlinear_residual_prepared_o3(c, q, r)
+    }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_second_order::nonlinear_prepared_o3_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_second_order::nonlinear_residual_prepared_o3_lanes(c, q, r)
     }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(
@@ -4999,6 +5090,24 @@ impl StrainModel for SecondOrderO4 {
         r: &mut [f64],
     ) {
         crate::strain_plain_second_order::nonlinear_residual_prepared_o4(c, q, r)
+    }
+    const STRAIN_LANES: bool = true;
+    fn strain_nonlinear_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+        k: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_second_order::nonlinear_prepared_o4_lanes(c, q, r, k)
+    }
+    fn strain_nonlinear_residual_lanes<const L: usize>(
+        _e: &[ElementInputs; L],
+        c: &[Lanes<L>],
+        q: &[Lanes<L>],
+        r: &mut [Lanes<L>],
+    ) {
+        crate::strain_plain_second_order::nonlinear_residual_prepared_o4_lanes(c, q, r)
     }
     const COUPLING_GROUPS: u8 = 1;
     fn strain_nonlinear_coupled(

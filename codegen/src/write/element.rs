@@ -215,6 +215,9 @@ pub(crate) fn element_module(
             fn prepare_strain(e: &ElementInputs, c: &mut [f64]) { S::prepare_strain(e, c) }
             fn strain_nonlinear_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) { S::strain_nonlinear_prepared(e, c, q, r, k) }
             fn strain_nonlinear_residual_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) { S::strain_nonlinear_residual_prepared(e, c, q, r) }
+            const STRAIN_LANES: bool = S::STRAIN_LANES;
+            fn strain_nonlinear_lanes<const L: usize>(e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>], k: &mut [Lanes<L>]) { S::strain_nonlinear_lanes(e, c, q, r, k) }
+            fn strain_nonlinear_residual_lanes<const L: usize>(e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>]) { S::strain_nonlinear_residual_lanes(e, c, q, r) }
             const COUPLING_GROUPS: u8 = S::COUPLING_GROUPS;
             fn strain_nonlinear_coupled(e: &ElementInputs, q: &[f64], enabled: u8, r: &mut [f64], k: &mut [f64]) { S::strain_nonlinear_coupled(e, q, enabled, r, k) }
             fn strain_nonlinear_residual_coupled(e: &ElementInputs, q: &[f64], enabled: u8, r: &mut [f64]) { S::strain_nonlinear_residual_coupled(e, q, enabled, r) }
@@ -314,6 +317,10 @@ pub(crate) fn element_module(
                 ident(&format!("nonlinear_prepared_o{n}")),
                 ident(&format!("nonlinear_residual_prepared_o{n}")),
             );
+            let (tangent_lanes, residual_lanes) = (
+                ident(&format!("nonlinear_prepared_o{n}_lanes")),
+                ident(&format!("nonlinear_residual_prepared_o{n}_lanes")),
+            );
             let ei = match s.fields.lateral()[..] {
                 [lateral] => {
                     parameter_source(lateral.bending_stiffness().expect("a lateral field bends"))
@@ -325,6 +332,9 @@ pub(crate) fn element_module(
                 fn prepare_strain(e: &ElementInputs, c: &mut [f64]) { crate::#family::#prepare(e, #ei, c) }
                 fn strain_nonlinear_prepared(_e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) { crate::#family::#tangent(c, q, r, k) }
                 fn strain_nonlinear_residual_prepared(_e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) { crate::#family::#residual(c, q, r) }
+                const STRAIN_LANES: bool = true;
+                fn strain_nonlinear_lanes<const L: usize>(_e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>], k: &mut [Lanes<L>]) { crate::#family::#tangent_lanes(c, q, r, k) }
+                fn strain_nonlinear_residual_lanes<const L: usize>(_e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>]) { crate::#family::#residual_lanes(c, q, r) }
             }
         } else {
             quote!()
@@ -364,7 +374,7 @@ pub(crate) fn element_module(
     let tokens = quote! {
         #![doc = #module_doc]
         #![allow(clippy::too_many_lines, clippy::too_many_arguments, clippy::unreadable_literal, clippy::excessive_precision, unused_variables)]
-        use crate::interface::{BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics, PointInputs, PointMassEnergy, StrainModel, add_linear_residual};
+        use crate::interface::{BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics, PointInputs, PointMassEnergy, StrainModel, add_linear_residual}; use crate::lanes::Lanes;
         use std::marker::PhantomData;
         #(#items)*
     };

@@ -115,7 +115,7 @@ pub(crate) fn count_tokens(tokens: &str, name: &str) -> usize {
 /// for the crate's other files.
 fn kernel_module(path: &str) -> Option<&str> {
     let name = path.strip_prefix("generated/src/")?.strip_suffix(".rs")?;
-    (!matches!(name, "lib" | "catalogue" | "interface")).then_some(name)
+    (!matches!(name, "lib" | "catalogue" | "interface" | "lanes")).then_some(name)
 }
 
 /// Operation counts per (module, function): own and with the callees.
@@ -170,7 +170,9 @@ pub fn flops_file(files: &[GeneratedFile]) -> String {
          A function marked † loops or holds a closure: its counts are of the written \
          operations, not of the executed ones. The prepared strain kernels \
          (`nonlinear_prepared_oN`, `nonlinear_residual_prepared_oN`) read their length-only \
-         coefficients from `prepare_oN`, counted apart.\n",
+         coefficients from `prepare_oN`, counted apart. Their lane kernels (`…_lanes`) evaluate \
+         L elements per call with the same operations on `Lanes<L>` values: their counts are \
+         per element.\n",
     );
     let mut current = String::new();
     for (module, name, own, all, loops) in count(files) {

@@ -33,6 +33,7 @@ pub(crate) fn lib_file(specs: &[ElementSpec]) -> Result<(String, String), Genera
     let skip: TokenStream = "#[rustfmt::skip]".parse().expect("attribute tokens");
     let mut mods = vec![
         quote!(#skip pub mod interface;),
+        quote!(#skip pub mod lanes;),
         quote!(#skip pub mod catalogue;),
         quote!(#skip pub mod point_mass;),
     ];
@@ -65,6 +66,12 @@ pub(crate) fn lib_file(specs: &[ElementSpec]) -> Result<(String, String), Genera
             "interface::*".into(),
             quote!(
                 pub use interface::*;
+            ),
+        ),
+        (
+            "lanes::Lanes".into(),
+            quote!(
+                pub use lanes::Lanes;
             ),
         ),
         (

@@ -3,12 +3,14 @@
 //! per kind of file: [`element`] (an element module), [`strain`] (the strain
 //! kernels shared by both planes), [`point_mass`], [`lib`] (`lib.rs` and
 //! `catalogue.rs`) and [`equations`] (the readable equations); [`kernel`]
-//! is the shape of one kernel function.
+//! is the shape of one kernel function, [`prepared`] the strain kernels from
+//! length-only coefficients and [`lanes`] those over several elements at once.
 
 pub mod element;
 pub mod equations;
 pub mod flops;
 pub mod kernel;
+pub mod lanes;
 pub mod lib;
 pub mod point_mass;
 pub mod prepared;
@@ -110,6 +112,10 @@ pub fn generate() -> Result<Vec<GeneratedFile>, GenerateError> {
     files.push(GeneratedFile {
         path: "generated/src/interface.rs".into(),
         contents: format!("{NOTICE}\n{}", include_str!("../../templates/interface.rs")),
+    });
+    files.push(GeneratedFile {
+        path: "generated/src/lanes.rs".into(),
+        contents: format!("{NOTICE}\n{}", include_str!("../../templates/lanes.rs")),
     });
     files.push(GeneratedFile {
         path: "generated/src/point_mass.rs".into(),

@@ -480,13 +480,16 @@ pub(crate) fn family_module(
             &Plane::of(&s.spec),
         ));
         if !s.spec.fields.is_spatial() {
-            items.extend(super::prepared::prepared_kernels(
+            let prepared = super::prepared::prepared_kernels(
                 &s.coordinates,
                 s.spec.ndof(),
                 equations,
                 &what,
                 &Plane::of(&s.spec).source,
-            ));
+            );
+            let lanes = super::lanes::lane_kernels(&prepared, equations.order.number(), &what);
+            items.extend(prepared);
+            items.extend(lanes);
         }
     }
     for (order, parts) in &family.couplings {

@@ -19,6 +19,7 @@ use std::marker::PhantomData;
 
 pub mod frame;
 mod hub;
+mod lanes;
 mod loads;
 
 pub use hub::TangentCoefficients;
@@ -209,6 +210,8 @@ pub struct BeamSystem<K: BeamElement> {
     /// fixed length).
     strain_coefficients: Vec<f64>,
     prepared_at: Vec<(f64, Section)>,
+    /// The prepared coefficients in lanes, for groups of elements per call.
+    strain_lanes: lanes::StrainLanes,
     time: f64,
     /// Global unknowns of the tip mass (the tip's unknowns of
     /// `K::POINT_MASS_FIELDS`).
@@ -288,6 +291,7 @@ impl<K: BeamElement> BeamSystem<K> {
             inputs: Vec::new(),
             strain_coefficients: Vec::new(),
             prepared_at: Vec::new(),
+            strain_lanes: lanes::StrainLanes::default(),
             time: f64::NAN,
             tip_point,
             payload_point,
@@ -403,12 +407,17 @@ impl<K: BeamElement> BeamSystem<K> {
         self.strain_coefficients.resize(count * nc, 0.0);
         self.prepared_at
             .resize(count, (f64::NAN, Section::default()));
+        let mut changed = false;
         for (e, input) in self.inputs.iter().enumerate() {
             let at = (input.l, input.section);
             if self.prepared_at[e] != at {
                 K::prepare_strain(input, &mut self.strain_coefficients[e * nc..(e + 1) * nc]);
                 self.prepared_at[e] = at;
+                changed = true;
             }
+        }
+        if changed && lanes::StrainLanes::used::<K>(self.disabled) {
+            self.strain_lanes.prepare::<K>(&self.strain_coefficients);
         }
     }
 
@@ -678,7 +687,14 @@ impl<K: BeamElement> BeamSystem<K> {
                 }
             }
         }
-        for e in 0..self.inputs.len() {
+        let grouped = if lanes::StrainLanes::used::<K>(self.disabled) {
+            let tangent = tangent.as_mut().map(|(m, f)| (&mut **m, *f));
+            self.strain_lanes
+                .add::<K>(&self.mesh, &self.inputs, q, r, tangent)
+        } else {
+            0
+        };
+        for e in grouped..self.inputs.len() {
             self.gather(e, q);
             self.r_e.fill(0.0);
             let input = self.inputs[e];
@@ -1091,6 +1107,61 @@ mod tests {
                 (kinetic - quadratic).abs() <= 1e-13 * quadratic,
                 "{kinetic} vs ½ q̇ᵀMq̇ = {quadratic}"
             );
+        }
+    }
+
+    /// [`BeamSystem::add_nonlinear`] over groups of elements through the
+    /// lane kernels against one element per call of the prepared kernel,
+    /// the same assembly written out here: equal bit for bit, the residual
+    /// and the iteration matrix, with a last element outside every group.
+    fn nonlinear_by_lanes_equals_one_element_per_call<K: BeamElement>(spec: &ModelSpec) {
+        let mut system = BeamSystem::<K>::new(spec).unwrap();
+        assert!(lanes::StrainLanes::used::<K>(system.disabled));
+        let n = system.unknowns();
+        let q = state(n, 0.3).iter().map(|x| 100.0 * x).collect::<Vec<_>>();
+        let (mut r, mut matrix) = (vec![0.0; n], system.new_matrix());
+        system.add_nonlinear(&q, &mut r, Some((&mut matrix, 0.7)));
+        let mut r_alone = vec![0.0; n];
+        system.add_nonlinear(&q, &mut r_alone, None);
+        let (mut r_one, mut matrix_one) = (vec![0.0; n], system.new_matrix());
+        let (nd, nc) = (K::NDOF, K::STRAIN_COEFFICIENTS);
+        for e in 0..system.inputs.len() {
+            let mut c = vec![0.0; nc];
+            K::prepare_strain(&system.inputs[e], &mut c);
+            let dofs = system.mesh.dofs(e);
+            let q_e: Vec<f64> = dofs.iter().map(|d| d.map_or(0.0, |g| q[g])).collect();
+            let (mut r_e, mut k_e) = (vec![0.0; nd], vec![0.0; nd * nd]);
+            K::strain_nonlinear_prepared(&system.inputs[e], &c, &q_e, &mut r_e, &mut k_e);
+            matrix_one.add_scaled_block(dofs, 0.7, &k_e);
+            for (i, d) in dofs.iter().enumerate() {
+                if let Some(g) = d {
+                    r_one[*g] += r_e[i];
+                }
+            }
+        }
+        assert!(r.iter().any(|x| *x != 0.0));
+        assert_eq!(r, r_one);
+        assert_eq!(r_alone, r_one);
+        for i in 0..n {
+            for j in 0..n {
+                assert_eq!(
+                    matrix.get(i, j).to_bits(),
+                    matrix_one.get(i, j).to_bits(),
+                    "({i}, {j})"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn nonlinear_parts_by_lanes_equal_one_element_per_call() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
+        for element in ["plain", "cubic-axial"] {
+            // Five elements: one whole group of four and one left over.
+            let overrides = [("segment.0.elements", "5"), ("model.element", element)];
+            let spec = crate::scene::load(&root.join("kane-spin-up.toml"), &overrides).unwrap();
+            with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => nonlinear_by_lanes_equals_one_element_per_call::<K>(&spec))
+                .unwrap();
         }
     }
 
