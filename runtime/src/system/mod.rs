@@ -1124,6 +1124,7 @@ mod tests {
         let mut r_alone = vec![0.0; n];
         system.add_nonlinear(&q, &mut r_alone, None);
         let (mut r_one, mut matrix_one) = (vec![0.0; n], system.new_matrix());
+        let mut r_alone_one = vec![0.0; n];
         let (nd, nc) = (K::NDOF, K::STRAIN_COEFFICIENTS);
         for e in 0..system.inputs.len() {
             let mut c = vec![0.0; nc];
@@ -1133,15 +1134,18 @@ mod tests {
             let (mut r_e, mut k_e) = (vec![0.0; nd], vec![0.0; nd * nd]);
             K::strain_nonlinear_prepared(&system.inputs[e], &c, &q_e, &mut r_e, &mut k_e);
             matrix_one.add_scaled_block(dofs, 0.7, &k_e);
+            let mut rr_e = vec![0.0; nd];
+            K::strain_nonlinear_residual_prepared(&system.inputs[e], &c, &q_e, &mut rr_e);
             for (i, d) in dofs.iter().enumerate() {
                 if let Some(g) = d {
                     r_one[*g] += r_e[i];
+                    r_alone_one[*g] += rr_e[i];
                 }
             }
         }
         assert!(r.iter().any(|x| *x != 0.0));
         assert_eq!(r, r_one);
-        assert_eq!(r_alone, r_one);
+        assert_eq!(r_alone, r_alone_one);
         for i in 0..n {
             for j in 0..n {
                 assert_eq!(
