@@ -12,7 +12,7 @@
 //! catalogue is compared with it.
 
 use flexbeam_generated::{
-    BeamElement, CATALOGUE, ElementInputs, Flow, Motion, Variant, with_variant,
+    BeamElement, CATALOGUE, ElementInputs, Flow, Lanes, Motion, Variant, with_variant,
 };
 use flexbeam_tests::oracle::quadrature::QuadratureElement;
 use flexbeam_tests::support::{Rng, max_abs, max_diff, random_inputs};
@@ -254,6 +254,85 @@ fn prepared_strain_kernels_equal_the_ordinary_ones_and_the_quadrature() {
                 );
             }
         }
+    });
+}
+
+/// The lane kernels of `L` elements against the one-element prepared
+/// kernel on each: the same operations lane by lane, so equal bit for bit
+/// (any difference, even of round-off, means a lane reads another's input
+/// or the operations differ). Run on fresh outputs and on outputs already
+/// holding values (every kernel adds).
+fn lanes_equal_single<K: BeamElement, const L: usize>(v: &Variant, rng: &mut Rng) {
+    let (n, nc) = (K::NDOF, K::STRAIN_COEFFICIENTS);
+    let e: [ElementInputs; L] = std::array::from_fn(|_| {
+        let mut e = random_inputs(rng);
+        e.motion = Motion::default();
+        e.flow = Flow::default();
+        e
+    });
+    let c: Vec<Vec<f64>> = e
+        .iter()
+        .map(|e| {
+            let mut c = vec![f64::NAN; nc];
+            K::prepare_strain(e, &mut c);
+            c
+        })
+        .collect();
+    let q: Vec<Vec<f64>> = (0..L).map(|_| rng.vec(n, state_amplitude(v))).collect();
+    let start: Vec<Vec<f64>> = (0..L).map(|_| rng.vec(n * n, 1.0)).collect();
+    let lanes = |per: &[Vec<f64>], count: usize| -> Vec<Lanes<L>> {
+        (0..count)
+            .map(|i| Lanes(std::array::from_fn(|j| per[j][i])))
+            .collect()
+    };
+    let (cl, ql) = (lanes(&c, nc), lanes(&q, n));
+    let (mut rl, mut kl, mut rrl) = (lanes(&start, n), lanes(&start, n * n), lanes(&start, n));
+    K::strain_nonlinear_lanes(&e, &cl, &ql, &mut rl, &mut kl);
+    K::strain_nonlinear_residual_lanes(&e, &cl, &ql, &mut rrl);
+    for j in 0..L {
+        let (mut r, mut k, mut rr) = (
+            start[j][..n].to_vec(),
+            start[j].clone(),
+            start[j][..n].to_vec(),
+        );
+        K::strain_nonlinear_prepared(&e[j], &c[j], &q[j], &mut r, &mut k);
+        K::strain_nonlinear_residual_prepared(&e[j], &c[j], &q[j], &mut rr);
+        for (what, lane, single) in [
+            ("residual", &rl, &r),
+            ("tangent", &kl, &k),
+            ("residual alone", &rrl, &rr),
+        ] {
+            for (i, (x, y)) in lane.iter().zip(single).enumerate() {
+                assert!(
+                    x.0[j].to_bits() == y.to_bits(),
+                    "{}: lane {j} of {L}, {what}[{i}] = {:e}, one element {y:e}",
+                    v.name,
+                    x.0[j]
+                );
+            }
+        }
+    }
+}
+
+/// Every nonlinear planar variant has lane kernels, which equal the
+/// one-element prepared kernels on each of 1, 2, 3, 4 and 8 lanes.
+#[test]
+fn lane_strain_kernels_equal_the_one_element_kernels_bit_for_bit() {
+    each_variant(|v, rng| {
+        if v.order == 2 {
+            return;
+        }
+        with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
+            assert!(K::STRAIN_LANES, "{}: no lane kernels", v.name);
+            for _ in 0..3 {
+                lanes_equal_single::<K, 1>(v, rng);
+                lanes_equal_single::<K, 2>(v, rng);
+                lanes_equal_single::<K, 3>(v, rng);
+                lanes_equal_single::<K, 4>(v, rng);
+                lanes_equal_single::<K, 8>(v, rng);
+            }
+        })
+        .unwrap();
     });
 }
 
