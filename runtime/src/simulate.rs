@@ -465,6 +465,8 @@ pub struct Simulation<K: BeamElement> {
     watch: RangeWatch,
     /// The model, for the checks at a run's start.
     spec: ModelSpec,
+    /// How many of the watch's warnings were handed on while running.
+    warnings_told: usize,
 }
 
 /// What the remedies of a failure depend on: the model's order and mesh.
@@ -492,6 +494,7 @@ impl<K: BeamElement> Simulation<K> {
             },
             watch: RangeWatch::new(spec),
             spec: spec.clone(),
+            warnings_told: 0,
         })
     }
 
@@ -503,6 +506,14 @@ impl<K: BeamElement> Simulation<K> {
     /// The model-range warnings raised so far ([`crate::range_watch`]).
     pub fn warnings(&self) -> &[RunWarning] {
         self.watch.warnings()
+    }
+
+    /// Hands each warning raised since the last call to `warned`.
+    fn tell_warnings(&mut self, warned: &mut dyn FnMut(&RunWarning)) {
+        for w in &self.watch.warnings()[self.warnings_told..] {
+            warned(w);
+        }
+        self.warnings_told = self.watch.warnings().len();
     }
 
     /// Takes the current state (the end of an accepted step) into the
@@ -597,6 +608,19 @@ impl<K: BeamElement> Simulation<K> {
         observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
         interrupted: &dyn Fn() -> bool,
     ) -> Outcome {
+        self.run_watched(every, observe, interrupted, &mut |_| {})
+    }
+
+    /// [`Simulation::run_until`], handing each model-range warning
+    /// ([`crate::range_watch`]) to `warned` as soon as it is raised (each
+    /// kind once per run; [`Simulation::warnings`] keeps them all).
+    pub fn run_watched(
+        &mut self,
+        every: f64,
+        observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
+        interrupted: &dyn Fn() -> bool,
+        warned: &mut dyn FnMut(&RunWarning),
+    ) -> Outcome {
         let t_end = self.stepper.solver().t_end;
         self.stepper.set_stop_time(t_end);
         let eps = 1e-12 * t_end.max(1.0);
@@ -607,6 +631,7 @@ impl<K: BeamElement> Simulation<K> {
         let first = self.record();
         self.extremes.update(&first);
         self.watch.observe(first.t, first.tip, first.length);
+        self.tell_warnings(warned);
         if observe(&first).is_break() {
             return Outcome::Stopped { time: first.t };
         }
@@ -623,6 +648,7 @@ impl<K: BeamElement> Simulation<K> {
                 Ok(Step::Rejected { .. }) => {}
                 Ok(Step::Accepted { to, .. }) => {
                     self.watch_step();
+                    self.tell_warnings(warned);
                     // Every output time passed by this step, and t_end itself
                     // if it is not a multiple of `every`.
                     loop {
@@ -802,6 +828,16 @@ pub fn simulate(
     simulate_until(spec, observe, &|| false)
 }
 
+/// What a run asks and tells while it goes, besides its records.
+pub struct RunHooks<'a> {
+    /// Asked after every step attempt: a yes stops the run there
+    /// ([`Outcome::Interrupted`]).
+    pub interrupted: &'a dyn Fn() -> bool,
+    /// Given each model-range warning as soon as it is raised
+    /// ([`Simulation::run_watched`]).
+    pub warned: &'a mut dyn FnMut(&RunWarning),
+}
+
 /// [`simulate`], asking `interrupted` after every step attempt (see
 /// [`Simulation::run_until`]): a yes ends the run as
 /// [`Outcome::Interrupted`] with every record so far delivered.
@@ -813,8 +849,28 @@ pub fn simulate_until(
     observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
     interrupted: &dyn Fn() -> bool,
 ) -> Result<RunResult, SetupError> {
+    simulate_with(
+        spec,
+        observe,
+        RunHooks {
+            interrupted,
+            warned: &mut |_| {},
+        },
+    )
+}
+
+/// [`simulate_until`] with the warnings of the run handed on as they are
+/// raised ([`RunHooks`]).
+///
+/// # Errors
+/// If the model cannot be set up.
+pub fn simulate_with(
+    spec: &ModelSpec,
+    observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
+    hooks: RunHooks<'_>,
+) -> Result<RunResult, SetupError> {
     let variant = SetupError::variant_of(spec)?;
-    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => run_variant::<K>(spec, &variant, observe, interrupted, Start::Initial))
+    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => run_variant::<K>(spec, &variant, observe, hooks, Start::Initial))
         .ok_or_else(|| SetupError::no_variant(spec))?
 }
 
@@ -859,6 +915,21 @@ pub fn simulate_from_mode(
     tip_amplitude: f64,
     observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
 ) -> Result<RunResult, FreeVibrationError> {
+    simulate_from_mode_until(spec, mode, tip_amplitude, observe, &|| false)
+}
+
+/// [`simulate_from_mode`], asking `interrupted` after every step attempt
+/// as [`simulate_until`] does.
+///
+/// # Errors
+/// As [`simulate_from_mode`].
+pub fn simulate_from_mode_until(
+    spec: &ModelSpec,
+    mode: usize,
+    tip_amplitude: f64,
+    observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
+    interrupted: &dyn Fn() -> bool,
+) -> Result<RunResult, FreeVibrationError> {
     if !(tip_amplitude.is_finite() && tip_amplitude > 0.0) {
         return Err(FreeVibrationError::Amplitude(tip_amplitude));
     }
@@ -871,7 +942,7 @@ pub fn simulate_from_mode(
         }
         let modes = crate::modal::modes_of::<K>(spec, omega, mode)?;
         let shape = modes.modes[mode - 1].shape.clone();
-        run_variant::<K>(spec, &variant, observe, &|| false, Start::Shape { shape, tip_amplitude })
+        run_variant::<K>(spec, &variant, observe, RunHooks { interrupted, warned: &mut |_| {} }, Start::Shape { shape, tip_amplitude })
             .map_err(FreeVibrationError::from)
     })
     .ok_or_else(|| FreeVibrationError::Setup(SetupError::no_variant(spec)))?
@@ -904,9 +975,13 @@ fn run_variant<K: BeamElement>(
     spec: &ModelSpec,
     variant: &str,
     observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-    interrupted: &dyn Fn() -> bool,
+    hooks: RunHooks<'_>,
     from: Start,
 ) -> Result<RunResult, SetupError> {
+    let RunHooks {
+        interrupted,
+        warned,
+    } = hooks;
     let start = Instant::now();
     let mut sim = Simulation::<K>::new(spec)?;
     let mut records = 0u64;
@@ -927,7 +1002,7 @@ fn run_variant<K: BeamElement>(
     };
     let outcome = match initialized {
         Ok(()) if interrupted() => Outcome::Interrupted { time: 0.0 },
-        Ok(()) => sim.run_until(spec.output.every, &mut watch, interrupted),
+        Ok(()) => sim.run_watched(spec.output.every, &mut watch, interrupted, warned),
         Err(reason) => Outcome::Failed { time: 0.0, reason },
     };
     Ok(RunResult {

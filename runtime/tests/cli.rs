@@ -1553,3 +1553,130 @@ fn a_run_records_its_provenance_columns_and_round_times() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The model-range warnings of a run reach standard error while it runs,
+/// `--quiet` included: a step of 0.1 s gives the first bending mode of
+/// Kane's beam (T₁ = 1.65 s) 16.5 steps per period, fewer than the 20
+/// generalized-α needs, and the warning arrives while the process is still
+/// running; interrupted, its summary keeps the warning.
+#[test]
+fn a_run_warning_reaches_stderr_while_the_run_goes_on() {
+    use std::io::BufRead;
+    let out = temp_dir("cli-live-warning");
+    let mut child = flexbeam()
+        .current_dir(workspace_root())
+        .args([
+            "run",
+            "scenes/kane-spin-up.toml",
+            "--quiet",
+            "--set",
+            "solver.dt=0.1",
+            "--set",
+            "output.every=0.1",
+            "--set",
+            "solver.t_end=1e7",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let (send, lines) = std::sync::mpsc::channel();
+    let stderr = child.stderr.take().unwrap();
+    let reader = std::thread::spawn(move || {
+        for line in std::io::BufReader::new(stderr).lines() {
+            let Ok(line) = line else { break };
+            if send.send(line).is_err() {
+                break;
+            }
+        }
+    });
+    let first = lines
+        .recv_timeout(std::time::Duration::from_secs(60))
+        .expect("a line on stderr within a minute");
+    assert!(
+        first.starts_with("flexbeam: warning: ")
+            && first.contains("steps of solver.dt = 1e-1 s per period"),
+        "{first}"
+    );
+    assert!(
+        child.try_wait().unwrap().is_none(),
+        "the warning came only after the run ended"
+    );
+    let status = Command::new("kill")
+        .args(["-s", "INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert_eq!(child.wait().unwrap().code(), Some(130));
+    reader.join().unwrap();
+    let rest: Vec<String> = lines.try_iter().collect();
+    assert!(
+        rest.iter().all(|l| !l.contains("warning:")),
+        "the warning is told once: {rest:?}"
+    );
+    assert!(
+        rest.iter().any(|l| l.contains("interrupted at t = ")),
+        "{rest:?}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let kinds: Vec<&str> = summary["run_warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w["kind"].as_str().unwrap())
+        .collect();
+    assert_eq!(kinds, ["steps-per-period"], "{summary}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+/// Each kind of model-range warning is told on standard error once, when
+/// it arises, in the order raised, with and without `--quiet`: the linear
+/// model spun to 4 rad/s, above its first bending frequency (3.80 rad/s,
+/// docs/model-error.md), first leaves the 0.1 L range of its measures,
+/// then grows past the length; the summary keeps both.
+#[test]
+fn each_kind_of_run_warning_is_told_once_as_it_arises() {
+    for quiet in [true, false] {
+        let out = temp_dir(&format!("cli-warning-kinds-{quiet}"));
+        let mut command = flexbeam();
+        command.current_dir(workspace_root()).args([
+            "run",
+            "scenes/kane-spin-up.toml",
+            "--set",
+            "model.order=2",
+            "--out",
+        ]);
+        command.arg(&out);
+        if quiet {
+            command.arg("--quiet");
+        }
+        let output = command.output().unwrap();
+        let err = stderr(&output);
+        let told: Vec<&str> = err
+            .lines()
+            .filter(|l| l.starts_with("flexbeam: warning: "))
+            .collect();
+        assert_eq!(told.len(), 2, "quiet {quiet}: {err}");
+        assert!(told[0].contains("beyond the 0.1 L"), "{}", told[0]);
+        assert!(told[1].contains("grows without bound"), "{}", told[1]);
+        let summary: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        let kept: Vec<String> = summary["run_warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|w| format!("flexbeam: warning: {}", w["message"].as_str().unwrap()))
+            .collect();
+        assert_eq!(kept, told, "quiet {quiet}");
+        // A failure line, if any, comes after the warnings it follows.
+        if let Some(fail) = err.lines().position(|l| l.contains("simulation failed")) {
+            let last = err.lines().position(|l| l == told[1]).unwrap();
+            assert!(last < fail, "{err}");
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}

@@ -538,6 +538,7 @@ fn check_and_run(path: &Path, out: &Path) -> Result<Verdict, String> {
         RunOptions {
             progress: &mut |_, _| {},
             interrupted: &interrupted,
+            warned: &mut |_| {},
             command_line: vec!["flexbeam".into(), "run".into()],
         },
     ) {

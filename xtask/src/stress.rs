@@ -272,6 +272,7 @@ fn run_case(case: &Case, scene_path: &Path, dir: &Path) -> Result<Row, String> {
         RunOptions {
             progress: &mut |_, _| {},
             interrupted: &crate::signals::interrupted,
+            warned: &mut |_| {},
             command_line: std::env::args().collect(),
         },
     );

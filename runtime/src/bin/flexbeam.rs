@@ -49,8 +49,8 @@ enum Command {
         /// Runs at a time in a sweep (default: the cores available).
         #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
         jobs: Option<u32>,
-        /// No progress bar, no summary on the terminal (a failure is still
-        /// reported on standard error).
+        /// No progress bar, no summary on the terminal (a failure and the
+        /// model-range warnings are still reported on standard error).
         #[arg(long)]
         quiet: bool,
     },
@@ -707,6 +707,16 @@ fn run(cli: Cli) -> Result<Finished, CommandError> {
                 }
             };
             let interrupted = || signal.load(std::sync::atomic::Ordering::Relaxed) != 0;
+            // A model-range warning goes to standard error when it is
+            // raised, in every mode (--quiet hides progress, not what the
+            // user should know about the results), above the progress bar.
+            let mut warned = |w: &flexbeam::range_watch::RunWarning| {
+                let line = format!("flexbeam: warning: {}", w.message);
+                match &bar {
+                    Some(b) => b.suspend(|| eprintln!("{line}")),
+                    None => eprintln!("{line}"),
+                }
+            };
             let report = flexbeam::report::run_scene_with(
                 &scene,
                 &overrides,
@@ -714,6 +724,7 @@ fn run(cli: Cli) -> Result<Finished, CommandError> {
                 flexbeam::report::RunOptions {
                     progress: &mut progress,
                     interrupted: &interrupted,
+                    warned: &mut warned,
                     command_line: std::env::args().collect(),
                 },
             )?;

@@ -145,6 +145,7 @@ pub fn compare_models_until(
             RunOptions {
                 progress: &mut inner,
                 interrupted,
+                warned: &mut |_| {},
                 command_line: std::env::args().collect(),
             },
         )?;

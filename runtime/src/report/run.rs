@@ -5,8 +5,9 @@
 use super::provenance;
 use crate::model::{IntegratorKind, JacobianPolicy, LoadPlace, ModelSpec};
 use crate::output::{self, OutputError, Panel, TimeSeriesWriter};
+use crate::range_watch::RunWarning;
 use crate::scene::{self, SceneError};
-use crate::simulate::{Outcome, Record, RunResult, SetupError, simulate_until};
+use crate::simulate::{Outcome, Record, RunHooks, RunResult, SetupError, simulate_with};
 use serde_json::json;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
@@ -109,6 +110,9 @@ pub struct RunOptions<'a> {
     /// the run there ([`Outcome::Interrupted`]), and its results so far are
     /// written as for any other end.
     pub interrupted: &'a dyn Fn() -> bool,
+    /// Given each model-range warning of the run as soon as it is raised
+    /// (each kind once; the summary keeps them all, `run_warnings`).
+    pub warned: &'a mut dyn FnMut(&RunWarning),
     /// The command line the summary records (`provenance.command_line`).
     pub command_line: Vec<String>,
 }
@@ -133,6 +137,7 @@ pub fn run_scene(
         RunOptions {
             progress: &mut fraction,
             interrupted: &|| false,
+            warned: &mut |_| {},
             command_line: std::env::args().collect(),
         },
     )
@@ -156,6 +161,7 @@ pub fn run_scene_with(
     let RunOptions {
         progress,
         interrupted,
+        warned,
         command_line,
     } = options;
     let model = scene::load(scene_path, overrides)?;
@@ -176,7 +182,7 @@ pub fn run_scene_with(
     // Asked after every row too: one step can pass many output times (an
     // `output.every` far below the step), and an interrupt stops there.
     let mut interrupted_at_row = false;
-    let mut result = simulate_until(
+    let mut result = simulate_with(
         &model,
         &mut |r: &Record| match writer.write_row(&r.values()) {
             Ok(()) => {
@@ -192,7 +198,10 @@ pub fn run_scene_with(
                 ControlFlow::Break(())
             }
         },
-        interrupted,
+        RunHooks {
+            interrupted,
+            warned,
+        },
     )?;
     if let Some(e) = write_error {
         return Err(e.into());

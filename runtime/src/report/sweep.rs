@@ -256,6 +256,7 @@ fn one_run(
         RunOptions {
             progress: &mut |_, _| {},
             interrupted: &|| interrupted(),
+            warned: &mut |_| {},
             command_line: command_line.to_vec(),
         },
     );
