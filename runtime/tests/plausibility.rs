@@ -190,3 +190,146 @@ fn check_prints_the_plausibility_warnings() {
         "{text}"
     );
 }
+
+/// The warnings of `name` with its `[motion…]` tables (from the first
+/// `[motion` line to `[solver]`) replaced by `motion`, and overrides.
+fn warned_with_motion(name: &str, motion: &str, overrides: &[(&str, &str)]) -> Vec<String> {
+    let text = std::fs::read_to_string(scene_path(name)).unwrap();
+    let (start, end) = (
+        text.find("\n[motion").expect("a motion table"),
+        text.find("\n[solver]").expect("a solver table"),
+    );
+    let dir = temp_dir("plausibility-motion");
+    let path = dir.join(name);
+    std::fs::write(
+        &path,
+        format!("{}\n{motion}\n{}", &text[..start], &text[end..]),
+    )
+    .unwrap();
+    let model = scene::load(&path, overrides).expect("a valid scene");
+    let _ = std::fs::remove_dir_all(&dir);
+    warnings(&model)
+}
+
+/// The first clamped-free bending frequency (β₁L)² √(EI/(ρA L⁴)),
+/// β₁L = 1.875104 (Blevins, table 8-1), rad/s.
+fn first_bending(ei: f64, rho_a: f64, length: f64) -> f64 {
+    1.875104_f64.powi(2) * (ei / (rho_a * length.powi(4))).sqrt()
+}
+
+/// A spin given as angles (`motion.rotation`) counts as one given as
+/// rates: a yaw θ = A sin 2πft has the spin 2πfA at its peak. The linear
+/// Kane beam (ω₁ = 3.7977 rad/s) yawed at A = 1 rad, f = 1 Hz (6.28
+/// rad/s) is warned of, at A = 0.5 rad, f = 1 Hz (3.14 rad/s) not.
+#[test]
+fn a_spin_given_by_angle_profiles_is_checked_too() {
+    let yaw = |amplitude: f64| {
+        format!(
+            "[motion.rotation]\nsequence = \"zyx\"\nangles = [{{ kind = \"sine\", amplitude = \
+             {amplitude:?}, frequency = 1.0 }}, 0.0, 0.0]\n"
+        )
+    };
+    let order2 = [("model.order", "2"), ("solver.t_end", "2.0")];
+    let all = warned_with_motion("kane-spin-up.toml", &yaw(1.0), &order2);
+    let w = the_warning(&all, "`motion.rotation`");
+    assert!(
+        w.contains("about the joint's z axis") && w.contains("buckles"),
+        "{w}"
+    );
+    let spin: f64 = w
+        .split("reaches ")
+        .nth(1)
+        .and_then(|s| s.split(' ').next())
+        .and_then(|s| s.parse().ok())
+        .unwrap();
+    assert!((spin - 2.0 * std::f64::consts::PI).abs() < 1e-3, "{w}");
+    let expected = first_bending(1.4e4, 1.2, 10.0);
+    assert!(
+        ((critical_spin(w) - expected) / expected).abs() < 1e-4,
+        "{w}"
+    );
+    assert_eq!(
+        warned_with_motion("kane-spin-up.toml", &yaw(0.5), &order2),
+        Vec::<String>::new()
+    );
+    // The nonlinear default holds the same yaw.
+    assert_eq!(
+        warned_with_motion("kane-spin-up.toml", &yaw(1.0), &[("solver.t_end", "2.0")]),
+        Vec::<String>::new()
+    );
+}
+
+/// A spin about the beam's own axis has no centrifugal tension: in a
+/// plane every order buckles above ω₁. The modes under that spin show
+/// the softening the warning rests on, ω(Ω)² = ω₁² − Ω² exactly (the
+/// lateral centrifugal force ρAΩ²v and nothing else).
+#[test]
+fn a_planar_beam_spun_about_its_own_axis_buckles_at_every_order() {
+    let expected = first_bending(1.4e4, 1.2, 10.0);
+    for order in ["6", "4", "2"] {
+        let all = warned_with_motion(
+            "kane-spin-up.toml",
+            "[motion]\nomega_x = 5.0\n",
+            &[("model.order", order)],
+        );
+        let w = the_warning(&all, "`motion.omega_x`");
+        assert!(
+            w.contains("reaches 5 rad/s") && w.contains("whatever `model.order`"),
+            "order {order}: {w}"
+        );
+        assert!(
+            ((critical_spin(w) - expected) / expected).abs() < 1e-4,
+            "{w}"
+        );
+        let below = warned_with_motion(
+            "kane-spin-up.toml",
+            "[motion]\nomega_x = 3.5\n",
+            &[("model.order", order)],
+        );
+        assert_eq!(below, Vec::<String>::new(), "order {order}");
+    }
+    // The softening: the lowest bending frequency of the Kane beam under
+    // Ω = 2 rad/s about x.
+    let model = scene::load(&scene_path("kane-spin-up.toml"), &[]).unwrap();
+    let modes = flexbeam::modal::modes_about(&model, flexbeam_generated::Axis::X, 2.0, 4).unwrap();
+    let lowest = modes
+        .modes
+        .iter()
+        .map(|m| m.omega)
+        .filter(|w| *w > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let softened = (first_bending(1.4e4, 1.2, 10.0).powi(2) - 4.0).sqrt();
+    assert!(
+        ((lowest - softened) / softened).abs() < 1e-4,
+        "{lowest} against {softened}"
+    );
+}
+
+/// In space the Coriolis force couples the two lateral directions: the
+/// blade (flap ω₁ = 30.93 rad/s, lag ω₁ = 309.3 rad/s, EI_z = 100 EI_y)
+/// spun about its own axis is warned of inside the band between them or
+/// when a spin-up passes through it, not below it nor wholly above it.
+#[test]
+fn a_spatial_beam_spun_about_its_own_axis_is_unstable_between_its_frequencies() {
+    let (e, rho, a) = (7.0e10, 2700.0, 3.6e-4);
+    let flap = first_bending(e * 1.08e-9, rho * a, 1.0);
+    let lag = first_bending(e * 1.08e-7, rho * a, 1.0);
+    let spin = |motion: &str| warned_with_motion("spinning-blade.toml", motion, &[]);
+    let inside = spin("[motion]\nomega_x = 100.0\n");
+    let w = the_warning(&inside, "`motion.omega_x`");
+    let band: Vec<f64> = w
+        .split("band from ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .filter_map(|s| s.parse().ok())
+        .collect();
+    assert!(
+        ((band[0] - flap) / flap).abs() < 1e-3 && ((band[1] - lag) / lag).abs() < 1e-3,
+        "{band:?} against {flap} and {lag}: {w}"
+    );
+    let through = spin("[motion.omega_x]\nkind = \"spin-up\"\nfinal = 400.0\nduration = 4.0\n");
+    the_warning(&through, "through the band");
+    assert_eq!(spin("[motion]\nomega_x = 20.0\n"), Vec::<String>::new());
+    assert_eq!(spin("[motion]\nomega_x = 400.0\n"), Vec::<String>::new());
+}

@@ -1,7 +1,7 @@
 //! What is valid but likely a mistake: material constants outside the
 //! range of metals and composites (a modulus typed in GPa, a density in
 //! g/cm³), a run whose time series would be huge, and a spin above the
-//! spin at which the linear model buckles. Each a sentence naming the key,
+//! stability limit of the chosen model ([`spin_above_stability`]). Each a sentence naming the key,
 //! the value and the likely cause; [`super::warnings`] adds them to its own.
 
 use super::error::number;
@@ -46,7 +46,7 @@ pub(super) fn plausibility(model: &ModelSpec) -> Vec<String> {
         }
     }
     out.extend(output_size(model));
-    out.extend(spin_above_buckling(model));
+    out.extend(spin_above_stability(model));
     out
 }
 
@@ -207,70 +207,190 @@ fn bytes(n: f64) -> String {
     format!("{} PB", number(value))
 }
 
-/// The linear model (order 2) has no geometric stiffening: spun at Ω about
-/// a joint axis normal to the beam, its stiffness in the plane of the spin
-/// is K − Ω²M (the centrifugal softening, FORMULATION.md section 2), which
-/// loses its definiteness at Ω = ω₁, the lowest non-rotating frequency of
-/// the modes in that plane; beyond it the linear response grows without
-/// bound (the divergence of the "conventional" model in the Kane, Ryan &
-/// Banerjee 1987 spin-up; a gyroscopic coupling cannot stabilize a single
-/// negative stiffness, Thomson-Tait). A spin profile that exceeds ω₁ in
-/// (0, t_end] is warned of, with both values.
-fn spin_above_buckling(model: &ModelSpec) -> Option<String> {
-    if model.order != 2 || model.hub.is_some() {
-        return None;
-    }
-    let names = ["x", "y", "z"];
-    let mut out = Vec::new();
-    for (axis, spin_axis) in [(1, Axis::Y), (2, Axis::Z)] {
-        let Some(profile) = &model.motion.omega[axis] else {
-            continue;
-        };
-        // The lateral field of the plane of this spin (normal to the axis).
-        let carried = matches!(
-            (model.fields, axis),
-            (Fields::Xy, 2) | (Fields::Xz, 1) | (Fields::Xyz, _)
-        );
-        if !carried {
-            continue;
-        }
-        let t_end = model.solver.t_end;
-        let (mut peak, mut when) = (0.0_f64, 0.0);
-        for i in 0..=SPIN_SAMPLES {
-            let t = t_end * i as f64 / SPIN_SAMPLES as f64;
-            let w = profile.sample(t).value.abs();
-            if w > peak {
-                (peak, when) = (w, t);
-            }
-        }
-        if peak == 0.0 || !peak.is_finite() {
-            continue;
-        }
-        let Some(critical) = lowest_in_plane(model, spin_axis) else {
-            continue;
-        };
-        if peak <= critical {
-            continue;
-        }
-        let length = if model.length_varies() {
-            " (of the beam at its t = 0 lengths)"
+/// The spin of the joint over the run, sampled: `ω(t)` in joint components
+/// at [`SPIN_SAMPLES`] + 1 times over [0, t_end], from the rate profiles
+/// (`motion.omega_x/y/z`) or the angle profiles (`motion.rotation`) alike.
+/// `None` when the motion cannot be built (an error reported elsewhere).
+fn spin_history(model: &ModelSpec) -> Option<Vec<(f64, [f64; 3])>> {
+    let motion = crate::reference::JointMotion::new(&model.motion).ok()?;
+    let t_end = model.solver.t_end;
+    Some(
+        (0..=SPIN_SAMPLES)
+            .map(|i| {
+                let t = t_end * i as f64 / SPIN_SAMPLES as f64;
+                (t, motion.at(t).omega)
+            })
+            .filter(|(_, w)| w.iter().all(|x| x.is_finite()))
+            .collect(),
+    )
+}
+
+/// The largest |ω_k| over the history and when it is reached.
+fn peak(history: &[(f64, [f64; 3])], k: usize) -> (f64, f64) {
+    history.iter().fold((0.0, 0.0), |(best, when), &(t, w)| {
+        if w[k].abs() > best {
+            (w[k].abs(), t)
         } else {
-            ""
-        };
-        out.push(format!(
-            "`motion.omega_{}` reaches {} rad/s (at t = {} s), above {} rad/s, the spin at which \
-             the linear model (`model.order` = 2) buckles in the plane of the spin: it has no \
-             geometric stiffening, so the centrifugal softening −Ω²M cancels the stiffness of \
-             its lowest mode in that plane at Ω = that mode's non-rotating frequency{length} \
-             (FORMULATION.md section 2); beyond it the response grows without bound. \
-             Orders 4 and 6 have the stiffening (`model.order` = 4 or 6).",
-            names[axis],
-            number(peak),
-            number(when),
-            number(critical),
-        ));
+            (best, when)
+        }
+    })
+}
+
+/// The spins the chosen model cannot hold, with both values. Each rests on
+/// the stiffness of the model linearized about its undeformed state, whose
+/// lowest frequencies [`lowest_in_plane`] computes:
+///
+/// - **The linear model (order 2), a spin about y or z** (normal to the
+///   beam): it has no geometric stiffening, so its stiffness in the plane
+///   of the spin is K − Ω²M (the centrifugal softening, FORMULATION.md
+///   section 2), which loses its definiteness at Ω = ω₁, the lowest
+///   non-rotating frequency of the modes in that plane; beyond it the
+///   linear response grows without bound (the divergence of the
+///   "conventional" model in the Kane, Ryan & Banerjee 1987 spin-up; a
+///   gyroscopic coupling cannot stabilize a single negative stiffness,
+///   Thomson-Tait).
+/// - **Any order, a spin about the beam's own axis x alone**: the
+///   centrifugal force of a lateral displacement is lateral, with no axial
+///   tension to stiffen the beam, so every model softens by Ω² in both
+///   lateral directions. In a plane (`"xy"`, `"xz"`) the one lateral field
+///   has no gyroscopic partner and buckles above its ω₁. In space
+///   (`"xyz"`) the Coriolis force couples the two lateral fields: with
+///   equal first frequencies they are stable at any spin (the undamped
+///   beam is the non-rotating one seen from a turning frame), with unequal
+///   ones unstable while the spin lies between them (the rotating
+///   asymmetric shaft: Genta, Dynamics of Rotating Systems, 2005, section
+///   4.8); a profile is continuous, so its spins fill [min, max] and the
+///   band is met when that interval overlaps it.
+///
+/// What is not covered, and why:
+///
+/// - Orders 3, 4 and 6 under a spin about y or z: their linearization
+///   about the undeformed state keeps the centrifugal tension's geometric
+///   stiffening (the `½EA u'v'²` term, FORMULATION.md section 2), so the
+///   undeformed state has no spin limit to warn of. Order 3 does fail on a
+///   spin-up, but at any spin (the Kane spin-up near t = 1.5 s at
+///   Ωs = 2, 4 and 6 rad/s alike, docs/scenes.md): the spurious compression
+///   of its truncated energy at tip slopes of order r/L, a deflection
+///   limit the run's model-range warnings watch
+///   ([`crate::range_watch::deflection_range`]), not a spin limit.
+/// - A spin about x combined with one about y or z, for orders above 2: the
+///   tension of the latter stiffens what the former softens, and the
+///   balance needs the modes under the combined spin, not a comparison of
+///   two numbers.
+/// - A hub (`[hub]`): its spin is not prescribed but the outcome of the
+///   torque and the beam's reaction, unknown before the run.
+/// - Damping: Rayleigh damping turning with the beam (stiffness-
+///   proportional, internal) destabilizes a spin about x above the first
+///   frequency even for a symmetric section; the undamped band is what is
+///   warned of.
+fn spin_above_stability(model: &ModelSpec) -> Vec<String> {
+    if model.hub.is_some() {
+        return Vec::new();
     }
-    (!out.is_empty()).then(|| out.join(" "))
+    let Some(history) = spin_history(model) else {
+        return Vec::new();
+    };
+    let key = |k: usize| {
+        if model.motion.rotation.is_some() {
+            "`motion.rotation`".to_owned()
+        } else {
+            format!("`motion.omega_{}`", ["x", "y", "z"][k])
+        }
+    };
+    let about = |k: usize| {
+        if model.motion.rotation.is_some() {
+            format!(" about the joint's {} axis", ["x", "y", "z"][k])
+        } else {
+            String::new()
+        }
+    };
+    let length = if model.length_varies() {
+        " (of the beam at its t = 0 lengths)"
+    } else {
+        ""
+    };
+    // The planes the fields carry: the normal axis and its lateral field.
+    let planes: Vec<(usize, Axis)> = match model.fields {
+        Fields::Xy => vec![(2, Axis::Z)],
+        Fields::Xz => vec![(1, Axis::Y)],
+        Fields::Xyz => vec![(1, Axis::Y), (2, Axis::Z)],
+    };
+    let mut out = Vec::new();
+    if model.order == 2 {
+        for &(k, axis) in &planes {
+            let (spin, when) = peak(&history, k);
+            if spin == 0.0 {
+                continue;
+            }
+            let Some(critical) = lowest_in_plane(model, axis) else {
+                continue;
+            };
+            if spin <= critical {
+                continue;
+            }
+            out.push(format!(
+                "{} reaches {} rad/s{} (at t = {} s), above {} rad/s, the spin at which \
+                 the linear model (`model.order` = 2) buckles in the plane of the spin: it has no \
+                 geometric stiffening, so the centrifugal softening −Ω²M cancels the stiffness of \
+                 its lowest mode in that plane at Ω = that mode's non-rotating frequency{length} \
+                 (FORMULATION.md section 2); beyond it the response grows without bound. \
+                 Orders 4 and 6 have the stiffening (`model.order` = 4 or 6).",
+                key(k),
+                number(spin),
+                about(k),
+                number(when),
+                number(critical),
+            ));
+        }
+    }
+    let (axial, when) = peak(&history, 0);
+    let normal = peak(&history, 1).0.max(peak(&history, 2).0);
+    if axial > 0.0 && normal == 0.0 {
+        let frequencies: Vec<f64> = planes
+            .iter()
+            .filter_map(|&(_, axis)| lowest_in_plane(model, axis))
+            .collect();
+        let slowest = history
+            .iter()
+            .map(|(_, w)| w[0].abs())
+            .fold(f64::INFINITY, f64::min);
+        let tail = "a spin about the beam's own axis has no axial tension to stiffen it, so \
+                    every model order softens by Ω² laterally";
+        match (model.fields, frequencies.as_slice()) {
+            (Fields::Xy | Fields::Xz, &[critical]) if axial > critical => out.push(format!(
+                "{} reaches {} rad/s{} (at t = {} s), above {} rad/s, the lowest lateral \
+                 frequency of the beam{length}: {tail}, and in a plane nothing holds the \
+                 lateral field beyond it (the beam buckles whatever `model.order`); \
+                 `model.fields` = \"xyz\" has the gyroscopic coupling of the two lateral \
+                 directions.",
+                key(0),
+                number(axial),
+                about(0),
+                number(when),
+                number(critical),
+            )),
+            (Fields::Xyz, &[w_y, w_z]) => {
+                let (lo, hi) = (w_y.min(w_z), w_y.max(w_z));
+                if hi - lo > 1e-6 * hi && axial > lo && slowest < hi {
+                    out.push(format!(
+                        "{} reaches {} rad/s{} (at t = {} s), within or through the band \
+                         from {} to {} rad/s between the lowest bending frequencies of the two \
+                         lateral directions{length}: {tail}, and with unequal frequencies the \
+                         beam is unstable while the spin lies between them (the rotating \
+                         asymmetric shaft), whatever `model.order`.",
+                        key(0),
+                        number(axial),
+                        about(0),
+                        number(when),
+                        number(lo),
+                        number(hi),
+                    ));
+                }
+            }
+            _ => {}
+        }
+    }
+    out
 }
 
 /// The lowest non-rotating frequency of the modes that move in the plane
