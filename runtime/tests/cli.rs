@@ -1680,3 +1680,20 @@ fn each_kind_of_run_warning_is_told_once_as_it_arises() {
         let _ = std::fs::remove_dir_all(&out);
     }
 }
+
+/// The program carries its font once: the time-series plots and the
+/// Campbell diagram draw with the same embedded DejaVu Sans (two copies
+/// were 0.76 MB of the program each).
+#[test]
+fn the_program_embeds_its_font_once() {
+    let program = std::fs::read(env!("CARGO_BIN_EXE_flexbeam")).unwrap();
+    let font = std::fs::read(workspace_root().join("runtime/assets/DejaVuSans.ttf")).unwrap();
+    // 64 bytes from the middle of the font's glyph data.
+    let middle = font.len() / 2;
+    let needle = &font[middle..middle + 64];
+    let copies = program
+        .windows(needle.len())
+        .filter(|w| w[0] == needle[0] && *w == needle)
+        .count();
+    assert_eq!(copies, 1);
+}

@@ -40,6 +40,7 @@ pub use files::{
     KNOWN_FILES, remove_known_files, write_atomic, write_csv_atomic, write_json_atomic,
     write_summary,
 };
+pub(crate) use plot::{FONT, register_font};
 pub use plot::{Panel, PlotFiles, plot_time_series, plot_time_series_data, plot_xy};
 pub use timeseries::{TimeSeriesWriter, format_number, read_time_series};
 

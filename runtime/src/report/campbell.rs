@@ -6,10 +6,9 @@
 
 use super::modes::kind_name;
 use crate::modal::{self, ModalResult, ModeKind};
-use crate::output::{self, OutputError, format_number};
+use crate::output::{self, FONT, OutputError, format_number, register_font};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use plotters::style::FontStyle;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde_json::json;
 use std::path::{Path, PathBuf};
@@ -104,8 +103,6 @@ pub fn write_campbell(
 
 /// Width and height of the diagram, pixels (PNG) or user units (SVG).
 const SIZE: (u32, u32) = (1400, 800);
-/// The font family the diagram's text uses.
-const FONT: &str = "sans-serif";
 /// Font sizes (plotters draws them at 1/1.24 of this in pixels).
 const TITLE_SIZE: u32 = 32;
 const DESC_SIZE: u32 = 24;
@@ -277,18 +274,6 @@ impl Diagram {
         }
         Ok(())
     }
-}
-
-/// DejaVu Sans 2.37, the font of every plot; license in
-/// `runtime/assets/DejaVuSans-LICENSE.txt`.
-static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
-
-/// Registers the embedded font as plotters' `sans-serif`, once per process;
-/// false if the font data is unusable.
-fn register_font() -> bool {
-    static REGISTERED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    *REGISTERED
-        .get_or_init(|| plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok())
 }
 
 #[cfg(test)]

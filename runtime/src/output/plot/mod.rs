@@ -21,8 +21,9 @@ const PLOT_WIDTH: u32 = 1200;
 /// grow taller.
 const PLOT_HEIGHT: u32 = 800;
 /// Font family the embedded font is registered under (plotters' default).
-const FONT: &str = "sans-serif";
-/// DejaVu Sans 2.37; license in `runtime/assets/DejaVuSans-LICENSE.txt`.
+pub(crate) const FONT: &str = "sans-serif";
+/// DejaVu Sans 2.37, the font of every plot and diagram, embedded once;
+/// license in `runtime/assets/DejaVuSans-LICENSE.txt`.
 static FONT_BYTES: &[u8] = include_bytes!("../../../assets/DejaVuSans.ttf");
 
 /// One subplot of [`plot_time_series`]: curves sharing a vertical axis.
@@ -121,7 +122,7 @@ pub fn plot_xy<S: AsRef<str>>(
 /// Registers the embedded DejaVu Sans as plotters' `sans-serif`, once per
 /// process. Returns false if the font data is unusable (cannot happen with
 /// the shipped file).
-fn register_font() -> bool {
+pub(crate) fn register_font() -> bool {
     static REGISTERED: OnceLock<bool> = OnceLock::new();
     *REGISTERED
         .get_or_init(|| plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_ok())
