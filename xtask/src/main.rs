@@ -108,7 +108,9 @@ fn main() -> ExitCode {
             let out = out.unwrap_or_else(|| root.join("target").join("stress"));
             stress::report(&root, quick, &out)
         }
-        Command::Scaling { quick } => scaling::scaling(&root, quick),
+        Command::Scaling { quick } => {
+            signals::install().and_then(|()| scaling::scaling(&root, quick))
+        }
     };
     if let Some(code) = signals::status() {
         if let Err(e) = &result {

@@ -4,7 +4,7 @@
 //! Every run is `scenes/kane-spin-up.toml` as shipped (small-strain
 //! measures at order 6, cubic-axial, generalized-α ρ∞ = 0.9 at dt = 2e-3 s;
 //! or Radau IIA at a fixed h = 0.05 s), with overrides, through the
-//! non-generic [`flexbeam::simulate::simulate`] (compiled optimized, see
+//! non-generic [`flexbeam::simulate::simulate_until`] (compiled optimized, see
 //! the work-precision study). Each time is the fastest of `repeats` runs.
 //!
 //! - **Mesh**: 4 to 1024 elements. The cost of one step is the difference
@@ -22,7 +22,7 @@
 use flexbeam::model::{ModelSpec, SegmentSpec};
 use flexbeam::motion::MotionProfile;
 use flexbeam::scene;
-use flexbeam::simulate::{Outcome, RunResult, simulate};
+use flexbeam::simulate::{Outcome, RunResult, simulate_until};
 use std::ops::ControlFlow;
 use std::path::Path;
 
@@ -62,7 +62,18 @@ fn model(root: &Path, overrides: &[(&str, String)]) -> Result<ModelSpec, String>
 fn fastest(model: &ModelSpec, repeats: usize) -> Result<RunResult, String> {
     let mut best: Option<RunResult> = None;
     for _ in 0..repeats {
-        let r = simulate(model, &mut |_| ControlFlow::Continue(())).map_err(|e| e.to_string())?;
+        let r = simulate_until(
+            model,
+            &mut |_| ControlFlow::Continue(()),
+            &crate::signals::interrupted,
+        )
+        .map_err(|e| e.to_string())?;
+        if let Outcome::Interrupted { time } = r.outcome {
+            return Err(format!(
+                "{}: interrupted at t = {time} s; the tables above are complete",
+                model.title
+            ));
+        }
         if r.outcome != Outcome::Completed {
             return Err(format!("{}: {:?}", model.title, r.outcome));
         }

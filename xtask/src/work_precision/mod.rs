@@ -54,7 +54,7 @@ pub fn study(root: &Path, quick: bool, out: &Path, which: &[String]) -> Result<(
         spin_up(root, quick, out)?;
     }
     for problem in problems::Problem::ALL {
-        if wanted(problem.name()) {
+        if wanted(problem.name()) && !crate::signals::interrupted() {
             // The further problems' budget is half the spin-up's: their
             // dearest families (rk45) only need to show where they stand.
             problems::study(problem, root, quick, budget / 2.0, out)?;

@@ -42,7 +42,7 @@ use super::run::{RunOutcome, run_outcome};
 use flexbeam::model::{ModelSpec, ReferenceMotionSpec};
 use flexbeam::output::{format_number, plot_xy};
 use flexbeam::scene;
-use flexbeam::simulate::{Record, simulate, simulate_from_mode};
+use flexbeam::simulate::{Record, simulate_from_mode_until, simulate_until};
 use flexbeam::solve::Counters;
 use flexbeam_generated::ElementKind;
 use std::ops::ControlFlow;
@@ -239,10 +239,16 @@ fn run(problem: Problem, model: &ModelSpec, budget: Option<f64>) -> Result<Run, 
                 _ => ControlFlow::Continue(()),
             }
         };
+        // SIGINT or SIGTERM stops the run at a step boundary; the study
+        // then writes what ran.
+        let interrupted = &crate::signals::interrupted;
         match problem {
-            Problem::Telescopic => simulate(model, &mut observe).map_err(|e| e.to_string()),
+            Problem::Telescopic => {
+                simulate_until(model, &mut observe, interrupted).map_err(|e| e.to_string())
+            }
             Problem::FreeVibration => {
-                simulate_from_mode(model, MODE, AMPLITUDE, &mut observe).map_err(|e| e.to_string())
+                simulate_from_mode_until(model, MODE, AMPLITUDE, &mut observe, interrupted)
+                    .map_err(|e| e.to_string())
             }
         }
     }?;
@@ -500,15 +506,18 @@ pub(super) fn study(
             matches!(r.run.outcome, RunOutcome::OverBudget { .. })
                 && case.at_least_as_costly_as(&r.case)
         });
-        let run = if over {
-            Run {
-                records: Vec::new(),
-                wall_time: f64::NAN,
-                counters: None,
-                outcome: RunOutcome::Skipped {
-                    because: "a cheaper case of its family exceeded the budget".into(),
-                },
-            }
+        let skipped = |because: &str| Run {
+            records: Vec::new(),
+            wall_time: f64::NAN,
+            counters: None,
+            outcome: RunOutcome::Skipped {
+                because: because.into(),
+            },
+        };
+        let run = if crate::signals::interrupted() {
+            skipped("the study was interrupted")
+        } else if over {
+            skipped("a cheaper case of its family exceeded the budget")
         } else {
             run(problem, &problem.model(root, &case)?, Some(budget))?
         };
