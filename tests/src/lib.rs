@@ -12,7 +12,9 @@
 //!   table (docs/model-error.md);
 //! - [`numerics`]: Gauss-Legendre rules of any order;
 //! - [`support`]: the models, scenes, run helpers and measures the test
-//!   files share.
+//!   files share;
+//! - [`stress`]: the stress scenes of `cargo xtask stress` and the check
+//!   that nothing of their output is lost.
 //!
 //! It is no part of the product: the runtime's library and program never
 //! depend on it.
@@ -21,5 +23,6 @@ pub mod model_error;
 pub mod numerics;
 pub mod oracle;
 pub mod reference;
+pub mod stress;
 pub mod support;
 pub mod tip_load;
