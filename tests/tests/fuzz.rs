@@ -6,9 +6,16 @@
 //! broken the same ways) and then checked and run in-process the way
 //! `flexbeam check` and `flexbeam run` do it.
 //!
+//! A case may also carry `--set key=value` overrides, as typed on the
+//! command line: keys of the scene format ([`SCHEMA`], array indices in
+//! both spellings), misspelt ones and arbitrary text; values of the wrong
+//! type, NaN and infinities, huge and tiny numbers, empty and Unicode
+//! text.
+//!
 //! Each case must end in one of two ways: the scene is refused with an
 //! error that is located (it starts with the scene file and a line, or
-//! names the key or the table file and line), or it is accepted, its
+//! names the key or the table file and line; an error of an override
+//! starts with `--set` and the override, naming its key), or it is accepted, its
 //! warnings and plan are built, and a short run (at most [`MAX_ATTEMPTS`]
 //! step attempts, then interrupted) writes its summary and plots, with
 //! finite extremes unless it reports a failure. A panic anywhere, or a case
@@ -19,7 +26,7 @@
 //! --ignored --nocapture` (it prints the cases, time and verdicts).
 
 use flexbeam::report::{RunOptions, run_scene_with};
-use flexbeam::scene::{Scene, warnings};
+use flexbeam::scene::{SCHEMA, Scene, split_override, warnings};
 use flexbeam::simulate::Outcome;
 use flexbeam_tests::support::{temp_dir, workspace_root};
 use proptest::prelude::*;
@@ -56,6 +63,8 @@ struct Seed {
 struct Files {
     scene: Vec<u8>,
     tables: BTreeMap<String, String>,
+    /// The `--set` arguments the scene is read with.
+    overrides: Vec<String>,
 }
 
 /// The ```toml blocks of a Markdown text.
@@ -268,56 +277,62 @@ struct Case {
     table: Index,
     table_mutations: Vec<Mutation>,
     bad_byte: Option<Index>,
+    /// `--set` arguments, as typed.
+    overrides: Vec<String>,
 }
 
+/// TOML values written in place of others: wrong types, NaN and
+/// infinities, extremes of the number types, empty and Unicode strings,
+/// profiles with bad parameters.
+const TEXTS: &[&str] = &[
+    "nan",
+    "-nan",
+    "inf",
+    "-inf",
+    "0",
+    "0.0",
+    "-0.0",
+    "-1",
+    "-1.0",
+    "1e308",
+    "-1e308",
+    "1e-308",
+    "5e-324",
+    "1e-12",
+    "1e12",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "4294967297",
+    "\"\"",
+    "\"ünïcødé ☃ 日本\"",
+    "true",
+    "[]",
+    "[1.0, 2.0]",
+    "[nan, inf, 1.0]",
+    "[1.0, 2.0, 3.0, 4.0]",
+    "{}",
+    "{ kind = \"table\", file = \"missing.csv\" }",
+    "{ kind = \"table\", file = \"\" }",
+    "{ kind = \"table\", file = \"/\" }",
+    "{ kind = \"sine\", amplitude = 1e300, frequency = 1e300 }",
+    "{ kind = \"spin-up\", final = 1e200, duration = 1e-300 }",
+    "{ kind = \"smooth-step\", from = 1.0, to = -1.0, start = 0.0, duration = 1.0 }",
+    "{ kind = \"smooth-step\", from = 1.0, to = 1e-9, start = 0.0, duration = 1e-9 }",
+    "{ kind = \"constant\", value = nan }",
+    "{ kind = \"tabel\" }",
+    "1979-05-27T07:32:00Z",
+    "\"tip\"",
+    "\"static\"",
+    "\"rk45\"",
+    "\"radau5\"",
+    "\"xyz\"",
+    "\"plain\"",
+    "\"second-order\"",
+];
+
 fn replacement() -> impl Strategy<Value = Replacement> {
-    let texts: &[&'static str] = &[
-        "nan",
-        "-nan",
-        "inf",
-        "-inf",
-        "0",
-        "0.0",
-        "-0.0",
-        "-1",
-        "-1.0",
-        "1e308",
-        "-1e308",
-        "1e-308",
-        "5e-324",
-        "1e-12",
-        "1e12",
-        "9223372036854775807",
-        "-9223372036854775808",
-        "4294967297",
-        "\"\"",
-        "\"ünïcødé ☃ 日本\"",
-        "true",
-        "[]",
-        "[1.0, 2.0]",
-        "[nan, inf, 1.0]",
-        "[1.0, 2.0, 3.0, 4.0]",
-        "{}",
-        "{ kind = \"table\", file = \"missing.csv\" }",
-        "{ kind = \"table\", file = \"\" }",
-        "{ kind = \"table\", file = \"/\" }",
-        "{ kind = \"sine\", amplitude = 1e300, frequency = 1e300 }",
-        "{ kind = \"spin-up\", final = 1e200, duration = 1e-300 }",
-        "{ kind = \"smooth-step\", from = 1.0, to = -1.0, start = 0.0, duration = 1.0 }",
-        "{ kind = \"smooth-step\", from = 1.0, to = 1e-9, start = 0.0, duration = 1e-9 }",
-        "{ kind = \"constant\", value = nan }",
-        "{ kind = \"tabel\" }",
-        "1979-05-27T07:32:00Z",
-        "\"tip\"",
-        "\"static\"",
-        "\"rk45\"",
-        "\"radau5\"",
-        "\"xyz\"",
-        "\"plain\"",
-        "\"second-order\"",
-    ];
     prop_oneof![
-        4 => prop::sample::select(texts).prop_map(Replacement::Text),
+        4 => prop::sample::select(TEXTS).prop_map(Replacement::Text),
         2 => prop::sample::select(&[1e9, 1e-9, -1.0, 1e3, 1e-3, 1e300, 1e-300, 0.0, 2.0, 0.5][..])
             .prop_map(Replacement::Scaled),
         1 => any::<f64>().prop_map(Replacement::Float),
@@ -343,6 +358,93 @@ fn mutation() -> impl Strategy<Value = Mutation> {
     ]
 }
 
+/// The keys of the scene format, `[k]` filled with an index from 0 to 2
+/// in either spelling (`segment.1.E`, `segment[1].E`).
+fn schema_key() -> impl Strategy<Value = String> {
+    let paths: Vec<&'static str> = SCHEMA.iter().map(|(path, _)| *path).collect();
+    (prop::sample::select(paths), 0..3usize, any::<bool>()).prop_map(|(path, k, dotted)| {
+        let index = if dotted {
+            format!(".{k}")
+        } else {
+            format!("[{k}]")
+        };
+        path.replace("[k]", &index)
+    })
+}
+
+/// Keys a user may type: the scene format's, misspelt ones (two
+/// neighbouring characters swapped), malformed paths and arbitrary text.
+fn override_key() -> impl Strategy<Value = String> {
+    let malformed: &[&str] = &[
+        "",
+        " ",
+        ".",
+        "solver.",
+        ".dt",
+        "solver..dt",
+        "segment.9.E",
+        "segment.-1.E",
+        "segment[x].E",
+        "segment.99999999999999999999.E",
+        "solver.dt.x",
+        "title.x",
+        "motion.omega_z.final.more",
+        "SOLVER.DT",
+        "sölver.dt",
+    ];
+    prop_oneof![
+        6 => schema_key(),
+        2 => (schema_key(), any::<Index>()).prop_map(|(key, at)| {
+            let mut chars: Vec<char> = key.chars().collect();
+            if chars.len() > 1 {
+                let at = at % (chars.len() - 1);
+                chars.swap(at, at + 1);
+            }
+            chars.into_iter().collect()
+        }),
+        1 => prop::sample::select(malformed).prop_map(str::to_owned),
+        1 => "\\PC{0,10}",
+    ]
+}
+
+/// Values a user may type after `=`: TOML values of every kind
+/// ([`TEXTS`]), any float or integer, text that is no TOML, and nothing.
+fn override_value() -> impl Strategy<Value = String> {
+    let raw: &[&str] = &[
+        "",
+        " ",
+        "=",
+        "1=2",
+        "rk45",
+        "1e400",
+        "-1e400",
+        "0x10",
+        "1_000",
+        "[",
+        "{",
+        "\"unterminated",
+        "1,2",
+        "NaN",
+        "Infinity",
+        "∞",
+    ];
+    prop_oneof![
+        4 => prop::sample::select(TEXTS).prop_map(str::to_owned),
+        2 => any::<f64>().prop_map(toml_float),
+        1 => any::<i64>().prop_map(|n| n.to_string()),
+        1 => prop::sample::select(raw).prop_map(str::to_owned),
+        1 => "\\PC{0,12}",
+    ]
+}
+
+/// A `--set` argument: `key=value`, now and then without the `=`.
+fn override_argument() -> impl Strategy<Value = String> {
+    prop_oneof![
+        19 => (override_key(), override_value()).prop_map(|(k, v)| format!("{k}={v}")),
+        1 => override_key(),
+    ]
+}
+
 fn case() -> impl Strategy<Value = Case> {
     (
         any::<Index>(),
@@ -350,14 +452,18 @@ fn case() -> impl Strategy<Value = Case> {
         any::<Index>(),
         prop::collection::vec(mutation(), 0..=2),
         prop::option::weighted(0.03, any::<Index>()),
+        prop::collection::vec(override_argument(), 0..=2),
     )
-        .prop_map(|(seed, scene, table, table_mutations, bad_byte)| Case {
-            seed,
-            scene,
-            table,
-            table_mutations,
-            bad_byte,
-        })
+        .prop_map(
+            |(seed, scene, table, table_mutations, bad_byte, overrides)| Case {
+                seed,
+                scene,
+                table,
+                table_mutations,
+                bad_byte,
+                overrides,
+            },
+        )
 }
 
 /// A float as TOML writes it.
@@ -487,6 +593,8 @@ fn apply(text: &str, mutation: &Mutation) -> String {
 enum Verdict {
     /// Refused with a located error.
     Refused,
+    /// Refused with the error of a `--set` override, naming it.
+    OverrideRefused,
     /// Accepted; the run completed, was interrupted after its attempts, or
     /// reported its failure.
     Ran,
@@ -509,15 +617,57 @@ fn located(message: &str, scene: &Path) -> bool {
     line || rest.contains('`') || rest.contains(", line ")
 }
 
-/// Checks and runs the scene at `path` as `flexbeam check` and `flexbeam
-/// run` do, the run into `out` and cut short. `Err` is a finding.
-fn check_and_run(path: &Path, out: &Path) -> Result<Verdict, String> {
-    let model = match Scene::from_file(path).and_then(|s| s.to_model()) {
+/// Whether an error message is located ([`located`]) or is an override's
+/// error: it starts with `--set` and one of the `overrides` as given, so it
+/// names the key.
+fn located_with(message: &str, scene: &Path, overrides: &[String]) -> bool {
+    located(message, scene)
+        || overrides.iter().any(|o| {
+            message
+                .strip_prefix("--set ")
+                .and_then(|rest| rest.strip_prefix(o.as_str()))
+                .is_some_and(|rest| rest.starts_with(':'))
+        })
+}
+
+/// The verdict of a located refusal: an override's or the files'.
+fn refusal(message: &str) -> Verdict {
+    if message.starts_with("--set ") {
+        Verdict::OverrideRefused
+    } else {
+        Verdict::Refused
+    }
+}
+
+/// Checks and runs the scene at `path` with the `--set` arguments
+/// `overrides` as `flexbeam check` and `flexbeam run` do, the run into
+/// `out` and cut short. `Err` is a finding.
+fn check_and_run(path: &Path, overrides: &[String], out: &Path) -> Result<Verdict, String> {
+    let split: Result<Vec<(&str, &str)>, _> = overrides.iter().map(|o| split_override(o)).collect();
+    let split = match split {
+        Ok(split) => split,
+        Err(e) => {
+            let message = e.to_string();
+            return if located_with(&message, path, overrides) {
+                Ok(refusal(&message))
+            } else {
+                Err(format!("an unlocated error of an override: {message}"))
+            };
+        }
+    };
+    // The messages quote an override as `key=value`, both trimmed.
+    let quoted: Vec<String> = overrides
+        .iter()
+        .cloned()
+        .chain(split.iter().map(|(k, v)| format!("{k}={v}")))
+        .collect();
+    let overrides = &quoted;
+    let model = match Scene::from_file_with_overrides(path, &split).and_then(|s| s.to_model()) {
         Ok(model) => model,
         Err(e) => {
             let message = e.to_string();
-            return if located(&message, path) {
-                Ok(Verdict::Refused)
+            return if located_with(&message, path, overrides) {
+                Ok(refusal(&message))
             } else {
                 Err(format!("an unlocated error: {message}"))
             };
@@ -533,7 +683,7 @@ fn check_and_run(path: &Path, out: &Path) -> Result<Verdict, String> {
     };
     let report = match run_scene_with(
         path,
-        &[],
+        &split,
         out,
         RunOptions {
             progress: &mut |_, _| {},
@@ -545,7 +695,7 @@ fn check_and_run(path: &Path, out: &Path) -> Result<Verdict, String> {
         Ok(report) => report,
         Err(e) => {
             let message = e.to_string();
-            return if located(&message, path) {
+            return if located_with(&message, path, overrides) {
                 Ok(Verdict::RunRefused)
             } else {
                 Err(format!("the run's error is unlocated: {message}"))
@@ -599,6 +749,7 @@ fn materialize(seeds: &[Seed], case: &Case) -> (Files, String) {
     let files = Files {
         scene: bytes,
         tables,
+        overrides: case.overrides.clone(),
     };
     (files, seed.name.clone())
 }
@@ -614,8 +765,9 @@ fn run_case(root: &Path, number: usize, files: &Files) -> Result<Verdict, String
     std::fs::write(&path, &files.scene).map_err(|e| e.to_string())?;
     let (send, receive) = mpsc::channel();
     let (thread_path, out) = (path.clone(), dir.join("out"));
+    let overrides = files.overrides.clone();
     std::thread::spawn(move || {
-        let result = std::panic::catch_unwind(|| check_and_run(&thread_path, &out));
+        let result = std::panic::catch_unwind(|| check_and_run(&thread_path, &overrides, &out));
         let _ = send.send(result.unwrap_or_else(|payload| {
             let message = payload
                 .downcast_ref::<String>()
@@ -661,9 +813,10 @@ fn campaign(cases: u32, name: &str) -> BTreeMap<Verdict, usize> {
         let (files, seed) = materialize(&seeds, &case);
         let describe = |finding: &str| {
             format!(
-                "{finding}\nseed: {seed}\nscene:\n{}\ntables: {:#?}",
+                "{finding}\nseed: {seed}\nscene:\n{}\ntables: {:#?}\noverrides: {:?}",
                 String::from_utf8_lossy(&files.scene),
-                files.tables
+                files.tables,
+                files.overrides
             )
         };
         match run_case(&root, number, &files) {
@@ -698,6 +851,11 @@ fn mutated_scenes_and_tables_are_refused_with_a_location_or_run() {
     );
     assert!(
         counts.get(&Verdict::Ran).copied().unwrap_or(0) > 20,
+        "{counts:?}"
+    );
+    // And the overrides are read: some refused as overrides.
+    assert!(
+        counts.get(&Verdict::OverrideRefused).copied().unwrap_or(0) > 20,
         "{counts:?}"
     );
 }
@@ -741,4 +899,15 @@ fn mutations_change_what_they_name() {
     assert_eq!(zero(Mutation::Empty), "");
     assert!(located("s.toml:3:1: `x` = nan", Path::new("s.toml")));
     assert!(!located("cannot do it", Path::new("s.toml")));
+    let set = ["solver.dt=nan".to_owned()];
+    assert!(located_with(
+        "--set solver.dt=nan: `solver.dt` = nan is not allowed",
+        Path::new("s.toml"),
+        &set
+    ));
+    assert!(!located_with(
+        "--set solver.t_end=1: no",
+        Path::new("s.toml"),
+        &set
+    ));
 }
