@@ -1,19 +1,17 @@
 //! The `flexbeam` program end to end: run, check, compare, static, element, on
 //! shipped scenes and on bad input.
 
+mod common;
+
 use std::process::{Command, Output, Stdio};
 
+use common::{flexbeam, flexbeam_out, read_summary, stderr, stdout};
 use flexbeam_tests::support::{temp_dir, workspace_root};
-
-fn flexbeam() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_flexbeam"))
-}
 
 #[test]
 fn run_writes_the_time_series_summary_and_plots() {
     let out = temp_dir("cli-run");
     let status = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "run",
             "scenes/kane-spin-up.toml",
@@ -32,8 +30,7 @@ fn run_writes_the_time_series_summary_and_plots() {
         "t,tip_u,tip_v,tip_w,root_axial_force,root_bending_moment,kinetic_energy,strain_energy"
     ));
     assert_eq!(lines.count(), 201, "rows at t = 0, 0.01, …, 2");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     assert_eq!(summary["outcome"]["status"], "completed");
     assert_eq!(summary["variant"], "xy cubic-axial small-strain order 6");
     assert!(summary["steps"].as_u64().unwrap() >= 1000);
@@ -47,18 +44,10 @@ fn run_writes_the_time_series_summary_and_plots() {
 #[test]
 fn a_failing_simulation_keeps_its_rows_and_says_when_and_why() {
     let out = temp_dir("cli-fail");
-    let output = flexbeam()
-        .current_dir(workspace_root())
-        .args([
-            "run",
-            "scenes/kane-spin-up.toml",
-            "--set",
-            "model.order=3",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+    let output = flexbeam_out(
+        &["run", "scenes/kane-spin-up.toml", "--set", "model.order=3"],
+        &out,
+    );
     assert_eq!(
         output.status.code(),
         Some(3),
@@ -66,8 +55,7 @@ fn a_failing_simulation_keeps_its_rows_and_says_when_and_why() {
     );
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(text.contains("FAILED at t = "), "{text}");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     assert_eq!(summary["outcome"]["status"], "failed");
     let time = summary["outcome"]["time"].as_f64().unwrap();
     assert!(time > 1.0 && time < 2.5);
@@ -134,7 +122,6 @@ fn bad_scenes_are_refused_with_the_key_the_value_and_the_line() {
 #[test]
 fn check_says_what_a_run_skips() {
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "check",
             "scenes/kane-spin-up.toml",
@@ -151,7 +138,6 @@ fn check_says_what_a_run_skips() {
     );
     // The loads and how the joint's orientation is given.
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args(["check", "scenes/beck-column.toml"])
         .output()
         .unwrap();
@@ -210,9 +196,8 @@ fn element_prints_the_matrices_as_json() {
 #[test]
 fn modes_and_campbell_write_their_tables_and_diagram() {
     let out = temp_dir("cli-modes");
-    let output = flexbeam()
-        .current_dir(workspace_root())
-        .args([
+    let output = flexbeam_out(
+        &[
             "modes",
             "scenes/kane-spin-up.toml",
             "--omega",
@@ -220,11 +205,9 @@ fn modes_and_campbell_write_their_tables_and_diagram() {
             "--count",
             "3",
             "--state-space",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     assert!(
         output.status.success(),
         "{}",
@@ -254,9 +237,8 @@ fn modes_and_campbell_write_their_tables_and_diagram() {
     assert_eq!(states[0], "u_x[0]");
     assert!(states.last().unwrap().as_str().unwrap().ends_with("]_dot"));
     assert_eq!(ss["zeros"].as_array().unwrap().len(), 0, "no hub, no zeros");
-    let output = flexbeam()
-        .current_dir(workspace_root())
-        .args([
+    let output = flexbeam_out(
+        &[
             "campbell",
             "scenes/kane-spin-up.toml",
             "--omega",
@@ -265,11 +247,9 @@ fn modes_and_campbell_write_their_tables_and_diagram() {
             "2",
             "--set",
             "model.order=2",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     assert!(
         output.status.success(),
         "{}",
@@ -287,7 +267,6 @@ fn modes_and_campbell_write_their_tables_and_diagram() {
         assert!(out.join(f).exists(), "{f}");
     }
     let bad = flexbeam()
-        .current_dir(workspace_root())
         .args(["campbell", "scenes/kane-spin-up.toml", "--omega", "0:4"])
         .output()
         .unwrap();
@@ -371,9 +350,8 @@ fn element_takes_the_measure_family_and_its_default_order() {
 #[test]
 fn static_solves_the_load_path_and_writes_it() {
     let out = temp_dir("cli-static");
-    let output = flexbeam()
-        .current_dir(workspace_root())
-        .args([
+    let output = flexbeam_out(
+        &[
             "static",
             "scenes/kane-spin-up.toml",
             "--set",
@@ -384,11 +362,9 @@ fn static_solves_the_load_path_and_writes_it() {
             "segment.0.elements=16",
             "--load-steps",
             "5",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(
         output.status.success(),
@@ -441,9 +417,8 @@ fn static_solves_the_load_path_and_writes_it() {
 #[test]
 fn static_of_a_spatial_scene_writes_both_planes_and_the_twist() {
     let out = temp_dir("cli-static-spatial");
-    let output = flexbeam()
-        .current_dir(workspace_root())
-        .args([
+    let output = flexbeam_out(
+        &[
             "static",
             "scenes/spinning-blade.toml",
             "--set",
@@ -452,11 +427,9 @@ fn static_of_a_spatial_scene_writes_both_planes_and_the_twist() {
             "motion.omega_z=0",
             "--set",
             "tip.force=[0.0, 5.0, 0.2]",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     assert!(
         output.status.success(),
         "{}{}",
@@ -490,20 +463,17 @@ fn static_of_a_spatial_scene_writes_both_planes_and_the_twist() {
 #[test]
 fn compare_puts_measure_families_side_by_side_and_refuses_missing_orders() {
     let out = temp_dir("cli-compare");
-    let output = flexbeam()
-        .current_dir(workspace_root())
-        .args([
+    let output = flexbeam_out(
+        &[
             "compare",
             "scenes/kane-spin-up.toml",
             "--kinematics",
             "small-strain,second-order",
             "--set",
             "solver.t_end=0.5",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     assert!(
         output.status.success(),
         "{}",
@@ -514,20 +484,17 @@ fn compare_puts_measure_families_side_by_side_and_refuses_missing_orders() {
     }
     assert!(std::fs::metadata(out.join("orders.png")).unwrap().len() > 1000);
     let refused = temp_dir("cli-compare-refused");
-    let output = flexbeam()
-        .current_dir(workspace_root())
-        .args([
+    let output = flexbeam_out(
+        &[
             "compare",
             "scenes/kane-spin-up.toml",
             "--kinematics",
             "second-order",
             "--orders",
             "2,6",
-            "--out",
-        ])
-        .arg(&refused)
-        .output()
-        .unwrap();
+        ],
+        &refused,
+    );
     assert!(!output.status.success());
     let err = String::from_utf8_lossy(&output.stderr);
     assert!(
@@ -545,9 +512,8 @@ fn compare_puts_measure_families_side_by_side_and_refuses_missing_orders() {
 #[test]
 fn modes_take_the_spin_axis() {
     let out = temp_dir("cli-modes-axis");
-    let output = flexbeam()
-        .current_dir(workspace_root())
-        .args([
+    let output = flexbeam_out(
+        &[
             "modes",
             "scenes/kane-spin-up.toml",
             "--axis",
@@ -556,11 +522,9 @@ fn modes_take_the_spin_axis() {
             "1",
             "--count",
             "2",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     let text = String::from_utf8_lossy(&output.stdout);
     assert!(
         output.status.success(),
@@ -575,7 +539,6 @@ fn modes_take_the_spin_axis() {
         serde_json::from_str(&std::fs::read_to_string(out.join("modes.json")).unwrap()).unwrap();
     assert_eq!(json["axis"], "x");
     let bad = flexbeam()
-        .current_dir(workspace_root())
         .args(["modes", "scenes/kane-spin-up.toml", "--axis", "w"])
         .output()
         .unwrap();
@@ -590,19 +553,16 @@ fn modes_take_the_spin_axis() {
 #[test]
 fn modes_of_the_robot_arm_report_its_transfer_zeros() {
     let out = temp_dir("cli-robot-arm-zeros");
-    let output = flexbeam()
-        .current_dir(workspace_root())
-        .args([
+    let output = flexbeam_out(
+        &[
             "modes",
             "scenes/robot-arm.toml",
             "--count",
             "3",
             "--state-space",
-            "--out",
-        ])
-        .arg(&out)
-        .output()
-        .unwrap();
+        ],
+        &out,
+    );
     assert!(
         output.status.success(),
         "{}",
@@ -630,14 +590,6 @@ fn modes_of_the_robot_arm_report_its_transfer_zeros() {
     assert_eq!(ss["zeros"][1]["output"], "tip_position");
 }
 
-fn stdout(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stdout).into_owned()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
-}
-
 /// No internal type names in a message: the variants' and the enums' Rust
 /// names.
 fn assert_no_type_names(message: &str) {
@@ -661,7 +613,6 @@ fn assert_no_type_names(message: &str) {
 #[test]
 fn check_prints_json_only_when_asked_and_text_otherwise() {
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args(["check", "scenes/kane-spin-up.toml", "--json"])
         .output()
         .unwrap();
@@ -676,7 +627,6 @@ fn check_prints_json_only_when_asked_and_text_otherwise() {
     assert_eq!(json["plan"]["fields"], "xy");
     // Without --json: lines of text, not JSON.
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args(["check", "scenes/kane-spin-up.toml"])
         .output()
         .unwrap();
@@ -741,13 +691,11 @@ fn check_prints_json_only_when_asked_and_text_otherwise() {
     let _ = std::fs::remove_dir_all(&dir);
     // --quiet: nothing, the status says it.
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args(["check", "scenes/kane-spin-up.toml", "--quiet"])
         .output()
         .unwrap();
     assert!(output.status.success() && output.stdout.is_empty());
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "check",
             "scenes/kane-spin-up.toml",
@@ -826,12 +774,7 @@ fn every_subcommand_takes_quiet() {
         ),
     ];
     for (args, written) in runs {
-        let output = flexbeam()
-            .current_dir(workspace_root())
-            .args(args)
-            .arg("--quiet")
-            .output()
-            .unwrap();
+        let output = flexbeam().args(args).arg("--quiet").output().unwrap();
         assert!(output.status.success(), "{args:?}: {}", stderr(&output));
         assert!(output.stdout.is_empty(), "{args:?}: {}", stdout(&output));
         assert!(output.stderr.is_empty(), "{args:?}: {}", stderr(&output));
@@ -847,7 +790,6 @@ fn compare_takes_orders_with_commas_or_spaces_and_refuses_bad_ones_first() {
     for (form, name) in [("2,3", "commas"), ("2 3", "spaces"), (" 3, 2 ", "both")] {
         let out = temp_dir(&format!("cli-compare-{name}"));
         let output = flexbeam()
-            .current_dir(workspace_root())
             .args(["compare", "scenes/kane-spin-up.toml", "--orders", form])
             .args(["--set", "solver.t_end=0.05", "--quiet", "--out"])
             .arg(&out)
@@ -875,18 +817,10 @@ fn compare_takes_orders_with_commas_or_spaces_and_refuses_bad_ones_first() {
         (",", "--orders \",\": no order given"),
     ] {
         let out = temp_dir("cli-compare-bad");
-        let output = flexbeam()
-            .current_dir(workspace_root())
-            .args([
-                "compare",
-                "scenes/kane-spin-up.toml",
-                "--orders",
-                orders,
-                "--out",
-            ])
-            .arg(&out)
-            .output()
-            .unwrap();
+        let output = flexbeam_out(
+            &["compare", "scenes/kane-spin-up.toml", "--orders", orders],
+            &out,
+        );
         assert_eq!(output.status.code(), Some(1), "{orders}");
         let err = stderr(&output);
         assert!(err.contains(expected), "{orders}: {err}");
@@ -904,7 +838,6 @@ fn compare_takes_orders_with_commas_or_spaces_and_refuses_bad_ones_first() {
 fn compare_exits_non_zero_when_one_run_fails() {
     let out = temp_dir("cli-compare-fails");
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args(["compare", "scenes/kane-spin-up.toml", "--orders", "3 4"])
         .args(["--set", "solver.t_end=2.0", "--quiet", "--out"])
         .arg(&out)
@@ -931,7 +864,6 @@ fn run_with_closed_stdout(args: &[&str]) -> Output {
     let (reader, writer) = std::io::pipe().unwrap();
     drop(reader);
     let child = flexbeam()
-        .current_dir(workspace_root())
         .args(args)
         .stdout(writer)
         .stderr(Stdio::piped())
@@ -1058,7 +990,6 @@ fn modes_refuse_a_count_beyond_the_unknowns() {
     let out = temp_dir("cli-modes-count");
     let modes = |count: &str| {
         flexbeam()
-            .current_dir(workspace_root())
             .args([
                 "modes",
                 "scenes/kane-spin-up.toml",
@@ -1091,7 +1022,6 @@ fn modes_refuse_a_count_beyond_the_unknowns() {
     let err = stderr(&modes("0"));
     assert!(err.contains("--count 0:"), "{err}");
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "campbell",
             "scenes/kane-spin-up.toml",
@@ -1111,7 +1041,6 @@ fn modes_say_what_they_do_not_model() {
     let out = temp_dir("cli-modes-notes");
     let notes = |scene: &str, extra: &[&str]| {
         let output = flexbeam()
-            .current_dir(workspace_root())
             .args(["modes", scene, "--count", "2", "--out"])
             .arg(&out)
             .args(extra)
@@ -1183,7 +1112,6 @@ fn interrupt_a_long(
     signals: &[&str],
 ) -> std::process::Output {
     let child = flexbeam()
-        .current_dir(workspace_root())
         .args(command)
         .args([
             "scenes/kane-spin-up.toml",
@@ -1227,8 +1155,7 @@ fn sigint_stops_the_run_and_writes_its_summary() {
     );
     let err = String::from_utf8_lossy(&output.stderr);
     assert!(err.contains("interrupted at t = "), "{err}");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     assert_eq!(summary["outcome"]["status"], "interrupted");
     let time = summary["outcome"]["time"].as_f64().unwrap();
     for counter in [
@@ -1292,9 +1219,7 @@ fn an_interrupted_compare_leaves_valid_files() {
     let err = String::from_utf8_lossy(&output.stderr);
     assert_eq!(output.status.code(), Some(130), "{err}");
     assert!(err.contains("interrupted at t = "), "{err}");
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(first.join("summary.json")).unwrap())
-            .unwrap();
+    let summary = read_summary(&first);
     assert_eq!(summary["outcome"]["status"], "interrupted");
     let rows = whole_rows(&std::fs::read_to_string(first.join("timeseries.csv")).unwrap());
     assert_eq!(rows as u64, summary["records"].as_u64().unwrap());
@@ -1312,8 +1237,7 @@ fn sigterm_exits_143_and_a_second_signal_aborts_with_whole_rows() {
     let out = temp_dir("cli-sigterm");
     let output = interrupt_a_long_run(&out, &["TERM"]);
     assert_eq!(output.status.code(), Some(143));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     assert_eq!(summary["outcome"]["status"], "interrupted");
     whole_rows(&std::fs::read_to_string(out.join("timeseries.csv")).unwrap());
     let again = temp_dir("cli-sigint-twice");
@@ -1340,7 +1264,6 @@ fn an_output_folder_never_mixes_runs() {
     }
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
     let status = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "run",
             "scenes/kane-spin-up.toml",
@@ -1365,7 +1288,6 @@ fn an_output_folder_never_mixes_runs() {
         "mine"
     );
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args(["modes", "scenes/kane-spin-up.toml", "--count", "2", "--out"])
         .arg(&out)
         .output()
@@ -1388,7 +1310,6 @@ fn maxima_are_taken_over_every_step_not_only_the_rows() {
     let run = |every: &str, name: &str| {
         let out = temp_dir(name);
         let status = flexbeam()
-            .current_dir(workspace_root())
             .args([
                 "run",
                 "scenes/kane-spin-up.toml",
@@ -1401,9 +1322,7 @@ fn maxima_are_taken_over_every_step_not_only_the_rows() {
             .status()
             .unwrap();
         assert!(status.success());
-        let summary: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-                .unwrap();
+        let summary = read_summary(&out);
         let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
         let rows_max = csv
             .lines()
@@ -1435,7 +1354,7 @@ fn quiet_runs_still_report_their_failure_on_stderr() {
     for quiet in [true, false] {
         let out = temp_dir(&format!("cli-quiet-fail-{quiet}"));
         let mut command = flexbeam();
-        command.current_dir(workspace_root()).args([
+        command.args([
             "run",
             "scenes/kane-spin-up.toml",
             "--set",
@@ -1470,7 +1389,6 @@ fn quiet_runs_still_report_their_failure_on_stderr() {
 fn a_run_records_its_provenance_columns_and_round_times() {
     let out = temp_dir("cli-provenance");
     let status = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "run",
             "scenes/kane-spin-up.toml",
@@ -1485,8 +1403,7 @@ fn a_run_records_its_provenance_columns_and_round_times() {
         .status()
         .unwrap();
     assert!(status.success());
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     let p = &summary["provenance"];
     assert_eq!(p["version"], env!("CARGO_PKG_VERSION"));
     let commit = p["git_commit"].as_str().unwrap();
@@ -1564,7 +1481,6 @@ fn a_run_warning_reaches_stderr_while_the_run_goes_on() {
     use std::io::BufRead;
     let out = temp_dir("cli-live-warning");
     let mut child = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "run",
             "scenes/kane-spin-up.toml",
@@ -1620,8 +1536,7 @@ fn a_run_warning_reaches_stderr_while_the_run_goes_on() {
         rest.iter().any(|l| l.contains("interrupted at t = ")),
         "{rest:?}"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary = read_summary(&out);
     let kinds: Vec<&str> = summary["run_warnings"]
         .as_array()
         .unwrap()
@@ -1642,7 +1557,7 @@ fn each_kind_of_run_warning_is_told_once_as_it_arises() {
     for quiet in [true, false] {
         let out = temp_dir(&format!("cli-warning-kinds-{quiet}"));
         let mut command = flexbeam();
-        command.current_dir(workspace_root()).args([
+        command.args([
             "run",
             "scenes/kane-spin-up.toml",
             "--set",
@@ -1662,9 +1577,7 @@ fn each_kind_of_run_warning_is_told_once_as_it_arises() {
         assert_eq!(told.len(), 2, "quiet {quiet}: {err}");
         assert!(told[0].contains("beyond the 0.1 L"), "{}", told[0]);
         assert!(told[1].contains("grows without bound"), "{}", told[1]);
-        let summary: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
-                .unwrap();
+        let summary = read_summary(&out);
         let kept: Vec<String> = summary["run_warnings"]
             .as_array()
             .unwrap()

@@ -3,9 +3,12 @@
 //! README) is a valid scene, or a valid part of one, so that an example
 //! that rots fails here.
 
+mod common;
+
 use std::path::Path;
 
 use flexbeam::scene::Scene;
+use flexbeam_tests::examples;
 use flexbeam_tests::support::{temp_dir, workspace_root};
 
 /// The Markdown files that show scenes: the README and docs/*.md.
@@ -78,76 +81,15 @@ fn the_scene_path_finder_finds_paths_in_prose_and_commands() {
     );
 }
 
-/// The ```toml blocks of `text`, with the line each starts on.
-fn toml_blocks(text: &str) -> Vec<(usize, String)> {
-    let mut blocks = Vec::new();
-    let mut current: Option<(usize, String)> = None;
-    for (n, line) in text.lines().enumerate() {
-        match &mut current {
-            None if line.trim_start().starts_with("```toml") => {
-                current = Some((n + 2, String::new()))
-            }
-            Some(_) if line.trim_start().starts_with("```") => blocks.extend(current.take()),
-            Some((_, block)) => {
-                block.push_str(line);
-                block.push('\n');
-            }
-            None => {}
-        }
-    }
-    blocks
-}
-
-/// What a fragment of a scene lacks is taken from this one: a 10 m planar
-/// cantilever, no motion.
-const BASE: &str = r#"
-[model]
-fields = "xy"
-[[segment]]
-length = 10.0
-elements = 4
-E = 7.0e10
-rho = 2700.0
-A = 4.0e-4
-Iz = 2.0e-7
-[solver]
-dt = 1e-3
-t_end = 20.0
-"#;
-
-/// Every `file = "…"` value in a TOML value.
-fn table_files(value: &toml::Value, out: &mut Vec<String>) {
-    match value {
-        toml::Value::Table(table) => {
-            for (key, v) in table {
-                if key == "file"
-                    && let Some(name) = v.as_str()
-                {
-                    out.push(name.to_owned());
-                }
-                table_files(v, out);
-            }
-        }
-        toml::Value::Array(items) => items.iter().for_each(|v| table_files(v, out)),
-        _ => {}
-    }
-}
-
-/// Checks one example: its top-level tables completed from [`BASE`], its
-/// table files written (positive rows), then read and validated as a scene.
+/// Checks one example: its top-level tables completed from the base
+/// scene ([`examples::complete`]), its table files written (positive
+/// rows), then read and validated as a scene.
 fn check_example(example: &str, dir: &Path) -> Result<(), String> {
-    let fragment: toml::Table = example.parse().map_err(|e| format!("not TOML: {e}"))?;
-    let mut scene: toml::Table = BASE.parse().unwrap();
-    for (key, value) in &fragment {
-        scene.insert(key.clone(), value.clone());
+    let example = examples::complete(example)?;
+    for file in &example.tables {
+        std::fs::write(dir.join(file), examples::TABLE).unwrap();
     }
-    let mut files = Vec::new();
-    table_files(&toml::Value::Table(scene.clone()), &mut files);
-    for file in files {
-        std::fs::write(dir.join(file), "t,value\n0,1.0\n5,1.5\n20,2.0\n").unwrap();
-    }
-    let text = toml::to_string(&scene).unwrap();
-    Scene::from_str(&text, dir)
+    Scene::from_str(&example.scene, dir)
         .and_then(|s| s.to_model())
         .map(|_| ())
         .map_err(|e| e.to_string())
@@ -162,7 +104,7 @@ fn every_toml_example_of_the_scene_docs_is_a_valid_scene() {
         if name != "README.md" && name != "docs/scenes.md" {
             continue;
         }
-        for (line, block) in toml_blocks(&text) {
+        for (line, block) in examples::toml_blocks(&text) {
             checked += 1;
             if let Err(e) = check_example(&block, &dir) {
                 failures.push(format!("{name}:{line}: {e}"));
@@ -328,10 +270,8 @@ fn every_documented_command_checks() {
             let Some((scene, sets)) = scene_command(&command) else {
                 continue;
             };
-            let mut check = std::process::Command::new(env!("CARGO_BIN_EXE_flexbeam"));
-            check
-                .current_dir(workspace_root())
-                .args(["check", "--quiet", &scene]);
+            let mut check = common::flexbeam();
+            check.args(["check", "--quiet", &scene]);
             for set in &sets {
                 check.args(["--set", set]);
             }

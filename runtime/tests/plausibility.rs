@@ -4,6 +4,8 @@
 //! from; `check` (the warnings), `run` (its summary on screen) and
 //! `summary.json` carry them.
 
+mod common;
+
 use flexbeam::scene::{self, warnings};
 use flexbeam_tests::support::{scene_path, temp_dir, workspace_root};
 
@@ -172,7 +174,7 @@ fn run_prints_and_summary_json_lists_the_plausibility_warnings() {
 
 #[test]
 fn check_prints_the_plausibility_warnings() {
-    let output = std::process::Command::new(env!("CARGO_BIN_EXE_flexbeam"))
+    let output = common::flexbeam()
         .arg("check")
         .arg(scene_path("kane-spin-up.toml"))
         .args(["--set", "segment.0.E=70", "--set", "model.order=2"])

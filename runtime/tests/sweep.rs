@@ -2,25 +2,15 @@
 //! run, the runs spread over worker threads, a failing run reported
 //! without stopping the others, and the table of the runs.
 
-use std::process::Command;
+mod common;
 
-use flexbeam_tests::support::{temp_dir, workspace_root};
-
-fn flexbeam() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_flexbeam"))
-}
-
-fn summary(path: &std::path::Path) -> serde_json::Value {
-    let text = std::fs::read_to_string(path.join("summary.json"))
-        .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    serde_json::from_str(&text).unwrap()
-}
+use common::{flexbeam, read_summary as summary};
+use flexbeam_tests::support::temp_dir;
 
 #[test]
 fn two_scenes_times_two_steps_run_in_four_folders() {
     let out = temp_dir("sweep-grid");
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "run",
             "scenes/kane-spin-up.toml",
@@ -76,7 +66,6 @@ fn a_failing_run_is_reported_and_the_others_complete() {
     // The third-order truncation loses stability within two seconds of
     // the spin-up (scenes/kane-spin-up.toml); order 4 stays bounded.
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "run",
             "scenes/kane-spin-up.toml",
@@ -113,7 +102,6 @@ fn a_failing_run_is_reported_and_the_others_complete() {
 fn an_invalid_value_fails_its_run_alone_and_names_the_key() {
     let out = temp_dir("sweep-invalid");
     let output = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "run",
             "scenes/kane-spin-up.toml",
@@ -157,7 +145,6 @@ fn a_malformed_sweep_is_refused_before_any_run() {
         ("solver.dt=1e-3,,5e-4", "a swept value is empty"),
     ] {
         let output = flexbeam()
-            .current_dir(workspace_root())
             .args(["run", "scenes/kane-spin-up.toml", "--sweep", sweep, "--out"])
             .arg(&out)
             .output()
@@ -174,7 +161,6 @@ fn a_malformed_sweep_is_refused_before_any_run() {
 fn one_scene_without_a_sweep_runs_as_before_into_its_folder() {
     let out = temp_dir("sweep-single");
     let status = flexbeam()
-        .current_dir(workspace_root())
         .args([
             "run",
             "scenes/kane-spin-up.toml",

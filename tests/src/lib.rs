@@ -11,6 +11,7 @@
 //!   for any strain model, and [`model_error`]: the rows of the model-error
 //!   table (docs/model-error.md);
 //! - [`numerics`]: Gauss-Legendre rules of any order;
+//! - [`examples`]: the docs' scene examples completed into whole scenes;
 //! - [`support`]: the models, scenes, run helpers and measures the test
 //!   files share;
 //! - [`stress`]: the stress scenes of `cargo xtask stress` and the check
@@ -19,6 +20,7 @@
 //! It is no part of the product: the runtime's library and program never
 //! depend on it.
 
+pub mod examples;
 pub mod model_error;
 pub mod numerics;
 pub mod oracle;

@@ -28,6 +28,7 @@
 use flexbeam::report::{RunOptions, run_scene_with};
 use flexbeam::scene::{SCHEMA, Scene, split_override, warnings};
 use flexbeam::simulate::Outcome;
+use flexbeam_tests::examples;
 use flexbeam_tests::support::{temp_dir, workspace_root};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
@@ -66,44 +67,6 @@ struct Files {
     /// The `--set` arguments the scene is read with.
     overrides: Vec<String>,
 }
-
-/// The ```toml blocks of a Markdown text.
-fn toml_blocks(text: &str) -> Vec<String> {
-    let mut blocks = Vec::new();
-    let mut current: Option<String> = None;
-    for line in text.lines() {
-        let fence = line.trim_start().starts_with("```");
-        match &mut current {
-            None if line.trim_start().starts_with("```toml") => current = Some(String::new()),
-            Some(_) if fence => blocks.extend(current.take()),
-            Some(block) => {
-                block.push_str(line);
-                block.push('\n');
-            }
-            None => {}
-        }
-    }
-    blocks
-}
-
-/// The tables a docs example leaves out: a 10 m planar cantilever.
-const BASE: &str = r#"
-[model]
-fields = "xy"
-[[segment]]
-length = 10.0
-elements = 4
-E = 7.0e10
-rho = 2700.0
-A = 4.0e-4
-Iz = 2.0e-7
-[solver]
-dt = 1e-3
-t_end = 20.0
-"#;
-
-/// A table file with smooth, positive values over the docs' times.
-const TABLE: &str = "t,value\n0,1.0\n5,1.5\n20,2.0\n";
 
 /// Scenes that read tables, one per interpolation, each read by a length,
 /// a spin and a load's scale.
@@ -164,23 +127,8 @@ every = 0.01
         .collect()
 }
 
-/// Every `file = "…"` string of a TOML value.
-fn table_files(value: &toml::Value, out: &mut Vec<String>) {
-    match value {
-        toml::Value::Table(table) => {
-            for (key, v) in table {
-                match v.as_str() {
-                    Some(name) if key == "file" => out.push(name.to_owned()),
-                    _ => table_files(v, out),
-                }
-            }
-        }
-        toml::Value::Array(items) => items.iter().for_each(|v| table_files(v, out)),
-        _ => {}
-    }
-}
-
-/// Every shipped scene, every docs example completed from [`BASE`], and the
+/// Every shipped scene, every docs example completed
+/// ([`examples::complete`]), and the
 /// [`table_seeds`].
 fn seeds() -> Vec<Seed> {
     let root = workspace_root();
@@ -200,19 +148,16 @@ fn seeds() -> Vec<Seed> {
     }
     for doc in ["README.md", "docs/scenes.md"] {
         let text = std::fs::read_to_string(root.join(doc)).expect("the docs are readable");
-        for (k, block) in toml_blocks(&text).into_iter().enumerate() {
-            let fragment: toml::Table = block.parse().expect("a docs example is TOML");
-            let mut scene: toml::Table = BASE.parse().expect("the base is TOML");
-            for (key, value) in fragment {
-                scene.insert(key, value);
-            }
-            let mut files = Vec::new();
-            let scene = toml::Value::Table(scene);
-            table_files(&scene, &mut files);
+        for (k, (_, block)) in examples::toml_blocks(&text).into_iter().enumerate() {
+            let example = examples::complete(&block).expect("a docs example is TOML");
             seeds.push(Seed {
                 name: format!("{doc}, example {}", k + 1),
-                scene: toml::to_string(&scene).expect("a table prints as TOML"),
-                tables: files.into_iter().map(|f| (f, TABLE.to_owned())).collect(),
+                scene: example.scene,
+                tables: example
+                    .tables
+                    .into_iter()
+                    .map(|f| (f, examples::TABLE.to_owned()))
+                    .collect(),
             });
         }
     }
