@@ -36,7 +36,8 @@ fn run_writes_the_time_series_summary_and_plots() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["outcome"]["status"], "completed");
     assert_eq!(summary["variant"], "xy cubic-axial small-strain order 6");
-    assert!(summary["steps"].as_u64().unwrap() >= 1000);
+    // Radau IIA at the scene's fixed h = 0.1 s: 20 steps to t = 2 s.
+    assert_eq!(summary["steps"].as_u64(), Some(20));
     assert!(summary["wall_time_s"].as_f64().unwrap() > 0.0);
     for f in ["tip.png", "tip.svg"] {
         assert!(std::fs::metadata(out.join(f)).unwrap().len() > 1000, "{f}");
@@ -788,7 +789,7 @@ fn every_subcommand_takes_quiet() {
     )
     .unwrap();
     let kane = "scenes/kane-spin-up.toml";
-    let short = "solver.t_end=0.05";
+    let short = "solver.t_end=0.2";
     // Each command clears the files of an earlier one in the folder, so
     // each command's own file is looked for right after it.
     let runs: [(&[&str], &str); 7] = [
@@ -849,7 +850,7 @@ fn compare_takes_orders_with_commas_or_spaces_and_refuses_bad_ones_first() {
         let output = flexbeam()
             .current_dir(workspace_root())
             .args(["compare", "scenes/kane-spin-up.toml", "--orders", form])
-            .args(["--set", "solver.t_end=0.05", "--quiet", "--out"])
+            .args(["--set", "solver.t_end=0.2", "--quiet", "--out"])
             .arg(&out)
             .output()
             .unwrap();
@@ -958,7 +959,7 @@ fn a_closed_stdout_does_not_panic() {
         ),
         (vec!["check", kane, "--json"], ""),
         (
-            vec!["run", kane, "--set", "solver.t_end=0.05", "--out", dir],
+            vec!["run", kane, "--set", "solver.t_end=0.2", "--out", dir],
             "summary.json",
         ),
     ] {
@@ -1190,6 +1191,11 @@ fn interrupt_a_long(
             "--quiet",
             "--set",
             "solver.t_end=100000",
+            // Generalized-α's steps of 2e-3 s, a row every fifth.
+            "--set",
+            "solver.integrator=generalized-alpha",
+            "--set",
+            "solver.dt=2e-3",
             "--out",
         ])
         .arg(out)
@@ -1395,6 +1401,13 @@ fn maxima_are_taken_over_every_step_not_only_the_rows() {
                 "--quiet",
                 "--set",
                 &format!("output.every={every}"),
+                // Generalized-α's steps (2e-3 s) are finer than the rows:
+                // the maxima of both runs are the steps' alone. (With
+                // Radau's 0.1 s, rows between the steps add samples.)
+                "--set",
+                "solver.integrator=generalized-alpha",
+                "--set",
+                "solver.dt=2e-3",
                 "--out",
             ])
             .arg(&out)

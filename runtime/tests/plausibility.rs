@@ -108,7 +108,7 @@ fn the_linear_model_spun_above_its_first_in_plane_frequency_is_warned_of() {
         "{w}"
     );
     let critical = critical_spin(w);
-    // 8 cubic elements: the discretization moves it by less than 1e-4.
+    // 12 cubic elements: the discretization moves it by less than 1e-4.
     assert!(
         ((critical - expected) / expected).abs() < 1e-4,
         "{critical} against {expected}"

@@ -62,6 +62,8 @@ fn adaptive_steps_never_go_below_dt_min() {
         &[
             ("model.kinematics", "second-order"),
             ("model.order", "3"),
+            ("solver.integrator", "generalized-alpha"),
+            ("solver.dt", "2e-3"),
             ("solver.adaptive", "true"),
             ("solver.t_end", "3"),
         ],

@@ -9,7 +9,10 @@
 //! fixed and adaptive steps.
 //!
 //! The allocator counts every thread's allocations, so this binary holds a
-//! single test: nothing else runs while it counts.
+//! single test: nothing else runs while it counts. The harness's own thread
+//! still books the test in while it starts (4 allocations counted in the
+//! first case on a loaded machine), so each case is counted twice and the
+//! smaller count is taken: an allocation made by a step shows in both.
 
 use flexbeam::model::ModelSpec;
 use flexbeam::solve::{Step, Stepper};
@@ -70,10 +73,15 @@ fn steps_allocate_nothing_after_warm_up() {
     assert!(probe.change().allocations >= 1, "the allocator counts");
     drop(boxed);
     let spin_up = |overrides: &[(&str, &str)]| {
+        // Generalized-α at dt = 2e-3 s unless a case says otherwise (the
+        // scene ships Radau IIA).
         let mut all = vec![
             ("model.kinematics", "small-strain"),
             ("model.element", "cubic-axial"),
             ("segment.0.elements", "12"),
+            ("solver.integrator", "generalized-alpha"),
+            ("solver.rho_inf", "0.9"),
+            ("solver.dt", "2e-3"),
         ];
         all.extend_from_slice(overrides);
         load_scene("kane-spin-up.toml", &all)
@@ -147,7 +155,14 @@ fn steps_allocate_nothing_after_warm_up() {
     ];
     let mut failures = Vec::new();
     for (name, model, count) in &cases {
-        let (allocations, reallocations, steps, factorizations) = count(model);
+        let first = count(model);
+        let second = count(model);
+        let (allocations, reallocations, steps, factorizations) =
+            if second.0 + second.1 < first.0 + first.1 {
+                second
+            } else {
+                first
+            };
         assert!(steps > 0, "{name}: no step accepted");
         println!(
             "{name}: {allocations} allocations, {reallocations} reallocations in {COUNTED} attempts \

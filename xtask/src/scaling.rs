@@ -1,9 +1,11 @@
 //! The scaling study: how the cost of a run grows with the mesh, with the
 //! simulated time and with the number of segments.
 //!
-//! Every run is `scenes/kane-spin-up.toml` as shipped (small-strain
-//! measures at order 6, cubic-axial, generalized-α ρ∞ = 0.9 at dt = 2e-3 s;
-//! or Radau IIA at a fixed h = 0.05 s), with overrides, through the
+//! Every run is `scenes/kane-spin-up.toml` (small-strain measures at order
+//! 6, cubic-axial, 8 elements unless the study varies them) with
+//! generalized-α ρ∞ = 0.9 at dt = 2e-3 s (the scene ships Radau IIA at
+//! h = 0.1 s; the study sets [`BASE`]) or Radau IIA at a fixed h = 0.05 s,
+//! with overrides, through the
 //! non-generic [`flexbeam::simulate::simulate`] (compiled optimized, see
 //! the work-precision study). Each time is the fastest of `repeats` runs.
 //!
@@ -51,8 +53,20 @@ const INTEGRATORS: [(&str, Overrides, f64); 2] = [
     ),
 ];
 
+/// The settings every run starts from, before its own overrides.
+const BASE: Overrides = &[
+    ("solver.integrator", "generalized-alpha"),
+    ("solver.rho_inf", "0.9"),
+    ("solver.dt", "2e-3"),
+    ("segment.0.elements", "8"),
+];
+
 fn model(root: &Path, overrides: &[(&str, String)]) -> Result<ModelSpec, String> {
-    let overrides: Vec<(&str, &str)> = overrides.iter().map(|(k, v)| (*k, v.as_str())).collect();
+    let overrides: Vec<(&str, &str)> = BASE
+        .iter()
+        .copied()
+        .chain(overrides.iter().map(|(k, v)| (*k, v.as_str())))
+        .collect();
     scene::load(&root.join("scenes").join("kane-spin-up.toml"), &overrides)
         .map_err(|e| e.to_string())
 }

@@ -109,14 +109,30 @@ fn kane_critical_spin() -> f64 {
 fn cases(quick: bool) -> Vec<Case> {
     let spin = format!("{:.3}", 3.0 * kane_critical_spin());
     let kane = Scene::Shipped("kane-spin-up.toml");
-    let case = |name, what, scene, overrides: &[(&'static str, &str)]| Case {
-        name,
-        what,
-        scene,
-        overrides: overrides
-            .iter()
-            .map(|(k, v)| (*k, (*v).to_owned()))
-            .collect(),
+    // The Kane scenes stress generalized-α at 8 elements and dt = 2e-3 s,
+    // the settings docs/stress.md was measured with (the shipped scene
+    // runs Radau IIA at 0.1 s on 12 elements); a case's own overrides come
+    // after these and win.
+    let case = |name, what, scene: Scene, overrides: &[(&'static str, &str)]| {
+        let base: &[(&'static str, &str)] = match scene {
+            Scene::Shipped("kane-spin-up.toml") => &[
+                ("solver.integrator", "generalized-alpha"),
+                ("solver.rho_inf", "0.9"),
+                ("solver.dt", "2e-3"),
+                ("segment.0.elements", "8"),
+            ],
+            _ => &[],
+        };
+        Case {
+            name,
+            what,
+            scene,
+            overrides: base
+                .iter()
+                .chain(overrides)
+                .map(|(k, v)| (*k, (*v).to_owned()))
+                .collect(),
+        }
     };
     vec![
         case(
