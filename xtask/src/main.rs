@@ -8,7 +8,7 @@
 //!   work-precision study (the Kane spin-up, a telescopic deployment, a
 //!   free vibration of the third mode) and writes CSVs, a JSON report and
 //!   plots to DIR (default `target/work-precision`) ([`work_precision`]);
-//! - `cargo xtask scaling [--quick]` measures the cost per element from 4 to
+//! - `cargo xtask scaling [--quick] [--calibrate]` measures the cost per element from 4 to
 //!   1024 elements, against simulated time and against segments
 //!   ([`scaling`]);
 //! - `cargo xtask stress [--quick] [--out DIR]` runs the stress scenes and
@@ -65,6 +65,11 @@ enum Command {
         /// Fewer meshes, one run each instead of the fastest of three.
         #[arg(long)]
         quick: bool,
+        /// Write the measured cost per step and element of each integrator
+        /// to runtime/src/report/costs.toml, which `flexbeam check
+        /// --accuracy` reads.
+        #[arg(long)]
+        calibrate: bool,
     },
     /// The stress scenes: each completes or stops with a located reason,
     /// with nothing lost.
@@ -108,7 +113,7 @@ fn main() -> ExitCode {
             let out = out.unwrap_or_else(|| root.join("target").join("stress"));
             stress::report(&root, quick, &out)
         }
-        Command::Scaling { quick } => scaling::scaling(&root, quick),
+        Command::Scaling { quick, calibrate } => scaling::scaling(&root, quick, calibrate),
     };
     if let Some(code) = signals::status() {
         if let Err(e) = &result {

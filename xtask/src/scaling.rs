@@ -87,8 +87,37 @@ fn fastest(model: &ModelSpec, repeats: usize) -> Result<RunResult, String> {
     best.ok_or_else(|| "no run".to_owned())
 }
 
-/// Runs the study and prints its tables.
-pub fn scaling(root: &Path, quick: bool) -> Result<(), String> {
+/// The median of `costs` (not empty).
+fn median(costs: &mut [f64]) -> f64 {
+    costs.sort_by(f64::total_cmp);
+    let n = costs.len();
+    if n % 2 == 1 {
+        costs[n / 2]
+    } else {
+        0.5 * (costs[n / 2 - 1] + costs[n / 2])
+    }
+}
+
+/// The text of runtime/src/report/costs.toml for the measured costs per
+/// step and element, s (generalized-α, Radau IIA).
+fn costs_toml(quick: bool, generalized_alpha: f64, radau5: f64) -> String {
+    format!(
+        "# Wall time per step and element, s, of each integrator of `flexbeam check\n\
+         # --accuracy`: the median over 16 to 256 elements of the Kane spin-up\n\
+         # (small-strain, order 6, cubic-axial; generalized-α at dt = 2e-3 s, Radau IIA\n\
+         # at h = 0.05 s), one step's cost being the difference of two runs over their\n\
+         # difference in steps. Written by `cargo xtask scaling --calibrate`; edit it\n\
+         # only through that command.\n\
+         measured = \"cargo xtask scaling{} --calibrate\"\n\
+         generalized_alpha = {generalized_alpha:.2e}\n\
+         radau5 = {radau5:.2e}\n",
+        if quick { " --quick" } else { "" }
+    )
+}
+
+/// Runs the study and prints its tables; with `calibrate`, writes the
+/// costs per step and element to runtime/src/report/costs.toml.
+pub fn scaling(root: &Path, quick: bool, calibrate: bool) -> Result<(), String> {
     let repeats = if quick { 1 } else { 3 };
     let meshes: &[usize] = if quick {
         &[4, 16, 64, 256]
@@ -98,6 +127,9 @@ pub fn scaling(root: &Path, quick: bool) -> Result<(), String> {
     println!(
         "scaling study of scenes/kane-spin-up.toml (small-strain, order 6, cubic-axial), the fastest of {repeats} run(s) each; a shared machine: compare within one run"
     );
+    // The median cost per step and element over 16 to 256 elements, in
+    // the order of INTEGRATORS (generalized-α, Radau IIA).
+    let mut medians = Vec::new();
     for (name, solver, t_short) in INTEGRATORS {
         println!("\n{name}: cost per element against the mesh");
         println!(
@@ -105,6 +137,7 @@ pub fn scaling(root: &Path, quick: bool) -> Result<(), String> {
             "n", "unknowns", "steps", "µs/step", "ns/step/elem", "run [ms]", "µs/run/elem"
         );
         let mut first: Option<f64> = None;
+        let mut calibrating = Vec::new();
         for &n in meshes {
             let run_to = |t_end: f64| -> Result<RunResult, String> {
                 let mut o: Vec<(&str, String)> =
@@ -118,6 +151,9 @@ pub fn scaling(root: &Path, quick: bool) -> Result<(), String> {
             let steps = long.counters.steps - short.counters.steps;
             let per_step = (long.wall_time - short.wall_time) / steps as f64;
             let per_element = per_step / n as f64;
+            if (16..=256).contains(&n) {
+                calibrating.push(per_element);
+            }
             let ratio = first.get_or_insert(per_element);
             println!(
                 "  {n:>5} {:>9} {:>7} {:>12.2} {:>14.1} {:>12.2} {:>16.2}   step/elem ×{:.2} of n = {}",
@@ -131,6 +167,20 @@ pub fn scaling(root: &Path, quick: bool) -> Result<(), String> {
                 meshes[0]
             );
         }
+        medians.push(median(&mut calibrating));
+    }
+    if calibrate {
+        let path = root.join("runtime/src/report/costs.toml");
+        let text = costs_toml(quick, medians[0], medians[1]);
+        flexbeam::report::accuracy::Costs::parse(&text)
+            .map_err(|e| format!("the measured costs: {e}"))?;
+        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        println!(
+            "\nwrote {}: generalized-alpha {:.2e} s, radau5 {:.2e} s per step and element",
+            path.display(),
+            medians[0],
+            medians[1]
+        );
     }
 
     println!(
@@ -199,4 +249,19 @@ pub fn scaling(root: &Path, quick: bool) -> Result<(), String> {
         );
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_written_costs_read_back() {
+        let text = costs_toml(true, 1.234e-6, 2.5e-5);
+        let c = flexbeam::report::accuracy::Costs::parse(&text).unwrap();
+        assert_eq!((c.generalized_alpha, c.radau5), (1.23e-6, 2.5e-5));
+        assert_eq!(c.measured, "cargo xtask scaling --quick --calibrate");
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(&mut [4.0, 1.0, 2.0, 3.0]), 2.5);
+    }
 }

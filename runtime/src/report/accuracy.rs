@@ -26,14 +26,63 @@
 //! the spin-up at 16 elements, the largest of C over the steps where the
 //! time error dominates (so the model errs on the safe side), p the
 //! integrator's order there (2 for generalized-α, the stiff order 4 for
-//! Radau IIA). The cost per step and element is the scaling study's
-//! (`cargo xtask scaling`). The advice is a starting point: the model
-//! knows one frequency, not the loads or the strain measures.
+//! Radau IIA). The cost per step and element is the scaling study's, which
+//! `cargo xtask scaling --calibrate` writes to `costs.toml` beside this
+//! file ([`COSTS`], read when the advice is made). The advice is a starting
+//! point: the model knows one frequency, not the loads or the strain
+//! measures.
 
 use crate::model::{IntegratorKind, ModelSpec};
 use crate::motion::MotionProfile;
 use flexbeam_generated::{ElementKind, Fields};
+use serde::Deserialize;
 use serde_json::json;
+use std::sync::OnceLock;
+
+/// The measured cost per step and element of each integrator, s, as
+/// `cargo xtask scaling --calibrate` wrote it (TOML: `generalized_alpha`,
+/// `radau5`, and `measured`, how).
+pub const COSTS: &str = include_str!("costs.toml");
+
+/// [`COSTS`], read.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Costs {
+    /// How and where the costs were measured.
+    pub measured: String,
+    /// Generalized-α, s per step and element.
+    pub generalized_alpha: f64,
+    /// Radau IIA, s per step and element.
+    pub radau5: f64,
+}
+
+impl Costs {
+    /// Reads a costs file, each cost a finite number > 0.
+    ///
+    /// # Errors
+    /// The TOML error, or the name of a cost that is not a number > 0.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let costs: Costs = toml::from_str(text).map_err(|e| e.to_string())?;
+        for (name, c) in [
+            ("generalized_alpha", costs.generalized_alpha),
+            ("radau5", costs.radau5),
+        ] {
+            if !(c.is_finite() && c > 0.0) {
+                return Err(format!("`{name}` = {c}: a cost must be a number > 0 (s)"));
+            }
+        }
+        Ok(costs)
+    }
+}
+
+/// The shipped [`COSTS`] (checked by a unit test, so reading cannot fail
+/// in a build whose tests pass).
+pub fn costs() -> &'static Costs {
+    static COSTS_READ: OnceLock<Costs> = OnceLock::new();
+    COSTS_READ.get_or_init(|| {
+        Costs::parse(COSTS).unwrap_or_else(|e| panic!("runtime/src/report/costs.toml: {e}"))
+    })
+}
 
 /// An integrator's calibration: order p, error constant C_I, the largest
 /// ωh it is advised at, and its cost per step and element, s.
@@ -56,24 +105,30 @@ pub struct Calibration {
 /// cubic-axial elements: relative errors 5.5e-5, 1.3e-5, 2.4e-6 at
 /// dt = 4e-3, 2e-3, 1e-3 s (docs/benchmarks.md), ω₁ = 3.80 rad/s,
 /// ω₁ t_end = 114 rad: C = e / (114 (ω₁ dt)²) = 2.1e-3, 2.0e-3, 1.5e-3.
-pub const GENERALIZED_ALPHA: Calibration = Calibration {
-    integrator: IntegratorKind::GeneralizedAlpha,
-    order: 2.0,
-    constant: 2.1e-3,
-    max_omega_h: 0.5,
-    cost_per_step_element: 1.7e-6,
-};
+/// The cost is [`Costs::generalized_alpha`].
+pub fn generalized_alpha() -> Calibration {
+    Calibration {
+        integrator: IntegratorKind::GeneralizedAlpha,
+        order: 2.0,
+        constant: 2.1e-3,
+        max_omega_h: 0.5,
+        cost_per_step_element: costs().generalized_alpha,
+    }
+}
 
 /// Radau IIA, fixed step. C_I from the spin-up at 16 cubic-axial
 /// elements: relative error 9.8e-6 at h = 0.1 s (docs/benchmarks.md),
 /// ω₁h = 0.380, (ω₁h)⁴ = 2.09e-2: C = 9.8e-6 / (114 · 2.09e-2) = 4.1e-6.
-pub const RADAU5: Calibration = Calibration {
-    integrator: IntegratorKind::Radau5,
-    order: 4.0,
-    constant: 4.1e-6,
-    max_omega_h: 0.4,
-    cost_per_step_element: 1.2e-5,
-};
+/// The cost is [`Costs::radau5`].
+pub fn radau5() -> Calibration {
+    Calibration {
+        integrator: IntegratorKind::Radau5,
+        order: 4.0,
+        constant: 4.1e-6,
+        max_omega_h: 0.4,
+        cost_per_step_element: costs().radau5,
+    }
+}
 
 /// C_m of the cubic-axial element's mesh error `C_m (ω t_end) (β h_e)^q`:
 /// relative errors 7.3e-4, 1.7e-5, 3.7e-7 at 4, 8, 16 elements on the
@@ -308,7 +363,7 @@ pub fn advise(model: &ModelSpec, accuracy: f64) -> Result<Advice, AccuracyError>
         reasoning.push(PLAIN_NOTE.to_owned());
     }
     let total: usize = elements.iter().sum();
-    let options: Vec<(Calibration, f64, f64, f64)> = [GENERALIZED_ALPHA, RADAU5]
+    let options: Vec<(Calibration, f64, f64, f64)> = [generalized_alpha(), radau5()]
         .into_iter()
         .map(|c| {
             let h = step_for(&c, omega, t_end, budget);
@@ -319,7 +374,7 @@ pub fn advise(model: &ModelSpec, accuracy: f64) -> Result<Advice, AccuracyError>
         .collect();
     for (c, h, e, wall) in &options {
         reasoning.push(format!(
-            "{}: order p = {}, C_I = {:.1e} (measured on the spin-up): dt = {h:e} s (ωh = {:.3}{}) predicts a time error C_I (ω t_end)(ωh)^p = {e:.2e}; {:.0} steps × {total} elements × {:.1} µs = {wall:.3} s",
+            "{}: order p = {}, C_I = {:.1e} (measured on the spin-up): dt = {h:e} s (ωh = {:.3}{}) predicts a time error C_I (ω t_end)(ωh)^p = {e:.2e}; {:.0} steps × {total} elements × {:.1} µs (costs.toml) = {wall:.3} s",
             c.integrator.name(),
             c.order,
             c.constant,
@@ -367,6 +422,16 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_shipped_costs_read_and_bad_ones_are_refused_by_name() {
+        let c = Costs::parse(COSTS).unwrap();
+        assert!(c.radau5 > c.generalized_alpha, "{c:?}");
+        let bad = "measured = \"x\"\ngeneralized_alpha = 0.0\nradau5 = 1e-5\n";
+        let e = Costs::parse(bad).unwrap_err();
+        assert!(e.starts_with("`generalized_alpha` = 0"), "{e}");
+        assert!(Costs::parse("generalized_alpha = 1e-6\nradau5 = 1e-5\n").is_err());
+    }
+
+    #[test]
     fn steps_round_down_to_plain_numbers() {
         assert_eq!(round_step(0.37), 0.25);
         assert_eq!(round_step(0.1), 0.1);
@@ -377,7 +442,7 @@ mod tests {
 
     #[test]
     fn the_step_meets_the_time_budget_and_halving_the_budget_shrinks_it_by_its_order() {
-        for c in [GENERALIZED_ALPHA, RADAU5] {
+        for c in [generalized_alpha(), radau5()] {
             let h = step_for(&c, 4.0, 30.0, 1e-6);
             assert!(time_error(&c, 4.0, 30.0, h) <= 1e-6);
             // Unrounded, the step goes as the budget to the 1/p.
