@@ -1499,6 +1499,8 @@ fn a_run_warning_reaches_stderr_while_the_run_goes_on() {
             "scenes/kane-spin-up.toml",
             "--quiet",
             "--set",
+            "solver.integrator=generalized-alpha",
+            "--set",
             "solver.dt=0.1",
             "--set",
             "output.every=0.1",
