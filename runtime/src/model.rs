@@ -201,12 +201,18 @@ pub enum IntegratorKind {
     /// simplified Newton on exact tangents, error control and its
     /// collocation polynomial as dense output (`radau5`).
     Radau5,
+    /// The energy-conserving midpoint scheme (the strain forces averaged
+    /// along the step, Gonzalez 1996) with Newton on exact tangents, fixed
+    /// steps (`energy-conserving`): an undamped, unforced beam keeps its
+    /// energy at any step size.
+    EnergyConserving,
 }
 
 kebab_names!(IntegratorKind, "an integrator", {
     GeneralizedAlpha => "generalized-alpha",
     RungeKutta45 => "rk45",
     Radau5 => "radau5",
+    EnergyConserving => "energy-conserving",
 });
 
 /// When generalized-α forms and factors its iteration matrix. Default:
@@ -598,7 +604,7 @@ mod tests {
                 .parse::<IntegratorKind>()
                 .unwrap_err()
                 .to_string(),
-            "\"GeneralizedAlpha\" is not an integrator; it must be \"generalized-alpha\", \"rk45\" or \"radau5\""
+            "\"GeneralizedAlpha\" is not an integrator; it must be \"generalized-alpha\", \"rk45\", \"radau5\" or \"energy-conserving\""
         );
         assert_eq!(quoted_choices(&["a", "b", "c"]), "\"a\", \"b\" or \"c\"");
     }

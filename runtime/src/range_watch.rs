@@ -101,8 +101,9 @@ pub fn deflection_range(kinematics: Kinematics, order: u8) -> Option<DeflectionR
 pub const UNBOUNDED_FRACTION: f64 = 1.0;
 
 /// The fewest fixed steps per period of the lowest bending mode or of the
-/// excitation an integrator is taken to resolve it with: generalized-α 20
-/// (its relative period error is about (ωh)²/12, 0.8 % at 20 steps), Radau
+/// excitation an integrator is taken to resolve it with: generalized-α and
+/// the energy-conserving midpoint scheme 20 (their relative period error is
+/// about (ωh)²/12, 0.8 % at 20 steps), Radau
 /// IIA 8 (order 5: a period error below 1e-4); `None` for adaptive steps,
 /// which follow the error estimate.
 pub fn min_steps_per_period(spec: &ModelSpec) -> Option<f64> {
@@ -110,7 +111,7 @@ pub fn min_steps_per_period(spec: &ModelSpec) -> Option<f64> {
         return None;
     }
     match spec.solver.integrator {
-        IntegratorKind::GeneralizedAlpha => Some(20.0),
+        IntegratorKind::GeneralizedAlpha | IntegratorKind::EnergyConserving => Some(20.0),
         IntegratorKind::Radau5 => Some(8.0),
         IntegratorKind::RungeKutta45 => None,
     }

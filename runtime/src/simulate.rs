@@ -738,9 +738,21 @@ fn remedy(failure: &StepFailure, solver: &SolverSpec, model: ModelHints) -> Opti
                     )
                 )
             } else if fatal {
+                // The trapezoidal rule's energy can grow on a nonlinear beam
+                // (Simo & Tarnow 1992), which no Newton step cures.
+                let energy = if solver.integrator == IntegratorKind::GeneralizedAlpha
+                    && solver.rho_inf == 1.0
+                    && model.order > 2
+                {
+                    "; at solver.rho_inf = 1 the energy of a nonlinear beam can grow \
+                     step by step (the trapezoidal rule's instability): try \
+                     solver.rho_inf = 0.9 or solver.integrator = \"energy-conserving\""
+                } else {
+                    ""
+                };
                 format!(
                     "try a smaller step (solver.dt = {:e}) or adaptive stepping \
-                     (solver.adaptive = true){}",
+                     (solver.adaptive = true){energy}{}",
                     solver.dt / 4.0,
                     order_hint.map_or_else(String::new, |h| format!("; {h}"))
                 )
@@ -998,5 +1010,19 @@ mod tests {
         assert!(text.contains("more elements (now 10)"), "{text}");
         let text = remedy(&failure, &solver, ModelHints { order: 3, ..hints }).unwrap();
         assert!(text.contains("try model.order = 4"), "{text}");
+        assert!(!text.contains("energy-conserving"), "{text}");
+        // At ρ∞ = 1 a nonlinear model is pointed to the dissipative and the
+        // energy-conserving schemes as well; a linear one is not.
+        let mut trapezoidal = solver;
+        trapezoidal.rho_inf = 1.0;
+        let text = remedy(&failure, &trapezoidal, hints).unwrap();
+        assert!(
+            text.contains("solver.dt = 5e-4")
+                && text.contains("solver.rho_inf = 0.9")
+                && text.contains("solver.integrator = \"energy-conserving\""),
+            "{text}"
+        );
+        let text = remedy(&failure, &trapezoidal, ModelHints { order: 2, ..hints }).unwrap();
+        assert!(!text.contains("energy-conserving"), "{text}");
     }
 }

@@ -6,7 +6,8 @@
 //! reused iteration matrix and full Newton), on a linear model whose
 //! matrices vary (factored every step) and on one whose matrices are
 //! constant (factored once), on a hub and on a deploying arm; Radau IIA at
-//! fixed and adaptive steps.
+//! fixed and adaptive steps; the energy-conserving midpoint scheme on the
+//! same nonlinear (both Newton policies), linear, hub and deploying cases.
 //!
 //! The allocator counts every thread's allocations, so this binary holds a
 //! single test: nothing else runs while it counts.
@@ -141,6 +142,56 @@ fn steps_allocate_nothing_after_warm_up() {
             load_scene(
                 "telescopic-arm-deploy.toml",
                 &[("model.order", "4"), ("solver.t_end", "30.0")],
+            ),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "energy-conserving, order 4, full Newton",
+            spin_up(&[
+                ("model.order", "4"),
+                ("solver.integrator", "energy-conserving"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "energy-conserving, order 4, reused iteration matrix",
+            spin_up(&[
+                ("model.order", "4"),
+                ("solver.integrator", "energy-conserving"),
+                ("solver.jacobian", "reuse"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "energy-conserving, linear, constant spin",
+            spin_up(&[
+                ("model.order", "2"),
+                ("motion.omega_z", "1.0"),
+                ("solver.integrator", "energy-conserving"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO2>,
+        ),
+        (
+            "energy-conserving, hub",
+            load_scene(
+                "robot-arm.toml",
+                &[
+                    ("model.kinematics", "small-strain"),
+                    ("model.order", "4"),
+                    ("solver.integrator", "energy-conserving"),
+                ],
+            ),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "energy-conserving, deploying arm",
+            load_scene(
+                "telescopic-arm-deploy.toml",
+                &[
+                    ("model.order", "4"),
+                    ("solver.t_end", "30.0"),
+                    ("solver.integrator", "energy-conserving"),
+                ],
             ),
             allocations_of::<XyCubicAxialSmallStrainO4>,
         ),

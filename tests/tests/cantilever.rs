@@ -9,7 +9,7 @@
 //! - bending: `ω_n = (β_n L)² √(EI/(ρA L⁴))`, β₁L = 1.875104, β₂L = 4.694091;
 //! - axial: `ω_n = (2n−1)(π/2) √(EA/ρA) / L`.
 
-use flexbeam::model::{InitialState, ModelSpec};
+use flexbeam::model::{InitialState, IntegratorKind, JacobianPolicy, ModelSpec, SolverSpec};
 use flexbeam::simulate::{Outcome, Record, Simulation};
 use flexbeam::solve::banded::BandedMatrix;
 use flexbeam::system::Assembly;
@@ -696,13 +696,44 @@ fn try_energy_history_every<K: BeamElement>(
     steps_per_period: f64,
     every: f64,
 ) -> Result<(Vec<f64>, flexbeam::solve::Counters), Outcome> {
+    let solver = |s: &mut SolverSpec| s.rho_inf = rho_inf;
+    try_energy_history_with::<K>(elements, q0, periods, steps_per_period, every, &solver)
+}
+
+/// [`try_energy_history_every`] with the solver settings made by
+/// `configure` (from the defaults; the step, end time and Newton tolerance
+/// are set after it).
+fn try_energy_history_with<K: BeamElement>(
+    elements: usize,
+    q0: &[f64],
+    periods: f64,
+    steps_per_period: f64,
+    every: f64,
+    configure: &dyn Fn(&mut SolverSpec),
+) -> Result<(Vec<f64>, flexbeam::solve::Counters), Outcome> {
+    match energy_run::<K>(elements, q0, periods, steps_per_period, every, configure) {
+        (Outcome::Completed, dev, counters) => Ok((dev, counters)),
+        (outcome, _, _) => Err(outcome),
+    }
+}
+
+/// The run of [`try_energy_history_with`], whatever its outcome, with the
+/// energy deviation of every record it made.
+fn energy_run<K: BeamElement>(
+    elements: usize,
+    q0: &[f64],
+    periods: f64,
+    steps_per_period: f64,
+    every: f64,
+    configure: &dyn Fn(&mut SolverSpec),
+) -> (Outcome, Vec<f64>, flexbeam::solve::Counters) {
     let mut spec = model::<K>(elements);
     spec.tip_mass = 1.0;
     let mats = matrices::<K>(&spec);
     let (lambda, _) = mats.lowest(|s| !is_axial(s), &[]);
     let period = 2.0 * std::f64::consts::PI / lambda.sqrt();
     let h = period / steps_per_period;
-    spec.solver.rho_inf = rho_inf;
+    configure(&mut spec.solver);
     spec.solver.dt = h;
     spec.solver.t_end = periods * period;
     // An exact multiple of the step, so no step is cut short by an output time.
@@ -711,19 +742,17 @@ fn try_energy_history_every<K: BeamElement>(
     let mut sim = Simulation::<K>::new(&spec).unwrap();
     sim.set_state(q0, &vec![0.0; q0.len()]).unwrap();
     let (outcome, rows) = run_records(&mut sim, spec.output.every);
-    if outcome != Outcome::Completed {
-        return Err(outcome);
-    }
     let energy: Vec<f64> = rows
         .iter()
         .map(|r| r.kinetic_energy + r.strain_energy)
         .collect();
     let e0 = energy[0];
     assert!(e0 > 0.0);
-    Ok((
+    (
+        outcome,
         energy.iter().map(|e| e / e0 - 1.0).collect(),
         sim.counters(),
-    ))
+    )
 }
 
 /// [`try_energy_history`] at T₁/20, which must complete.
@@ -870,28 +899,86 @@ fn energy_at_order_four_large_amplitude_over_ten_thousand_periods() {
 }
 
 /// Released from the static shape at 0.123 L with steps of T₁/20 (0.096 s),
-/// ρ∞ = 1. From the predictor q̈₁ = q̈₀ (the lateral unknowns move, the
-/// axial ones do not, although the foreshortening must change with the
-/// deflection, and EA is 2e5 × EI/L² here) the exact-tangent Newton
-/// iteration oscillates on some steps (residual norms 6.4e5, 8.4e3, 1.8e5,
-/// 2.6e3, 3.5e4 N after 1..5 corrections on the first). The backtracking on
-/// the residual norm in `GeneralizedAlpha::step` carried the run to
-/// t = 8.7 s; the stepper's retry of a failed fixed step in 2, 4, … 64
-/// substeps now carries it to t = 17.1 s (40 steps retried), where even 64
-/// substeps fail. The limit left is not Newton's but the scheme's: at
-/// ρ∞ = 1 and T₁/20 the energy of this nonlinear beam grows, by 9 % within
-/// the first 4.4 periods (no step retried yet) and to 160 × E₀ by 17 s (the
-/// trapezoidal rule's energy instability in nonlinear elastodynamics, Simo
-/// & Tarnow, ZAMP 43 (1992) 757-792), so no smaller Newton step can save
-/// it. Measured with the same retries: T₁/40 at ρ∞ = 1 stops at 24 s,
-/// T₁/80 at ρ∞ = 1 runs the 100 periods (max |ΔE/E₀| 6.7e-5), T₁/40 at
-/// ρ∞ = 0.9 too (3.6e-3). A second of run time.
+/// ρ∞ = 1, generalized-α fails. From the predictor q̈₁ = q̈₀ (the lateral
+/// unknowns move, the axial ones do not, although the foreshortening must
+/// change with the deflection, and EA is 2e5 × EI/L² here) the
+/// exact-tangent Newton iteration oscillates on some steps (residual norms
+/// 6.4e5, 8.4e3, 1.8e5, 2.6e3, 3.5e4 N after 1..5 corrections on the
+/// first). The backtracking on the residual norm in
+/// `GeneralizedAlpha::step` carried the run to t = 8.7 s; the stepper's
+/// retry of a failed fixed step in 2, 4, … 64 substeps carries it to
+/// t = 17.1 s (40 steps retried), where even 64 substeps fail. The limit
+/// left is not Newton's but the scheme's: at ρ∞ = 1 and T₁/20 the energy of
+/// this nonlinear beam grows, by 9 % within the first 4.4 periods (no step
+/// retried yet) and to 160 × E₀ by 17 s (the trapezoidal rule's energy
+/// instability in nonlinear elastodynamics, Simo & Tarnow, ZAMP 43 (1992)
+/// 757-792), so no smaller Newton step can save it. Measured with the same
+/// retries: T₁/40 at ρ∞ = 1 stops at 24 s, T₁/80 at ρ∞ = 1 runs the 100
+/// periods (max |ΔE/E₀| 6.7e-5), T₁/40 at ρ∞ = 0.9 too (3.6e-3).
+///
+/// Asserted: the run stops before the 100 periods, its energy has grown by
+/// more than 5 % before it stops, and the failure names the remedies (a
+/// smaller step, `solver.rho_inf = 0.9`, the energy-conserving integrator,
+/// which completes the run:
+/// `large_amplitude_release_at_twenty_steps_per_period`). A second of run
+/// time.
 #[test]
-#[ignore = "documents the energy instability of ρ∞ = 1 at T₁/20 on a large amplitude (see the comment)"]
+fn large_amplitude_release_under_the_trapezoidal_rule_fails_naming_the_remedies() {
+    let q0 = large_shape();
+    let trapezoidal = |s: &mut SolverSpec| s.rho_inf = 1.0;
+    let (outcome, dev, counters) =
+        energy_run::<XyCubicAxialSecondOrderO4>(4, &q0, 100.0, 20.0, 1.0, &trapezoidal);
+    let largest = dev.iter().fold(f64::MIN, |m, d| m.max(*d));
+    eprintln!(
+        "ρ∞ = 1, T₁/20: {outcome:?}; largest ΔE/E₀ {largest:.3e} over {} records ({counters:?})",
+        dev.len()
+    );
+    let Outcome::Failed { time, reason } = outcome else {
+        panic!("the trapezoidal rule completed the release: {outcome:?}");
+    };
+    assert!(time < 100.0 * 1.91, "{time}");
+    assert!(largest > 0.05, "{largest}");
+    for remedy in [
+        "solver.dt = ",
+        "solver.rho_inf = 0.9",
+        "solver.integrator = \"energy-conserving\"",
+    ] {
+        assert!(reason.contains(remedy), "{remedy} not in: {reason}");
+    }
+}
+
+/// The same release (tip 0.123 L, T₁/20, 100 periods, 1 kg tip mass, no
+/// damping, no load) with the energy-conserving midpoint scheme
+/// (`solver.integrator = "energy-conserving"`): the strain forces averaged
+/// along each step by the three-point Gauss rule, which is exact for the
+/// order-4 energy (a polynomial of degree 4 in q), conserve kinetic plus
+/// strain energy exactly up to the Newton tolerance (Gonzalez 1996, J.
+/// Nonlinear Sci. 6, 449-467; Simo & Tarnow 1992). Asserted: the 2000
+/// steps complete, and |ΔE/E₀| at every step stays below 1e-9 (Newton
+/// tolerance 1e-12 on the weighted correction; measured MEASURED_FULL with full Newton,
+/// MEASURED_REUSE with the reused iteration matrix), where the trapezoidal rule grows by
+/// 9 % in 4.4 periods. Under a second of run time.
+#[test]
 fn large_amplitude_release_at_twenty_steps_per_period() {
     let q0 = large_shape();
-    let result = try_energy_history::<XyCubicAxialSecondOrderO4>(4, &q0, 1.0, 100.0, 20.0);
-    assert!(result.is_ok(), "{:?}", result.err());
+    for policy in [JacobianPolicy::EveryIteration, JacobianPolicy::Reuse] {
+        let midpoint = |s: &mut SolverSpec| {
+            s.integrator = IntegratorKind::EnergyConserving;
+            s.jacobian = policy;
+        };
+        let (dev, counters) =
+            try_energy_history_with::<XyCubicAxialSecondOrderO4>(4, &q0, 100.0, 20.0, 1.0, &midpoint)
+                .unwrap_or_else(|outcome| panic!("{policy:?}: {outcome:?}"));
+        let worst = max_abs(&dev);
+        eprintln!(
+            "energy-conserving, {policy:?}, T₁/20, 100 periods: max |ΔE/E₀| {worst:.3e} over {} records ({counters:?})\n  {}",
+            dev.len(),
+            sampled(&dev)
+        );
+        assert_eq!(counters.steps, 2000);
+        assert_eq!(dev.len(), 2001);
+        assert!(worst < 1e-9, "{policy:?}: {worst:e}");
+    }
 }
 
 /// The failing steps of the release at T₁/20 with ρ∞ = 0.9 are retried in
@@ -1011,4 +1098,125 @@ fn energy_decreases_with_numerical_dissipation() {
         e[2][1],
     );
     assert!(worst < 1e-10);
+}
+
+// ---------------------------------------------------------------------------
+// 4. The energy-conserving midpoint scheme
+// ---------------------------------------------------------------------------
+
+/// The phase advance θ per sample of the samples `x` of one undamped mode,
+/// `x_n = A cos(nθ + φ)`, for which `x_{n+1} + x_{n−1} = 2 cos θ · x_n`
+/// holds exactly: cos θ by least squares over the samples.
+fn phase_per_sample(x: &[f64]) -> f64 {
+    let (mut num, mut den) = (0.0, 0.0);
+    for n in 1..x.len() - 1 {
+        num += x[n] * (x[n + 1] + x[n - 1]);
+        den += 2.0 * x[n] * x[n];
+    }
+    (num / den).acos()
+}
+
+/// The linear cantilever (XyPlainSecondOrderO2, 16 elements, no tip mass)
+/// released in its first discrete bending mode (1 cm at the tip), one
+/// period with the energy-conserving integrator at T₁/20, /40, /80, /160,
+/// every step recorded. For a linear model the scheme is the trapezoidal
+/// rule: the mode turns by exactly θ = 2·atan(ωh/2) per step (Hughes, "The
+/// Finite Element Method", section 9.3), asserted to 1e-9. The period of
+/// the samples, 2πh/θ, against the Euler-Bernoulli period 2π/ω₁,
+/// ω₁ = 1.875104² √(EI/(ρA L⁴)) (VALIDATION.md), converges at second order:
+/// its relative error is (ω₁h)²/12 to leading order (the 16 elements' own
+/// error is 7e-8), asserted within 2 % of it (the next term is −0.6 % at
+/// T₁/20), and halving the step divides it by 4 (asserted within [3.9, 4.1];
+/// 3.98 between T₁/20 and T₁/40, closer to 4 below).
+#[test]
+fn energy_conserving_first_period_converges_at_second_order() {
+    type K = XyPlainSecondOrderO2;
+    let elements = 16;
+    let mats = matrices::<K>(&model::<K>(elements));
+    let (lambda, mut shape) = mats.lowest(|s| !is_axial(s), &[]);
+    let omega = lambda.sqrt();
+    let analytic = bending_omega(0);
+    let scale = 0.01 / shape[mats.tip[1]];
+    shape.iter_mut().for_each(|x| *x *= scale);
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let mut errors = Vec::new();
+    for steps in [20.0, 40.0, 80.0, 160.0] {
+        let h = period / steps;
+        let mut spec = model::<K>(elements);
+        spec.solver.integrator = IntegratorKind::EnergyConserving;
+        spec.solver.dt = h;
+        spec.solver.t_end = steps * h;
+        spec.output.every = h;
+        let rows = free_run::<K>(&spec, &shape);
+        assert_eq!(rows.len(), steps as usize + 1);
+        let tip: Vec<f64> = rows.iter().map(|r| r.tip[lateral::<K>()]).collect();
+        let theta = phase_per_sample(&tip);
+        let trapezoidal = 2.0 * (omega * h / 2.0).atan();
+        // (2πh/θ) / (2π/ω₁) − 1.
+        let error = h * analytic / theta - 1.0;
+        let leading = (analytic * h).powi(2) / 12.0;
+        eprintln!(
+            "energy-conserving, T₁/{steps}: θ/θ_trapezoidal − 1 = {:+.3e}, period/period_EB − 1 = {error:.6e}, (ω₁h)²/12 = {leading:.6e}",
+            theta / trapezoidal - 1.0
+        );
+        assert!(relative(theta, trapezoidal) < 1e-9, "{theta} {trapezoidal}");
+        assert!(relative(error, leading) < 0.02, "{error:e} vs {leading:e}");
+        errors.push(error);
+    }
+    for pair in errors.windows(2) {
+        let ratio = pair[0] / pair[1];
+        eprintln!("ratio for half the step: {ratio:.4}");
+        assert!((3.9..=4.1).contains(&ratio), "{errors:?}");
+    }
+}
+
+/// The state reached by `spec` from `(q, q̇)` at its t_end.
+fn end_state<K: BeamElement>(spec: &ModelSpec, q: &[f64], q_dot: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut sim = Simulation::<K>::new(spec).unwrap();
+    sim.set_state(q, q_dot).unwrap();
+    let (outcome, _) = run_records(&mut sim, spec.solver.t_end);
+    assert_eq!(outcome, Outcome::Completed);
+    (sim.state().q.clone(), sim.state().q_dot.clone())
+}
+
+/// The energy-conserving midpoint scheme is symmetric: its step from
+/// `(q₁, −v₁)` is `(q₀, −v₀)` (the averaged strain force of the segment is
+/// the same both ways; McLachlan, Quispel & Robidoux 1999, Phil. Trans. R.
+/// Soc. A 357, section 3). Released at 0.123 L (order 4, 4 elements, 1 kg
+/// tip mass) for 2 periods at T₁/20, then run again from the end state with
+/// the velocities reversed: the beam returns to its initial shape at rest,
+/// to the Newton tolerance (1e-12 on the weighted correction) times the
+/// growth of the errors over the 80 steps; measured MEASURED_BACK of the largest unknown
+/// for q and MEASURED_BACK_V of the largest rate for q̇, asserted below 1e-8. Generalized-α
+/// at ρ∞ = 0.9, dissipative and so not symmetric, misses by more than 1e-3
+/// (measured MEASURED_ALPHA).
+#[test]
+fn energy_conserving_steps_are_time_reversible() {
+    type K = XyCubicAxialSecondOrderO4;
+    let q0 = large_shape();
+    let mut spec = model::<K>(4);
+    spec.tip_mass = 1.0;
+    let mats = matrices::<K>(&spec);
+    let (lambda, _) = mats.lowest(|s| !is_axial(s), &[]);
+    let h = 2.0 * std::f64::consts::PI / lambda.sqrt() / 20.0;
+    spec.solver.dt = h;
+    spec.solver.t_end = 40.0 * h;
+    spec.solver.newton_tolerance = 1e-12;
+    let round_trip = |spec: &ModelSpec| {
+        let (q1, v1) = end_state::<K>(spec, &q0, &vec![0.0; q0.len()]);
+        let back: Vec<f64> = v1.iter().map(|v| -v).collect();
+        let (q2, v2) = end_state::<K>(spec, &q1, &back);
+        let dq: Vec<f64> = q2.iter().zip(&q0).map(|(a, b)| a - b).collect();
+        (max_abs(&dq) / max_abs(&q0), max_abs(&v2) / max_abs(&v1))
+    };
+    spec.solver.integrator = IntegratorKind::EnergyConserving;
+    let (dq, dv) = round_trip(&spec);
+    spec.solver.integrator = IntegratorKind::GeneralizedAlpha;
+    spec.solver.rho_inf = 0.9;
+    let (dq_alpha, dv_alpha) = round_trip(&spec);
+    eprintln!(
+        "forward and back, 2 × 40 steps: energy-conserving |Δq|/|q₀| {dq:.3e}, |q̇|/|q̇₁| {dv:.3e}; generalized-α ρ∞ = 0.9 {dq_alpha:.3e}, {dv_alpha:.3e}"
+    );
+    assert!(dq < 1e-8 && dv < 1e-8, "{dq:e} {dv:e}");
+    assert!(dq_alpha > 1e-3, "{dq_alpha:e}");
 }

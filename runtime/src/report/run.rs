@@ -57,7 +57,11 @@ pub fn plan(model: &ModelSpec) -> serde_json::Value {
             .as_ref()
             .is_none_or(|r| r.angles.iter().all(|p| p.is_constant()));
     let elements: usize = model.segments.iter().map(|s| s.elements).sum();
-    let generalized_alpha = model.solver.integrator == IntegratorKind::GeneralizedAlpha;
+    // The energy-conserving scheme forms its iteration matrix as generalized-α does.
+    let generalized_alpha = matches!(
+        model.solver.integrator,
+        IntegratorKind::GeneralizedAlpha | IntegratorKind::EnergyConserving
+    );
     json!({
         "fields": model.fields.to_string(),
         "kinematics": model.kinematics.to_string(),

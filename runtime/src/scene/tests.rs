@@ -1638,3 +1638,34 @@ fn radau5_is_an_integrator_with_its_own_newton_default() {
     let m = with_overrides(MINIMAL, &[]).unwrap();
     assert_eq!(m.solver.newton_tolerance, 1e-10);
 }
+
+/// `energy-conserving` is a name of `solver.integrator` (a near miss gets
+/// it suggested), steps with the fixed dt, and refuses `adaptive = true`
+/// naming the key, the value and what is allowed.
+#[test]
+fn energy_conserving_is_a_fixed_step_integrator() {
+    let m = with_overrides(MINIMAL, &[("solver.integrator", "energy-conserving")]).unwrap();
+    assert_eq!(m.solver.integrator, IntegratorKind::EnergyConserving);
+    assert!(!m.solver.adaptive);
+    assert_eq!(m.solver.newton_tolerance, 1e-10);
+    let refused = with_overrides(
+        MINIMAL,
+        &[
+            ("solver.integrator", "energy-conserving"),
+            ("solver.adaptive", "true"),
+        ],
+    )
+    .unwrap_err()
+    .to_string();
+    assert_contains(
+        &refused,
+        &["`solver.adaptive`", "true", "false or absent", "fixed solver.dt"],
+    );
+    let typo = with_overrides(MINIMAL, &[("solver.integrator", "energy-conserve")])
+        .unwrap_err()
+        .to_string();
+    assert_contains(
+        &typo,
+        &["`solver.integrator`", "(did you mean \"energy-conserving\"?)"],
+    );
+}

@@ -196,7 +196,7 @@ impl Scene {
         if model.solver.integrator == IntegratorKind::RungeKutta45 {
             return Err(self.invalid(
                 "solver.integrator",
-                "\"generalized-alpha\" or \"radau5\" with a hub: the hub's mass coupling depends on the state, which the explicit integrator's constant mass matrix does not allow",
+                "\"generalized-alpha\", \"radau5\" or \"energy-conserving\" with a hub: the hub's mass coupling depends on the state, which the explicit integrator's constant mass matrix does not allow",
             ));
         }
         if let Some(k) = model.loads.iter().position(|l| l.follower) {
@@ -560,6 +560,14 @@ impl Scene {
                 ));
             }
             (IntegratorKind::RungeKutta45, _) => true,
+            (IntegratorKind::EnergyConserving, Some(true)) => {
+                return Err(self.invalid(
+                    "solver.adaptive",
+                    "false or absent with integrator = \"energy-conserving\", which steps with \
+                     the fixed solver.dt (it has no error estimate)",
+                ));
+            }
+            (IntegratorKind::EnergyConserving, _) => false,
             (IntegratorKind::GeneralizedAlpha | IntegratorKind::Radau5, adaptive) => {
                 adaptive.unwrap_or(defaults.adaptive)
             }

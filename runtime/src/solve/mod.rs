@@ -5,8 +5,9 @@
 //! - [`banded`]: banded LU and LDLᵀ, cost linear in the number of elements;
 //! - [`newton`]: Newton iterations on the exact generated tangents, shared by
 //!   the implicit steps and the static equilibrium;
-//! - [`generalized_alpha`], [`dormand_prince`], [`radau`]: one step of each
-//!   integrator ([`complex_banded`]: the complex stage matrix of Radau IIA);
+//! - [`generalized_alpha`], [`dormand_prince`], [`radau`],
+//!   [`energy_conserving`]: one step of each integrator ([`complex_banded`]:
+//!   the complex stage matrix of Radau IIA);
 //! - [`statics`]: consistent initial accelerations and static equilibrium
 //!   with load stepping;
 //! - [`stepper`]: step-size control, uniform fixed steps, dense output,
@@ -19,6 +20,7 @@
 pub mod banded;
 pub mod complex_banded;
 pub mod dormand_prince;
+pub mod energy_conserving;
 pub mod generalized_alpha;
 pub mod newton;
 pub mod radau;
@@ -27,6 +29,7 @@ pub mod stepper;
 
 pub use banded::{BandedMatrix, FactorError};
 pub use dormand_prince::DormandPrince;
+pub use energy_conserving::EnergyConserving;
 pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha};
 pub use newton::{Newton, NewtonProblem, NewtonSettings, weighted_norm};
 pub use radau::{Radau5, RadauTolerances};

@@ -21,6 +21,7 @@
 //! [`Stepper::step`].
 
 use super::dormand_prince::DormandPrince;
+use super::energy_conserving::EnergyConserving;
 use super::generalized_alpha::GeneralizedAlpha;
 use super::newton::NewtonSettings;
 use super::radau::{ADAPTIVE_ITERATIONS, Radau5, RadauTolerances};
@@ -146,6 +147,7 @@ enum Method {
     Implicit(GeneralizedAlpha),
     Explicit(DormandPrince),
     Radau(Box<Radau5>),
+    EnergyConserving(EnergyConserving),
 }
 
 /// A beam, its integrator and its state, advanced one step at a time.
@@ -180,7 +182,8 @@ pub struct Stepper<K: BeamElement> {
 impl<K: BeamElement> Stepper<K> {
     /// Sets up a model at t = 0 (the initial state is not yet computed: call
     /// [`initialize`](Self::initialize) or [`set_state`](Self::set_state)).
-    /// The stop time is the model's t_end.
+    /// The stop time is the model's t_end. The energy-conserving integrator
+    /// steps with a fixed dt (`solver.adaptive` is taken as false).
     ///
     /// # Errors
     /// If the reference motion cannot be built.
@@ -189,6 +192,11 @@ impl<K: BeamElement> Stepper<K> {
         let parts = system.new_parts();
         system.set_time(0.0);
         let scale = system.total_length().max(1e-3);
+        let mut solver = spec.solver;
+        if solver.integrator == IntegratorKind::EnergyConserving {
+            // No error estimate: fixed steps (a scene refuses adaptive = true).
+            solver.adaptive = false;
+        }
         let newton = NewtonSettings {
             tolerance: spec.solver.newton_tolerance,
             scale,
@@ -216,6 +224,11 @@ impl<K: BeamElement> Stepper<K> {
                     spec.solver.max_iterations
                 },
             ))),
+            IntegratorKind::EnergyConserving => Method::EnergyConserving(EnergyConserving::new(
+                &system,
+                newton,
+                spec.solver.jacobian,
+            )),
         };
         let n = system.unknowns();
         let mut state = State::rest(n, 0.0);
@@ -226,7 +239,7 @@ impl<K: BeamElement> Stepper<K> {
         Ok(Stepper {
             system,
             parts,
-            solver: spec.solver,
+            solver,
             newton,
             method,
             previous: state.clone(),
@@ -327,6 +340,7 @@ impl<K: BeamElement> Stepper<K> {
         match &mut self.method {
             Method::Radau(radau) => radau.restart(),
             Method::Implicit(alpha) => alpha.restart(),
+            Method::EnergyConserving(midpoint) => midpoint.restart(),
             Method::Explicit(_) => {}
         }
         self.previous.clone_from(&self.state);
@@ -402,7 +416,7 @@ impl<K: BeamElement> Stepper<K> {
     }
 
     /// Tries one step of `h` into the candidate. Returns the error estimate
-    /// (0 for fixed generalized-α steps).
+    /// (0 for fixed generalized-α steps and energy-conserving ones).
     fn attempt(&mut self, h: f64) -> Result<f64, StepError> {
         let tol = self.solver.tolerance;
         match &mut self.method {
@@ -439,6 +453,17 @@ impl<K: BeamElement> Stepper<K> {
                     0.0
                 })
             }
+            Method::EnergyConserving(midpoint) => {
+                midpoint.step(
+                    &mut self.system,
+                    &mut self.parts,
+                    &self.state,
+                    h,
+                    &mut self.candidate,
+                    &mut self.counters,
+                )?;
+                Ok(0.0)
+            }
         }
     }
 
@@ -453,7 +478,7 @@ impl<K: BeamElement> Stepper<K> {
         let order = match self.method {
             Method::Explicit(_) => 5.0,
             Method::Radau(_) => 4.0,
-            Method::Implicit(_) => 3.0,
+            Method::Implicit(_) | Method::EnergyConserving(_) => 3.0,
         };
         let eps = self.time_epsilon();
         let target = self.stop_time;
