@@ -954,10 +954,16 @@ fn large_amplitude_release_under_the_trapezoidal_rule_fails_naming_the_remedies(
 /// order-4 energy (a polynomial of degree 4 in q), conserve kinetic plus
 /// strain energy exactly up to the Newton tolerance (Gonzalez 1996, J.
 /// Nonlinear Sci. 6, 449-467; Simo & Tarnow 1992). Asserted: the 2000
-/// steps complete, and |ΔE/E₀| at every step stays below 1e-9 (Newton
-/// tolerance 1e-12 on the weighted correction; measured MEASURED_FULL with full Newton,
-/// MEASURED_REUSE with the reused iteration matrix), where the trapezoidal rule grows by
-/// 9 % in 4.4 periods. Under a second of run time.
+/// steps complete, and |ΔE/E₀| at every step stays below 1e-11 (Newton
+/// tolerance 1e-12 on the weighted correction; measured 1.0e-12 with full
+/// Newton and with the reused iteration matrix), where the trapezoidal rule
+/// grows by 9 % in 4.4 periods and generalized-α at T₁/320 keeps 4e-6.
+/// Newton from the constant-acceleration predictor meets the same
+/// axial-lateral coupling as generalized-α's: some steps fail whole and
+/// complete in substeps (measured 439 of the 2000, in 2 substeps but a
+/// few), which the energy of every step, the substeps' included, keeps
+/// too; asserted that some are, so the retry path is exercised. A few
+/// seconds of run time.
 #[test]
 fn large_amplitude_release_at_twenty_steps_per_period() {
     let q0 = large_shape();
@@ -977,7 +983,8 @@ fn large_amplitude_release_at_twenty_steps_per_period() {
         );
         assert_eq!(counters.steps, 2000);
         assert_eq!(dev.len(), 2001);
-        assert!(worst < 1e-9, "{policy:?}: {worst:e}");
+        assert!(counters.retried_steps > 0, "{counters:?}");
+        assert!(worst < 1e-11, "{policy:?}: {worst:e}");
     }
 }
 
@@ -1186,10 +1193,10 @@ fn end_state<K: BeamElement>(spec: &ModelSpec, q: &[f64], q_dot: &[f64]) -> (Vec
 /// tip mass) for 2 periods at T₁/20, then run again from the end state with
 /// the velocities reversed: the beam returns to its initial shape at rest,
 /// to the Newton tolerance (1e-12 on the weighted correction) times the
-/// growth of the errors over the 80 steps; measured MEASURED_BACK of the largest unknown
-/// for q and MEASURED_BACK_V of the largest rate for q̇, asserted below 1e-8. Generalized-α
-/// at ρ∞ = 0.9, dissipative and so not symmetric, misses by more than 1e-3
-/// (measured MEASURED_ALPHA).
+/// growth of the errors over the 80 steps: measured 1.6e-14 of the largest
+/// unknown for q and 1.8e-12 of the largest rate for q̇, asserted below
+/// 1e-10. Generalized-α at ρ∞ = 0.9, dissipative and so not symmetric,
+/// misses by more than 1e-2 in q̇ (measured 7.4e-4 in q, 7.7e-2 in q̇).
 #[test]
 fn energy_conserving_steps_are_time_reversible() {
     type K = XyCubicAxialSecondOrderO4;
@@ -1217,6 +1224,6 @@ fn energy_conserving_steps_are_time_reversible() {
     eprintln!(
         "forward and back, 2 × 40 steps: energy-conserving |Δq|/|q₀| {dq:.3e}, |q̇|/|q̇₁| {dv:.3e}; generalized-α ρ∞ = 0.9 {dq_alpha:.3e}, {dv_alpha:.3e}"
     );
-    assert!(dq < 1e-8 && dv < 1e-8, "{dq:e} {dv:e}");
-    assert!(dq_alpha > 1e-3, "{dq_alpha:e}");
+    assert!(dq < 1e-10 && dv < 1e-10, "{dq:e} {dv:e}");
+    assert!(dv_alpha > 1e-2, "{dv_alpha:e}");
 }
