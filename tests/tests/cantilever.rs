@@ -1,5 +1,7 @@
 //! The non-rotating cantilever: statics, discrete and time-domain
-//! frequencies, and energy conservation of the time integrator.
+//! frequencies, energy conservation of the time integrators, and the
+//! energy-conserving midpoint scheme (its energy at large amplitude, its
+//! order, its time reversibility).
 //!
 //! Beam of Kane, Ryan & Banerjee (1987) (VALIDATION.md): L = 10 m,
 //! ρA = 1.2 kg/m, EA = 2.8e7 N, EI = 1.4e4 N m², clamped at x = 0.
@@ -857,7 +859,9 @@ fn large_shape() -> Vec<f64> {
 
 /// Order 4, large amplitude (tip 0.123 L), ρ∞ = 1, over 100 periods at
 /// T₁/320 and T₁/640 (T₁/20 fails, see
-/// `large_amplitude_release_at_twenty_steps_per_period` below). Bounded as
+/// `large_amplitude_release_under_the_trapezoidal_rule_fails_naming_the_remedies`
+/// below; the energy-conserving integrator runs it,
+/// `large_amplitude_release_at_twenty_steps_per_period`). Bounded as
 /// above, and second order: halving the step divides the error by 4
 /// (asserted within [3, 5.3]; measured 3.84 over 10⁴ periods).
 #[test]
@@ -972,9 +976,10 @@ fn large_amplitude_release_at_twenty_steps_per_period() {
             s.integrator = IntegratorKind::EnergyConserving;
             s.jacobian = policy;
         };
-        let (dev, counters) =
-            try_energy_history_with::<XyCubicAxialSecondOrderO4>(4, &q0, 100.0, 20.0, 1.0, &midpoint)
-                .unwrap_or_else(|outcome| panic!("{policy:?}: {outcome:?}"));
+        let (dev, counters) = try_energy_history_with::<XyCubicAxialSecondOrderO4>(
+            4, &q0, 100.0, 20.0, 1.0, &midpoint,
+        )
+        .unwrap_or_else(|outcome| panic!("{policy:?}: {outcome:?}"));
         let worst = max_abs(&dev);
         eprintln!(
             "energy-conserving, {policy:?}, T₁/20, 100 periods: max |ΔE/E₀| {worst:.3e} over {} records ({counters:?})\n  {}",

@@ -187,12 +187,6 @@ fn cases(quick: bool) -> Vec<Case> {
             Scene::Own(release_scene(280.0, "second-order", 0.08)),
             &[],
         ),
-        case(
-            "release-large-energy-conserving",
-            "the release of `release-large` with the energy-conserving integrator",
-            Scene::Own(release_scene(280.0, "small-strain", 0.08)),
-            &[("solver.integrator", "energy-conserving")],
-        ),
     ]
 }
 

@@ -1659,13 +1659,21 @@ fn energy_conserving_is_a_fixed_step_integrator() {
     .to_string();
     assert_contains(
         &refused,
-        &["`solver.adaptive`", "true", "false or absent", "fixed solver.dt"],
+        &[
+            "`solver.adaptive`",
+            "true",
+            "false or absent",
+            "fixed solver.dt",
+        ],
     );
     let typo = with_overrides(MINIMAL, &[("solver.integrator", "energy-conserve")])
         .unwrap_err()
         .to_string();
     assert_contains(
         &typo,
-        &["`solver.integrator`", "(did you mean \"energy-conserving\"?)"],
+        &[
+            "`solver.integrator`",
+            "(did you mean \"energy-conserving\"?)",
+        ],
     );
 }

@@ -152,7 +152,8 @@ impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
             for (s, w) in GAUSS_3 {
                 work.along(self.state, self.next, s);
                 work.nonlinear.fill(0.0);
-                self.system.add_nonlinear(&work.q_s, &mut work.nonlinear, None);
+                self.system
+                    .add_nonlinear(&work.q_s, &mut work.nonlinear, None);
                 r.iter_mut()
                     .zip(&work.nonlinear)
                     .for_each(|(r, x)| *r += w * x);
@@ -229,7 +230,11 @@ impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
     }
 
     fn is_finite(&self) -> bool {
-        self.next.q.iter().chain(&self.next.q_dot).all(|x| x.is_finite())
+        self.next
+            .q
+            .iter()
+            .chain(&self.next.q_dot)
+            .all(|x| x.is_finite())
     }
 }
 

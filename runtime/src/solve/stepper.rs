@@ -147,7 +147,7 @@ enum Method {
     Implicit(GeneralizedAlpha),
     Explicit(DormandPrince),
     Radau(Box<Radau5>),
-    EnergyConserving(EnergyConserving),
+    Energy(Box<EnergyConserving>),
 }
 
 /// A beam, its integrator and its state, advanced one step at a time.
@@ -224,11 +224,10 @@ impl<K: BeamElement> Stepper<K> {
                     spec.solver.max_iterations
                 },
             ))),
-            IntegratorKind::EnergyConserving => Method::EnergyConserving(EnergyConserving::new(
-                &system,
-                newton,
-                spec.solver.jacobian,
-            )),
+            IntegratorKind::EnergyConserving => {
+                let midpoint = EnergyConserving::new(&system, newton, spec.solver.jacobian);
+                Method::Energy(Box::new(midpoint))
+            }
         };
         let n = system.unknowns();
         let mut state = State::rest(n, 0.0);
@@ -340,7 +339,7 @@ impl<K: BeamElement> Stepper<K> {
         match &mut self.method {
             Method::Radau(radau) => radau.restart(),
             Method::Implicit(alpha) => alpha.restart(),
-            Method::EnergyConserving(midpoint) => midpoint.restart(),
+            Method::Energy(midpoint) => midpoint.restart(),
             Method::Explicit(_) => {}
         }
         self.previous.clone_from(&self.state);
@@ -453,7 +452,7 @@ impl<K: BeamElement> Stepper<K> {
                     0.0
                 })
             }
-            Method::EnergyConserving(midpoint) => {
+            Method::Energy(midpoint) => {
                 midpoint.step(
                     &mut self.system,
                     &mut self.parts,
@@ -478,7 +477,7 @@ impl<K: BeamElement> Stepper<K> {
         let order = match self.method {
             Method::Explicit(_) => 5.0,
             Method::Radau(_) => 4.0,
-            Method::Implicit(_) | Method::EnergyConserving(_) => 3.0,
+            Method::Implicit(_) | Method::Energy(_) => 3.0,
         };
         let eps = self.time_epsilon();
         let target = self.stop_time;
