@@ -201,12 +201,18 @@ pub enum IntegratorKind {
     /// simplified Newton on exact tangents, error control and its
     /// collocation polynomial as dense output (`radau5`).
     Radau5,
+    /// RODAS4, the stiffly accurate Rosenbrock method of order 4 (six
+    /// linearly implicit stages with one factorization of exact tangents
+    /// per step, no Newton iteration, an embedded error estimate of order 3
+    /// and a dense output of order 3; `rodas4`).
+    Rodas4,
 }
 
 kebab_names!(IntegratorKind, "an integrator", {
     GeneralizedAlpha => "generalized-alpha",
     RungeKutta45 => "rk45",
     Radau5 => "radau5",
+    Rodas4 => "rodas4",
 });
 
 /// When generalized-α forms and factors its iteration matrix. Default:
@@ -598,7 +604,7 @@ mod tests {
                 .parse::<IntegratorKind>()
                 .unwrap_err()
                 .to_string(),
-            "\"GeneralizedAlpha\" is not an integrator; it must be \"generalized-alpha\", \"rk45\" or \"radau5\""
+            "\"GeneralizedAlpha\" is not an integrator; it must be \"generalized-alpha\", \"rk45\", \"radau5\" or \"rodas4\""
         );
         assert_eq!(quoted_choices(&["a", "b", "c"]), "\"a\", \"b\" or \"c\"");
     }

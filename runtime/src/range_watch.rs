@@ -103,7 +103,7 @@ pub const UNBOUNDED_FRACTION: f64 = 1.0;
 /// The fewest fixed steps per period of the lowest bending mode or of the
 /// excitation an integrator is taken to resolve it with: generalized-α 20
 /// (its relative period error is about (ωh)²/12, 0.8 % at 20 steps), Radau
-/// IIA 8 (order 5: a period error below 1e-4); `None` for adaptive steps,
+/// IIA 8 (order 5: a period error below 1e-4), RODAS4 10 (order 4); `None` for adaptive steps,
 /// which follow the error estimate.
 pub fn min_steps_per_period(spec: &ModelSpec) -> Option<f64> {
     if spec.solver.adaptive {
@@ -112,6 +112,7 @@ pub fn min_steps_per_period(spec: &ModelSpec) -> Option<f64> {
     match spec.solver.integrator {
         IntegratorKind::GeneralizedAlpha => Some(20.0),
         IntegratorKind::Radau5 => Some(8.0),
+        IntegratorKind::Rodas4 => Some(10.0),
         IntegratorKind::RungeKutta45 => None,
     }
 }

@@ -276,6 +276,39 @@ impl JointMotion {
         apply(&self.rotation(t), v)
     }
 
+    /// The time derivative of [`JointMotion::at`] at `t` in its fields
+    /// `(ω̇, ω̈, ȧ_G, ġ)`, exactly from the profiles' derivatives, where they
+    /// give it: a joint that turns about one axis (or not at all) by rate
+    /// profiles, `ω̈` their second derivative and `ġ = −ω × g` (the joint's
+    /// turning carries gravity round, `d(Rᵀx)/dt = −ω × Rᵀx`), with a fixed
+    /// origin (`a_G = 0`). `None` where it would need a derivative the
+    /// profiles do not give: a moving origin (the jerk of its profile) or
+    /// turning angle profiles (their third derivatives).
+    pub fn rate_at(&self, t: f64) -> Option<Motion> {
+        let origin_fixed = self.origin.iter().flatten().all(MotionProfile::is_constant);
+        let angles_fixed = match &self.orientation {
+            Orientation::Angles(r) => r.angles.iter().all(MotionProfile::is_constant),
+            _ => true,
+        };
+        if !(origin_fixed && angles_fixed) {
+            return None;
+        }
+        let mut rate = Motion::default();
+        let mut omega = [0.0; 3];
+        for k in 0..3 {
+            if let Some(p) = &self.omega[k] {
+                let s = p.sample(t);
+                omega[k] = s.value;
+                rate.omega[k] = s.rate;
+                rate.omega_dot[k] = s.acceleration;
+            }
+        }
+        let g = self.at(t).g;
+        let turn = cross(omega, g);
+        rate.g = [-turn[0], -turn[1], -turn[2]];
+        Some(rate)
+    }
+
     /// The reference motion in joint components at `t`.
     pub fn at(&self, t: f64) -> Motion {
         let (omega, omega_dot) = self.angular(t);

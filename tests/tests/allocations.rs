@@ -6,7 +6,8 @@
 //! reused iteration matrix and full Newton), on a linear model whose
 //! matrices vary (factored every step) and on one whose matrices are
 //! constant (factored once), on a hub and on a deploying arm; Radau IIA at
-//! fixed and adaptive steps.
+//! fixed and adaptive steps; RODAS4 at fixed and adaptive steps, linear
+//! with constant matrices, on a hub and on a deploying arm.
 //!
 //! The allocator counts every thread's allocations, so this binary holds a
 //! single test: nothing else runs while it counts.
@@ -126,6 +127,60 @@ fn steps_allocate_nothing_after_warm_up() {
                 ("solver.tolerance", "1e-8"),
                 ("solver.dt", "0.01"),
             ]),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "RODAS4, fixed steps",
+            spin_up(&[
+                ("model.order", "4"),
+                ("solver.integrator", "rodas4"),
+                ("solver.dt", "0.05"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "RODAS4, adaptive",
+            spin_up(&[
+                ("model.order", "4"),
+                ("solver.integrator", "rodas4"),
+                ("solver.adaptive", "true"),
+                ("solver.tolerance", "1e-7"),
+                ("solver.dt", "0.01"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "RODAS4, linear, constant spin",
+            spin_up(&[
+                ("model.order", "2"),
+                ("motion.omega_z", "1.0"),
+                ("solver.integrator", "rodas4"),
+                ("solver.dt", "0.05"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO2>,
+        ),
+        (
+            "RODAS4, hub",
+            load_scene(
+                "robot-arm.toml",
+                &[
+                    ("model.kinematics", "small-strain"),
+                    ("model.order", "4"),
+                    ("solver.integrator", "rodas4"),
+                ],
+            ),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "RODAS4, deploying arm",
+            load_scene(
+                "telescopic-arm-deploy.toml",
+                &[
+                    ("model.order", "4"),
+                    ("solver.t_end", "30.0"),
+                    ("solver.integrator", "rodas4"),
+                ],
+            ),
             allocations_of::<XyCubicAxialSmallStrainO4>,
         ),
         (

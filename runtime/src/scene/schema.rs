@@ -152,7 +152,7 @@ pub const SCHEMA: &[(&str, &str)] = &[
     ("solver", "a table"),
     (
         "solver.integrator",
-        "\"generalized-alpha\", \"rk45\" or \"radau5\"",
+        "\"generalized-alpha\", \"rk45\", \"radau5\" or \"rodas4\"",
     ),
     ("solver.rho_inf", "a number in [0, 1]"),
     ("solver.dt", "a number > 0 (s)"),

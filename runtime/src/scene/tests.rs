@@ -417,6 +417,11 @@ fn out_of_range_value_names_key_value_allowed_and_line() {
             "(did you mean \"generalized-alpha\"?)",
         ),
         (
+            "integrator = \"generalized-alpha\"",
+            "integrator = \"rodas\"",
+            "`solver.integrator` = \"rodas\" is not allowed; it must be \"generalized-alpha\", \"rk45\", \"radau5\" or \"rodas4\" (did you mean \"rodas4\"?)",
+        ),
+        (
             "jacobian = \"reuse\"",
             "jacobian = \"every-iteratoin\"",
             "`solver.jacobian` = \"every-iteratoin\" is not allowed; it must be \"reuse\" or \"every-iteration\" (did you mean \"every-iteration\"?)",
@@ -1637,4 +1642,19 @@ fn radau5_is_an_integrator_with_its_own_newton_default() {
     assert_eq!(m.solver.newton_tolerance, 1e-11);
     let m = with_overrides(MINIMAL, &[]).unwrap();
     assert_eq!(m.solver.newton_tolerance, 1e-10);
+}
+
+/// `rodas4` is a name of `solver.integrator` that steps fixed by default
+/// and adapts when asked.
+#[test]
+fn rodas4_is_an_integrator_that_adapts_when_asked() {
+    let m = with_overrides(MINIMAL, &[("solver.integrator", "rodas4")]).unwrap();
+    assert_eq!(m.solver.integrator, IntegratorKind::Rodas4);
+    assert!(!m.solver.adaptive);
+    let m = with_overrides(
+        MINIMAL,
+        &[("solver.integrator", "rodas4"), ("solver.adaptive", "true")],
+    )
+    .unwrap();
+    assert!(m.solver.adaptive);
 }

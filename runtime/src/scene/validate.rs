@@ -196,7 +196,7 @@ impl Scene {
         if model.solver.integrator == IntegratorKind::RungeKutta45 {
             return Err(self.invalid(
                 "solver.integrator",
-                "\"generalized-alpha\" or \"radau5\" with a hub: the hub's mass coupling depends on the state, which the explicit integrator's constant mass matrix does not allow",
+                "\"generalized-alpha\", \"radau5\" or \"rodas4\" with a hub: the hub's mass coupling depends on the state, which the explicit integrator's constant mass matrix does not allow",
             ));
         }
         if let Some(k) = model.loads.iter().position(|l| l.follower) {
@@ -560,9 +560,10 @@ impl Scene {
                 ));
             }
             (IntegratorKind::RungeKutta45, _) => true,
-            (IntegratorKind::GeneralizedAlpha | IntegratorKind::Radau5, adaptive) => {
-                adaptive.unwrap_or(defaults.adaptive)
-            }
+            (
+                IntegratorKind::GeneralizedAlpha | IntegratorKind::Radau5 | IntegratorKind::Rodas4,
+                adaptive,
+            ) => adaptive.unwrap_or(defaults.adaptive),
         };
         let tolerance = self.positive_or("solver.tolerance", raw.tolerance, defaults.tolerance)?;
         let dt_min = self.positive_or("solver.dt_min", raw.dt_min, defaults.dt_min)?;

@@ -5,8 +5,8 @@
 //! - [`banded`]: banded LU and LDLᵀ, cost linear in the number of elements;
 //! - [`newton`]: Newton iterations on the exact generated tangents, shared by
 //!   the implicit steps and the static equilibrium;
-//! - [`generalized_alpha`], [`dormand_prince`], [`radau`]: one step of each
-//!   integrator ([`complex_banded`]: the complex stage matrix of Radau IIA);
+//! - [`generalized_alpha`], [`dormand_prince`], [`radau`], [`rosenbrock`]:
+//!   one step of each integrator ([`complex_banded`]: the complex stage matrix of Radau IIA);
 //! - [`statics`]: consistent initial accelerations and static equilibrium
 //!   with load stepping;
 //! - [`stepper`]: step-size control, uniform fixed steps, dense output,
@@ -22,6 +22,7 @@ pub mod dormand_prince;
 pub mod generalized_alpha;
 pub mod newton;
 pub mod radau;
+pub mod rosenbrock;
 pub mod statics;
 pub mod stepper;
 
@@ -30,6 +31,7 @@ pub use dormand_prince::DormandPrince;
 pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha};
 pub use newton::{Newton, NewtonProblem, NewtonSettings, weighted_norm};
 pub use radau::{Radau5, RadauTolerances};
+pub use rosenbrock::Rodas4;
 pub use statics::{initial_acceleration, static_equilibrium, steady_state};
 pub use stepper::{MAX_SUBSTEPS, Step, StepFailure, Stepper, SubstepFailure};
 

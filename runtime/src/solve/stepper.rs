@@ -24,6 +24,7 @@ use super::dormand_prince::DormandPrince;
 use super::generalized_alpha::GeneralizedAlpha;
 use super::newton::NewtonSettings;
 use super::radau::{ADAPTIVE_ITERATIONS, Radau5, RadauTolerances};
+use super::rosenbrock::Rodas4;
 use super::statics::{initial_acceleration, static_equilibrium};
 use super::{Counters, State, StepError};
 use crate::model::{InitialState, IntegratorKind, ModelSpec, SolverSpec};
@@ -146,6 +147,7 @@ enum Method {
     Implicit(GeneralizedAlpha),
     Explicit(DormandPrince),
     Radau(Box<Radau5>),
+    Rosenbrock(Box<Rodas4>),
 }
 
 /// A beam, its integrator and its state, advanced one step at a time.
@@ -175,6 +177,10 @@ pub struct Stepper<K: BeamElement> {
     substates: Vec<State>,
     /// The smallest substep a retried fixed step took, s (∞: none).
     smallest_substep: f64,
+    /// Times a step must end at (the joint profiles' breakpoints, for
+    /// RODAS4, whose order needs a residual smooth within a step),
+    /// increasing.
+    breakpoints: Vec<f64>,
 }
 
 impl<K: BeamElement> Stepper<K> {
@@ -216,6 +222,15 @@ impl<K: BeamElement> Stepper<K> {
                     spec.solver.max_iterations
                 },
             ))),
+            IntegratorKind::Rodas4 => Method::Rosenbrock(Box::new(Rodas4::new(
+                &system,
+                spec.solver.tolerance,
+                spec.solver.tolerance * scale,
+            ))),
+        };
+        let breakpoints = match spec.solver.integrator {
+            IntegratorKind::Rodas4 => profile_breakpoints(spec),
+            _ => Vec::new(),
         };
         let n = system.unknowns();
         let mut state = State::rest(n, 0.0);
@@ -240,6 +255,7 @@ impl<K: BeamElement> Stepper<K> {
             stop_time: spec.solver.t_end,
             substates: Vec::new(),
             smallest_substep: f64::INFINITY,
+            breakpoints,
         })
     }
 
@@ -326,6 +342,7 @@ impl<K: BeamElement> Stepper<K> {
     fn restart_from_state(&mut self) {
         match &mut self.method {
             Method::Radau(radau) => radau.restart(),
+            Method::Rosenbrock(rodas) => rodas.restart(),
             Method::Implicit(alpha) => alpha.restart(),
             Method::Explicit(_) => {}
         }
@@ -396,6 +413,13 @@ impl<K: BeamElement> Stepper<K> {
             if radau.interpolate(&self.previous, t, out).is_none() {
                 State::interpolate(&self.previous, &self.state, t, out);
             }
+        } else if let Method::Rosenbrock(rodas) = &self.method {
+            if rodas
+                .interpolate(&self.previous, &self.state, t, out)
+                .is_none()
+            {
+                State::interpolate(&self.previous, &self.state, t, out);
+            }
         } else {
             State::interpolate(&self.previous, &self.state, t, out);
         }
@@ -417,6 +441,14 @@ impl<K: BeamElement> Stepper<K> {
                 &mut self.counters,
             ),
             Method::Radau(radau) => radau.step(
+                &mut self.system,
+                &self.state,
+                h,
+                &mut self.candidate,
+                &mut self.counters,
+                self.solver.adaptive,
+            ),
+            Method::Rosenbrock(rodas) => rodas.step(
                 &mut self.system,
                 &self.state,
                 h,
@@ -452,11 +484,18 @@ impl<K: BeamElement> Stepper<K> {
         let adaptive = self.solver.adaptive || matches!(self.method, Method::Explicit(_));
         let order = match self.method {
             Method::Explicit(_) => 5.0,
-            Method::Radau(_) => 4.0,
+            Method::Radau(_) | Method::Rosenbrock(_) => 4.0,
             Method::Implicit(_) => 3.0,
         };
         let eps = self.time_epsilon();
-        let target = self.stop_time;
+        // The next breakpoint (if any, before the stop time) ends a step
+        // like the stop time does.
+        let target = self
+            .breakpoints
+            .iter()
+            .copied()
+            .find(|b| *b > self.state.t + eps)
+            .map_or(self.stop_time, |b| b.min(self.stop_time));
         if self.state.t >= target - eps {
             return Ok(Step::AtStopTime);
         }
@@ -503,6 +542,13 @@ impl<K: BeamElement> Stepper<K> {
                         radau.restart();
                     } else {
                         radau.accept(h_try);
+                    }
+                }
+                if let Method::Rosenbrock(rodas) = &mut self.method {
+                    if substepped {
+                        rodas.restart();
+                    } else {
+                        rodas.accept();
                     }
                 }
                 if !substepped {
@@ -616,6 +662,9 @@ impl<K: BeamElement> Stepper<K> {
                         if let Method::Radau(radau) = &mut self.method {
                             radau.accept(hs);
                         }
+                        if let Method::Rosenbrock(rodas) = &mut self.method {
+                            rodas.accept();
+                        }
                     }
                     Err(cause) => {
                         failed = Some(SubstepFailure {
@@ -649,6 +698,29 @@ impl<K: BeamElement> Stepper<K> {
         self.substates.clear();
         Err(finest)
     }
+}
+
+/// The breakpoints and kink times of the joint's profiles (rates, angles,
+/// origin) after t = 0, increasing, each once.
+fn profile_breakpoints(spec: &ModelSpec) -> Vec<f64> {
+    let motion = &spec.motion;
+    let angles = motion.rotation.iter().flat_map(|r| r.angles.iter());
+    let mut times: Vec<f64> = motion
+        .omega
+        .iter()
+        .chain(&motion.origin)
+        .flatten()
+        .chain(angles)
+        .flat_map(|p| {
+            let s = p.smoothness();
+            let kinks = s.kink_times();
+            s.breakpoints.into_iter().chain(kinks)
+        })
+        .filter(|t| *t > 0.0 && t.is_finite())
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    times
 }
 
 /// `t` rounded to the decimals of `step` (at most 12; `t` itself when the

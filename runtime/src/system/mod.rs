@@ -20,8 +20,10 @@ use std::marker::PhantomData;
 pub mod frame;
 mod hub;
 mod loads;
+mod time_rate;
 
 pub use hub::TangentCoefficients;
+pub use time_rate::MotionRateScratch;
 
 use loads::{Layout, PlacedLoad};
 
@@ -462,18 +464,21 @@ impl<K: BeamElement> BeamSystem<K> {
         self.tip_rotary.iter().any(|j| *j != 0.0)
     }
 
+    /// Whether nothing of the residual depends on time at a fixed state:
+    /// fixed length, constant reference motion and loads, no hub.
+    pub fn is_time_invariant(&self) -> bool {
+        self.fixed_length()
+            && self.motion.is_constant()
+            && self.loads_constant()
+            && self.hub.is_none()
+    }
+
     /// Assembles the linear parts at time `t`: everything, or only what
     /// varies in time (see [`Assembly`]).
     pub fn assemble(&mut self, t: f64, parts: &mut LinearParts, what: Assembly) {
         let all = what == Assembly::Everything;
         // Nothing changes in time: what was assembled holds.
-        if !all
-            && parts.time.is_finite()
-            && self.fixed_length()
-            && self.motion.is_constant()
-            && self.loads_constant()
-            && self.hub.is_none()
-        {
+        if !all && parts.time.is_finite() && self.is_time_invariant() {
             parts.time = t;
             self.set_time(t);
             return;

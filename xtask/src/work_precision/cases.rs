@@ -30,6 +30,11 @@ pub(super) const RK45_TOLERANCES: [f64; 3] = [1e-4, 1e-6, 1e-8];
 pub(super) const RADAU_DT: [f64; 4] = [0.2, 0.1, 0.05, 0.025];
 /// Tolerances of adaptive Radau IIA (loosest first).
 pub(super) const RADAU_TOLERANCES: [f64; 4] = [1e-6, 1e-8, 1e-10, 1e-12];
+/// Fixed steps of RODAS4, s (largest first): order 4 with six stages and
+/// one factorization per step, no Newton iteration.
+pub(super) const RODAS_DT: [f64; 4] = [0.1, 0.05, 0.025, 0.0125];
+/// Tolerances of adaptive RODAS4 (loosest first).
+pub(super) const RODAS_TOLERANCES: [f64; 4] = [1e-5, 1e-6, 1e-7, 1e-8];
 /// First step of adaptive Radau IIA, s.
 pub(super) const RADAU_FIRST_DT: f64 = 1e-2;
 /// First step of adaptive generalized-α, s.
@@ -57,15 +62,21 @@ pub(super) enum Integrator {
     RadauFixed,
     /// Radau IIA of order 5, adaptive (the parameter is the tolerance).
     RadauAdaptive,
+    /// RODAS4, fixed step (the parameter is dt).
+    RodasFixed,
+    /// RODAS4, adaptive (the parameter is the tolerance).
+    RodasAdaptive,
 }
 
 impl Integrator {
-    pub(super) const ALL: [Integrator; 5] = [
+    pub(super) const ALL: [Integrator; 7] = [
         Integrator::AlphaFixed,
         Integrator::AlphaAdaptive,
         Integrator::Rk45,
         Integrator::RadauFixed,
         Integrator::RadauAdaptive,
+        Integrator::RodasFixed,
+        Integrator::RodasAdaptive,
     ];
 
     /// Name in the CSV.
@@ -76,6 +87,8 @@ impl Integrator {
             Integrator::Rk45 => "rk45",
             Integrator::RadauFixed => "radau5",
             Integrator::RadauAdaptive => "radau5-adaptive",
+            Integrator::RodasFixed => "rodas4",
+            Integrator::RodasAdaptive => "rodas4-adaptive",
         }
     }
 
@@ -87,14 +100,19 @@ impl Integrator {
             Integrator::Rk45 => "rk45",
             Integrator::RadauFixed => "radau5 fixed",
             Integrator::RadauAdaptive => "radau5 adaptive",
+            Integrator::RodasFixed => "rodas4 fixed",
+            Integrator::RodasAdaptive => "rodas4 adaptive",
         }
     }
 
     /// What the parameter of a run is.
     pub(super) fn parameter(self) -> &'static str {
         match self {
-            Integrator::AlphaFixed | Integrator::RadauFixed => "dt",
-            Integrator::AlphaAdaptive | Integrator::Rk45 | Integrator::RadauAdaptive => "tol",
+            Integrator::AlphaFixed | Integrator::RadauFixed | Integrator::RodasFixed => "dt",
+            Integrator::AlphaAdaptive
+            | Integrator::Rk45
+            | Integrator::RadauAdaptive
+            | Integrator::RodasAdaptive => "tol",
         }
     }
 }
@@ -191,6 +209,17 @@ impl Case {
                 ("solver.tolerance", p),
                 ("solver.dt", format!("{RADAU_FIRST_DT:e}")),
             ]),
+            Integrator::RodasFixed => overrides.extend([
+                ("solver.integrator", "rodas4".into()),
+                ("solver.adaptive", "false".into()),
+                ("solver.dt", p),
+            ]),
+            Integrator::RodasAdaptive => overrides.extend([
+                ("solver.integrator", "rodas4".into()),
+                ("solver.adaptive", "true".into()),
+                ("solver.tolerance", p),
+                ("solver.dt", format!("{RADAU_FIRST_DT:e}")),
+            ]),
         }
         overrides
     }
@@ -226,6 +255,10 @@ pub(super) fn cases(quick: bool) -> Vec<Case> {
                     Integrator::RadauFixed if quick => &RADAU_DT[..3],
                     Integrator::RadauFixed => &RADAU_DT,
                     Integrator::RadauAdaptive => &RADAU_TOLERANCES,
+                    Integrator::RodasFixed if quick => &RODAS_DT[..3],
+                    Integrator::RodasFixed => &RODAS_DT,
+                    Integrator::RodasAdaptive if quick => &RODAS_TOLERANCES[..3],
+                    Integrator::RodasAdaptive => &RODAS_TOLERANCES,
                 };
                 out.extend(parameters.iter().map(|&parameter| Case {
                     integrator,

@@ -129,15 +129,24 @@ impl Problem {
                 vec![0.01, 0.005, 0.0025, 0.00125]
             }
             (_, Integrator::RadauAdaptive) => vec![1e-6, 1e-8, 1e-10, 1e-12],
+            (Problem::Telescopic, Integrator::RodasFixed) => vec![0.1, 0.05, 0.025, 0.0125],
+            (Problem::FreeVibration, Integrator::RodasFixed) => {
+                vec![0.01, 0.005, 0.0025, 0.00125]
+            }
+            (_, Integrator::RodasAdaptive) => vec![1e-6, 1e-7, 1e-8, 1e-9],
         };
         match integrator {
             // rk45's step is set by the axial frequencies (docs/benchmarks.md):
             // a smoke test leaves it out.
             Integrator::Rk45 if quick => Vec::new(),
-            Integrator::AlphaFixed | Integrator::RadauFixed if quick => {
+            Integrator::AlphaFixed | Integrator::RadauFixed | Integrator::RodasFixed if quick => {
                 all[..all.len() - 1].to_vec()
             }
-            Integrator::AlphaAdaptive | Integrator::RadauAdaptive if quick => all[..3].to_vec(),
+            Integrator::AlphaAdaptive | Integrator::RadauAdaptive | Integrator::RodasAdaptive
+                if quick =>
+            {
+                all[..3].to_vec()
+            }
             _ => all,
         }
     }

@@ -1,0 +1,119 @@
+//! The exact time derivative of the residual at a fixed state, where time
+//! enters it through the joint motion alone: `∂r/∂t = Σ_j ∂r/∂m_j · ṁ_j`
+//! over the motion inputs `m = (ω, ω̇, a_G, g)`, with the generated
+//! derivatives of the inertia residual by the motion inputs (the kernels a
+//! hub's column uses) and the motion's exact rate
+//! ([`crate::reference::JointMotion::rate_at`]).
+
+use super::BeamSystem;
+use flexbeam_generated::{BeamElement, Motion};
+
+/// The workspace of [`BeamSystem::add_motion_rate`], allocated once.
+#[derive(Clone, Debug)]
+pub struct MotionRateScratch {
+    q_dot: Vec<f64>,
+    point_q: Vec<f64>,
+    gradient: Vec<f64>,
+}
+
+impl MotionRateScratch {
+    /// A workspace for the variant `K`.
+    pub fn new<K: BeamElement>() -> Self {
+        let n = K::NDOF.max(6);
+        MotionRateScratch {
+            q_dot: vec![0.0; n],
+            point_q: vec![0.0; n],
+            gradient: vec![0.0; 12 * n],
+        }
+    }
+}
+
+/// The motion inputs in the kernels' order `(ω, ω̇, a_G, g)`.
+fn inputs(m: &Motion) -> [f64; 12] {
+    let mut out = [0.0; 12];
+    for k in 0..3 {
+        out[k] = m.omega[k];
+        out[3 + k] = m.omega_dot[k];
+        out[6 + k] = m.a_g[k];
+        out[9 + k] = m.g[k];
+    }
+    out
+}
+
+impl<K: BeamElement> BeamSystem<K> {
+    /// The exact rate of the joint motion at `t` when time enters the
+    /// residual at a fixed state through the joint motion alone (a fixed
+    /// length, constant loads, no hub) and the profiles give that rate;
+    /// `None` otherwise.
+    pub fn motion_rate(&self, t: f64) -> Option<Motion> {
+        if !(self.fixed_length() && self.loads_constant() && self.hub.is_none()) {
+            return None;
+        }
+        self.motion.rate_at(t)
+    }
+
+    /// Adds `∂r/∂m · ṁ` at `(q, q̇)` into `out`, `ṁ = rate` (from
+    /// [`BeamSystem::motion_rate`]): the time derivative of the residual at
+    /// the fixed state, for the elements, the tip mass and the payload. The
+    /// element inputs must be at the state's time.
+    pub fn add_motion_rate(
+        &mut self,
+        q: &[f64],
+        q_dot: &[f64],
+        rate: &Motion,
+        out: &mut [f64],
+        scratch: &mut MotionRateScratch,
+    ) {
+        let m_dot = inputs(rate);
+        let n = K::NDOF;
+        let add = |dofs: &[Option<usize>], gradient: &[f64], out: &mut [f64]| {
+            for (i, d) in dofs.iter().enumerate() {
+                if let Some(g) = d {
+                    out[*g] += (0..12)
+                        .map(|j| gradient[i * 12 + j] * m_dot[j])
+                        .sum::<f64>();
+                }
+            }
+        };
+        for e in 0..self.inputs.len() {
+            self.gather(e, q);
+            for (i, d) in self.mesh.dofs(e).iter().enumerate() {
+                scratch.q_dot[i] = d.map_or(0.0, |g| q_dot[g]);
+            }
+            let gradient = &mut scratch.gradient[..n * 12];
+            gradient.fill(0.0);
+            K::motion_gradient(&self.inputs[e], &self.q_e, &scratch.q_dot[..n], gradient);
+            add(self.mesh.dofs(e), gradient, out);
+        }
+        for payload in [false, true] {
+            let present = if payload {
+                self.has_payload()
+            } else {
+                self.tip_mass > 0.0
+            };
+            if !present {
+                continue;
+            }
+            let p = self.tip_inputs();
+            let dofs = if payload {
+                &self.payload_point
+            } else {
+                &self.tip_point
+            };
+            let np = dofs.len();
+            for (i, d) in dofs.iter().enumerate() {
+                scratch.point_q[i] = d.map_or(0.0, |g| q[g]);
+                scratch.q_dot[i] = d.map_or(0.0, |g| q_dot[g]);
+            }
+            let (pq, pv) = (&scratch.point_q[..np], &scratch.q_dot[..np]);
+            let gradient = &mut scratch.gradient[..np * 12];
+            gradient.fill(0.0);
+            if payload {
+                K::payload_motion_gradient(&p, pq, pv, gradient);
+            } else {
+                K::point_mass_motion_gradient(&p, pq, pv, gradient);
+            }
+            add(dofs, gradient, out);
+        }
+    }
+}
