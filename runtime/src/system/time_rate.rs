@@ -31,12 +31,10 @@ impl MotionRateScratch {
 /// The motion inputs in the kernels' order `(ω, ω̇, a_G, g)`.
 fn inputs(m: &Motion) -> [f64; 12] {
     let mut out = [0.0; 12];
-    for k in 0..3 {
-        out[k] = m.omega[k];
-        out[3 + k] = m.omega_dot[k];
-        out[6 + k] = m.a_g[k];
-        out[9 + k] = m.g[k];
-    }
+    out[..3].copy_from_slice(&m.omega);
+    out[3..6].copy_from_slice(&m.omega_dot);
+    out[6..9].copy_from_slice(&m.a_g);
+    out[9..].copy_from_slice(&m.g);
     out
 }
 
