@@ -6,8 +6,8 @@
 //! - [`newton`]: Newton iterations on the exact generated tangents, shared by
 //!   the implicit steps and the static equilibrium;
 //! - [`generalized_alpha`], [`dormand_prince`], [`radau`],
-//!   [`energy_conserving`]: one step of each integrator ([`complex_banded`]:
-//!   the complex stage matrix of Radau IIA);
+//!   [`energy_conserving`], [`rosenbrock`]: one step of each integrator
+//!   ([`complex_banded`]: the complex stage matrix of Radau IIA);
 //! - [`statics`]: consistent initial accelerations and static equilibrium
 //!   with load stepping;
 //! - [`stepper`]: step-size control, uniform fixed steps, dense output,
@@ -24,6 +24,7 @@ pub mod energy_conserving;
 pub mod generalized_alpha;
 pub mod newton;
 pub mod radau;
+pub mod rosenbrock;
 pub mod statics;
 pub mod stepper;
 
@@ -33,6 +34,7 @@ pub use energy_conserving::EnergyConserving;
 pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha};
 pub use newton::{Newton, NewtonProblem, NewtonSettings, weighted_norm};
 pub use radau::{Radau5, RadauTolerances};
+pub use rosenbrock::Rodas4;
 pub use statics::{initial_acceleration, static_equilibrium, steady_state};
 pub use stepper::{MAX_SUBSTEPS, Step, StepFailure, Stepper, SubstepFailure};
 

@@ -25,6 +25,7 @@ use super::energy_conserving::EnergyConserving;
 use super::generalized_alpha::GeneralizedAlpha;
 use super::newton::NewtonSettings;
 use super::radau::{ADAPTIVE_ITERATIONS, Radau5, RadauTolerances};
+use super::rosenbrock::Rodas4;
 use super::statics::{initial_acceleration, static_equilibrium};
 use super::{Counters, State, StepError};
 use crate::model::{InitialState, IntegratorKind, ModelSpec, SolverSpec};
@@ -148,6 +149,7 @@ enum Method {
     Explicit(DormandPrince),
     Radau(Box<Radau5>),
     Energy(Box<EnergyConserving>),
+    Rosenbrock(Box<Rodas4>),
 }
 
 /// A beam, its integrator and its state, advanced one step at a time.
@@ -177,6 +179,10 @@ pub struct Stepper<K: BeamElement> {
     substates: Vec<State>,
     /// The smallest substep a retried fixed step took, s (∞: none).
     smallest_substep: f64,
+    /// Times a step must end at (the joint profiles' breakpoints, for
+    /// RODAS4, whose order needs a residual smooth within a step),
+    /// increasing.
+    breakpoints: Vec<f64>,
 }
 
 impl<K: BeamElement> Stepper<K> {
@@ -228,6 +234,15 @@ impl<K: BeamElement> Stepper<K> {
                 let midpoint = EnergyConserving::new(&system, newton, spec.solver.jacobian);
                 Method::Energy(Box::new(midpoint))
             }
+            IntegratorKind::Rodas4 => Method::Rosenbrock(Box::new(Rodas4::new(
+                &system,
+                spec.solver.tolerance,
+                spec.solver.tolerance * scale,
+            ))),
+        };
+        let breakpoints = match spec.solver.integrator {
+            IntegratorKind::Rodas4 => profile_breakpoints(spec),
+            _ => Vec::new(),
         };
         let n = system.unknowns();
         let mut state = State::rest(n, 0.0);
@@ -252,6 +267,7 @@ impl<K: BeamElement> Stepper<K> {
             stop_time: spec.solver.t_end,
             substates: Vec::new(),
             smallest_substep: f64::INFINITY,
+            breakpoints,
         })
     }
 
@@ -338,6 +354,7 @@ impl<K: BeamElement> Stepper<K> {
     fn restart_from_state(&mut self) {
         match &mut self.method {
             Method::Radau(radau) => radau.restart(),
+            Method::Rosenbrock(rodas) => rodas.restart(),
             Method::Implicit(alpha) => alpha.restart(),
             Method::Energy(midpoint) => midpoint.restart(),
             Method::Explicit(_) => {}
@@ -409,6 +426,13 @@ impl<K: BeamElement> Stepper<K> {
             if radau.interpolate(&self.previous, t, out).is_none() {
                 State::interpolate(&self.previous, &self.state, t, out);
             }
+        } else if let Method::Rosenbrock(rodas) = &self.method {
+            if rodas
+                .interpolate(&self.previous, &self.state, t, out)
+                .is_none()
+            {
+                State::interpolate(&self.previous, &self.state, t, out);
+            }
         } else {
             State::interpolate(&self.previous, &self.state, t, out);
         }
@@ -430,6 +454,14 @@ impl<K: BeamElement> Stepper<K> {
                 &mut self.counters,
             ),
             Method::Radau(radau) => radau.step(
+                &mut self.system,
+                &self.state,
+                h,
+                &mut self.candidate,
+                &mut self.counters,
+                self.solver.adaptive,
+            ),
+            Method::Rosenbrock(rodas) => rodas.step(
                 &mut self.system,
                 &self.state,
                 h,
@@ -476,11 +508,18 @@ impl<K: BeamElement> Stepper<K> {
         let adaptive = self.solver.adaptive || matches!(self.method, Method::Explicit(_));
         let order = match self.method {
             Method::Explicit(_) => 5.0,
-            Method::Radau(_) => 4.0,
+            Method::Radau(_) | Method::Rosenbrock(_) => 4.0,
             Method::Implicit(_) | Method::Energy(_) => 3.0,
         };
         let eps = self.time_epsilon();
-        let target = self.stop_time;
+        // The next breakpoint (if any, before the stop time) ends a step
+        // like the stop time does.
+        let target = self
+            .breakpoints
+            .iter()
+            .copied()
+            .find(|b| *b > self.state.t + eps)
+            .map_or(self.stop_time, |b| b.min(self.stop_time));
         if self.state.t >= target - eps {
             return Ok(Step::AtStopTime);
         }
@@ -527,6 +566,13 @@ impl<K: BeamElement> Stepper<K> {
                         radau.restart();
                     } else {
                         radau.accept(h_try);
+                    }
+                }
+                if let Method::Rosenbrock(rodas) = &mut self.method {
+                    if substepped {
+                        rodas.restart();
+                    } else {
+                        rodas.accept();
                     }
                 }
                 if !substepped {
@@ -640,6 +686,9 @@ impl<K: BeamElement> Stepper<K> {
                         if let Method::Radau(radau) = &mut self.method {
                             radau.accept(hs);
                         }
+                        if let Method::Rosenbrock(rodas) = &mut self.method {
+                            rodas.accept();
+                        }
                     }
                     Err(cause) => {
                         failed = Some(SubstepFailure {
@@ -673,6 +722,29 @@ impl<K: BeamElement> Stepper<K> {
         self.substates.clear();
         Err(finest)
     }
+}
+
+/// The breakpoints and kink times of the joint's profiles (rates, angles,
+/// origin) after t = 0, increasing, each once.
+fn profile_breakpoints(spec: &ModelSpec) -> Vec<f64> {
+    let motion = &spec.motion;
+    let angles = motion.rotation.iter().flat_map(|r| r.angles.iter());
+    let mut times: Vec<f64> = motion
+        .omega
+        .iter()
+        .chain(&motion.origin)
+        .flatten()
+        .chain(angles)
+        .flat_map(|p| {
+            let s = p.smoothness();
+            let kinks = s.kink_times();
+            s.breakpoints.into_iter().chain(kinks)
+        })
+        .filter(|t| *t > 0.0 && t.is_finite())
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    times
 }
 
 /// `t` rounded to the decimals of `step` (at most 12; `t` itself when the
