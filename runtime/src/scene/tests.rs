@@ -419,7 +419,7 @@ fn out_of_range_value_names_key_value_allowed_and_line() {
         (
             "integrator = \"generalized-alpha\"",
             "integrator = \"rodas\"",
-            "`solver.integrator` = \"rodas\" is not allowed; it must be \"generalized-alpha\", \"rk45\", \"radau5\" or \"rodas4\" (did you mean \"rodas4\"?)",
+            "`solver.integrator` = \"rodas\" is not allowed; it must be \"generalized-alpha\", \"rk45\", \"radau5\", \"energy-conserving\" or \"rodas4\" (did you mean \"rodas4\"?)",
         ),
         (
             "jacobian = \"reuse\"",
