@@ -6,10 +6,16 @@
 //! reused iteration matrix and full Newton), on a linear model whose
 //! matrices vary (factored every step) and on one whose matrices are
 //! constant (factored once), on a hub and on a deploying arm; Radau IIA at
-//! fixed and adaptive steps.
+//! fixed and adaptive steps; the energy-conserving midpoint scheme on the
+//! same nonlinear (both Newton policies), linear, hub and deploying cases;
+//! RODAS4 at fixed and adaptive steps, linear with constant matrices, on a
+//! hub and on a deploying arm.
 //!
 //! The allocator counts every thread's allocations, so this binary holds a
-//! single test: nothing else runs while it counts.
+//! single test: nothing else runs while it counts. The harness's own thread
+//! still books the test in while it starts (4 allocations counted in the
+//! first case on a loaded machine), so each case is counted twice and the
+//! smaller count is taken: an allocation made by a step shows in both.
 
 use flexbeam::model::ModelSpec;
 use flexbeam::solve::{Step, Stepper};
@@ -70,10 +76,15 @@ fn steps_allocate_nothing_after_warm_up() {
     assert!(probe.change().allocations >= 1, "the allocator counts");
     drop(boxed);
     let spin_up = |overrides: &[(&str, &str)]| {
+        // Generalized-α at dt = 2e-3 s unless a case says otherwise (the
+        // scene ships Radau IIA).
         let mut all = vec![
             ("model.kinematics", "small-strain"),
             ("model.element", "cubic-axial"),
             ("segment.0.elements", "12"),
+            ("solver.integrator", "generalized-alpha"),
+            ("solver.rho_inf", "0.9"),
+            ("solver.dt", "2e-3"),
         ];
         all.extend_from_slice(overrides);
         load_scene("kane-spin-up.toml", &all)
@@ -129,6 +140,60 @@ fn steps_allocate_nothing_after_warm_up() {
             allocations_of::<XyCubicAxialSmallStrainO4>,
         ),
         (
+            "RODAS4, fixed steps",
+            spin_up(&[
+                ("model.order", "4"),
+                ("solver.integrator", "rodas4"),
+                ("solver.dt", "0.05"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "RODAS4, adaptive",
+            spin_up(&[
+                ("model.order", "4"),
+                ("solver.integrator", "rodas4"),
+                ("solver.adaptive", "true"),
+                ("solver.tolerance", "1e-7"),
+                ("solver.dt", "0.01"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "RODAS4, linear, constant spin",
+            spin_up(&[
+                ("model.order", "2"),
+                ("motion.omega_z", "1.0"),
+                ("solver.integrator", "rodas4"),
+                ("solver.dt", "0.05"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO2>,
+        ),
+        (
+            "RODAS4, hub",
+            load_scene(
+                "robot-arm.toml",
+                &[
+                    ("model.kinematics", "small-strain"),
+                    ("model.order", "4"),
+                    ("solver.integrator", "rodas4"),
+                ],
+            ),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "RODAS4, deploying arm",
+            load_scene(
+                "telescopic-arm-deploy.toml",
+                &[
+                    ("model.order", "4"),
+                    ("solver.t_end", "30.0"),
+                    ("solver.integrator", "rodas4"),
+                ],
+            ),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
             "generalized-α, hub",
             load_scene(
                 "robot-arm.toml",
@@ -144,10 +209,67 @@ fn steps_allocate_nothing_after_warm_up() {
             ),
             allocations_of::<XyCubicAxialSmallStrainO4>,
         ),
+        (
+            "energy-conserving, order 4, full Newton",
+            spin_up(&[
+                ("model.order", "4"),
+                ("solver.integrator", "energy-conserving"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "energy-conserving, order 4, reused iteration matrix",
+            spin_up(&[
+                ("model.order", "4"),
+                ("solver.integrator", "energy-conserving"),
+                ("solver.jacobian", "reuse"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "energy-conserving, linear, constant spin",
+            spin_up(&[
+                ("model.order", "2"),
+                ("motion.omega_z", "1.0"),
+                ("solver.integrator", "energy-conserving"),
+            ]),
+            allocations_of::<XyCubicAxialSmallStrainO2>,
+        ),
+        (
+            "energy-conserving, hub",
+            load_scene(
+                "robot-arm.toml",
+                &[
+                    ("model.kinematics", "small-strain"),
+                    ("model.order", "4"),
+                    ("solver.integrator", "energy-conserving"),
+                ],
+            ),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "energy-conserving, deploying arm",
+            load_scene(
+                "telescopic-arm-deploy.toml",
+                &[
+                    ("model.order", "4"),
+                    ("solver.t_end", "30.0"),
+                    ("solver.integrator", "energy-conserving"),
+                ],
+            ),
+            allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
     ];
     let mut failures = Vec::new();
     for (name, model, count) in &cases {
-        let (allocations, reallocations, steps, factorizations) = count(model);
+        let first = count(model);
+        let second = count(model);
+        let (allocations, reallocations, steps, factorizations) =
+            if second.0 + second.1 < first.0 + first.1 {
+                second
+            } else {
+                first
+            };
         assert!(steps > 0, "{name}: no step accepted");
         println!(
             "{name}: {allocations} allocations, {reallocations} reallocations in {COUNTED} attempts \
