@@ -66,7 +66,7 @@ impl<const L: usize> Mul<Lanes<L>> for f64 {
     #[inline(always)]
     fn mul(self, mut o: Lanes<L>) -> Lanes<L> {
         for i in 0..L {
-            o.0[i] = self * o.0[i];
+            o.0[i] *= self;
         }
         o
     }

@@ -318,12 +318,15 @@ fn lanes_equal_single<K: BeamElement, const L: usize>(v: &Variant, rng: &mut Rng
 /// one-element prepared kernels on each of 1, 2, 3, 4 and 8 lanes.
 #[test]
 fn lane_strain_kernels_equal_the_one_element_kernels_bit_for_bit() {
+    let mut without = Vec::new();
     each_variant(|v, rng| {
         if v.order == 2 {
             return;
         }
         with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
-            assert!(K::STRAIN_LANES, "{}: no lane kernels", v.name);
+            if !K::STRAIN_LANES {
+                without.push(v.name);
+            }
             for _ in 0..3 {
                 lanes_equal_single::<K, 1>(v, rng);
                 lanes_equal_single::<K, 2>(v, rng);
@@ -334,6 +337,10 @@ fn lane_strain_kernels_equal_the_one_element_kernels_bit_for_bit() {
         })
         .unwrap();
     });
+    assert!(
+        without.is_empty(),
+        "variants without lane kernels: {without:?}"
+    );
 }
 
 /// With l̇ = 0 and ẋ_a = V the mesh moves with its material: nothing flows
