@@ -14,7 +14,10 @@ use flexbeam::modal::modes;
 use flexbeam::model::{IntegratorKind, ModelSpec};
 use flexbeam::motion::Profile;
 use flexbeam::simulate::{Outcome, Record, Simulation};
-use flexbeam_generated::{ElementKind, Fields, XyCubicAxialSecondOrderO2};
+use flexbeam::solve::{Step, Stepper};
+use flexbeam_generated::{
+    ElementKind, Fields, XyCubicAxialSecondOrderO2, XyCubicAxialSmallStrainO4,
+};
 use flexbeam_tests::support::{cantilever_model, kane_section, run_records, simulate_records};
 use nalgebra::Complex;
 
@@ -83,11 +86,18 @@ fn a_linear_mode_turns_by_the_stability_function() {
 /// measures at order 4, spun to 4 rad/s in 15 s, to t = 20 s) at fixed
 /// steps `h`, every record at 0.1 s, through the public run.
 fn spin_up(integrator: IntegratorKind, h: f64) -> Vec<Record> {
+    let (result, rows) = simulate_records(&spin_up_model(integrator, h, 15.0));
+    assert_eq!(result.outcome, Outcome::Completed, "{integrator:?} h = {h}");
+    rows
+}
+
+/// The model of [`spin_up`], spun up in `duration` seconds.
+fn spin_up_model(integrator: IntegratorKind, h: f64, duration: f64) -> ModelSpec {
     let mut spec = cantilever_model(Fields::Xy, ElementKind::CubicAxial, 4, 8, 10.0);
     spec.segments[0].section = kane_section();
     let spin = Profile::SpinUp {
         final_value: 4.0,
-        duration: 15.0,
+        duration,
     };
     spec.motion.omega[2] = Some(
         spin.build(std::path::Path::new("."))
@@ -101,9 +111,7 @@ fn spin_up(integrator: IntegratorKind, h: f64) -> Vec<Record> {
     // 3200 steps at h = 0.00625 s, which would hide the order.
     spec.solver.newton_tolerance = 1e-13;
     spec.output.every = 0.1;
-    let (result, rows) = simulate_records(&spec);
-    assert_eq!(result.outcome, Outcome::Completed, "{integrator:?} h = {h}");
-    rows
+    spec
 }
 
 /// `1.2e-6, …`.
@@ -156,6 +164,77 @@ fn the_spin_up_converges_at_the_stiff_order() {
     assert!(orders.iter().all(|p| *p > 3.2), "{orders:?}");
     assert!(errors[2] < 3e-8, "{errors:?}");
     assert!((alpha_order - 2.0).abs() < 0.3, "{alpha:?}");
+}
+
+/// The spin-up ending at Ts = 15.05 s, between the fixed steps' grid
+/// points: every step, fixed (h = 0.1 and 0.05 s) and adaptive, ends at Ts,
+/// where the profile's jerk jumps (Dormand-Prince on a spin-up of 50.5 ms),
+/// and the fixed steps keep the order of
+/// the on-grid spin-up above. Source: the method's stiff order 4 (Hairer &
+/// Wanner, as above) against Radau at h = 0.00625 s (2408 steps to Ts).
+/// Measured: 1.53e-6 and 1.45e-7 at h = 0.1, 0.05 s (order 3.40), the
+/// figures of the spin-up on its grid.
+#[test]
+fn steps_end_at_a_breakpoint_between_grid_points() {
+    let duration = 15.05;
+    let ends = |spec: &ModelSpec| {
+        let mut stepper = Stepper::<XyCubicAxialSmallStrainO4>::new(spec).expect("model");
+        stepper.initialize(spec.initial).expect("initial state");
+        let mut ends = Vec::new();
+        loop {
+            match stepper.step().expect("a step") {
+                Step::Accepted { to, .. } => ends.push(to),
+                Step::Rejected { .. } => {}
+                Step::AtStopTime => break,
+            }
+        }
+        ends
+    };
+    let fixed = ends(&spin_up_model(IntegratorKind::Radau5, 0.1, duration));
+    assert!(
+        fixed.contains(&duration),
+        "fixed steps: no step ends at {duration} s"
+    );
+    // The grid starts anew at the breakpoint.
+    let after = fixed.iter().position(|t| *t == duration).unwrap();
+    assert!(
+        (fixed[after + 1] - (duration + 0.1)).abs() < 1e-9,
+        "{:?}",
+        &fixed[after..]
+    );
+    let mut adaptive = spin_up_model(IntegratorKind::Radau5, 0.01, duration);
+    adaptive.solver.adaptive = true;
+    adaptive.solver.tolerance = 1e-6;
+    assert!(
+        ends(&adaptive).contains(&duration),
+        "adaptive steps: no step ends at {duration} s"
+    );
+    // Dormand-Prince steps at its stability limit (about 5e-5 s here): a
+    // spin-up of 50.5 ms shows its breakpoint in a thousand steps.
+    let mut explicit = spin_up_model(IntegratorKind::RungeKutta45, 1e-5, 0.0505);
+    explicit.solver.t_end = 0.06;
+    explicit.solver.tolerance = 1e-6;
+    assert!(
+        ends(&explicit).contains(&0.0505),
+        "rk45: no step ends at 0.0505 s"
+    );
+    let run = |h: f64| {
+        let (result, rows) = simulate_records(&spin_up_model(IntegratorKind::Radau5, h, duration));
+        assert_eq!(result.outcome, Outcome::Completed, "h = {h}");
+        rows
+    };
+    let reference = run(0.00625);
+    let errors = [
+        deviation(&run(0.1), &reference),
+        deviation(&run(0.05), &reference),
+    ];
+    let order = (errors[0] / errors[1]).log2();
+    eprintln!(
+        "Ts = {duration} s: Radau h = 0.1, 0.05: {}, order {order:.2}",
+        listed(&errors)
+    );
+    assert!(order > 3.2, "{errors:?}");
+    assert!(errors[1] < 1e-6, "{errors:?}");
 }
 
 /// A scene on Radau and on generalized-α at a fine step, through the

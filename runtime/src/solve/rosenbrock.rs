@@ -69,7 +69,7 @@
 //!   more assemblies and residuals per step.
 //!
 //! The method's order needs the residual smooth in time within a step: the
-//! stepper ends a step at each breakpoint of the joint's profiles (the
+//! stepper ends a step at each breakpoint of the model's profiles (the
 //! spin-up's end, where its jerk jumps; `Stepper`).
 //!
 //! # Error, step size and dense output

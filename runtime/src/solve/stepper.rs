@@ -179,9 +179,9 @@ pub struct Stepper<K: BeamElement> {
     substates: Vec<State>,
     /// The smallest substep a retried fixed step took, s (∞: none).
     smallest_substep: f64,
-    /// Times a step must end at (the joint profiles' breakpoints, for
-    /// RODAS4, whose order needs a residual smooth within a step),
-    /// increasing.
+    /// Times a step must end at (the joint profiles' breakpoints, for the
+    /// methods of order above two, whose order needs a residual smooth
+    /// within a step: Radau IIA, RODAS4, Dormand-Prince), increasing.
     breakpoints: Vec<f64>,
 }
 
@@ -240,9 +240,16 @@ impl<K: BeamElement> Stepper<K> {
                 spec.solver.tolerance * scale,
             ))),
         };
+        // A jump in a profile's derivative inside a step costs a method of
+        // order above two its order there (one step's local error then
+        // weighs like the whole run's); a second-order method loses nothing
+        // to it that its global error does not already have, and keeps its
+        // uniform grid.
         let breakpoints = match spec.solver.integrator {
-            IntegratorKind::Rodas4 => profile_breakpoints(spec),
-            _ => Vec::new(),
+            IntegratorKind::Rodas4 | IntegratorKind::Radau5 | IntegratorKind::RungeKutta45 => {
+                profile_breakpoints(spec)
+            }
+            IntegratorKind::GeneralizedAlpha | IntegratorKind::EnergyConserving => Vec::new(),
         };
         let n = system.unknowns();
         let mut state = State::rest(n, 0.0);
@@ -724,17 +731,28 @@ impl<K: BeamElement> Stepper<K> {
     }
 }
 
-/// The breakpoints and kink times of the joint's profiles (rates, angles,
-/// origin) after t = 0, increasing, each once.
+/// The breakpoints and kink times of the model's time profiles after
+/// t = 0, increasing, each once: the joint's (rates, angles, origin), the
+/// segments' lengths, the hub's torque and reference angle, and the loads'
+/// scales.
 fn profile_breakpoints(spec: &ModelSpec) -> Vec<f64> {
     let motion = &spec.motion;
     let angles = motion.rotation.iter().flat_map(|r| r.angles.iter());
+    let lengths = spec.segments.iter().map(|s| &s.length);
+    let hub = spec
+        .hub
+        .iter()
+        .flat_map(|h| h.torque.iter().chain(h.control.as_ref().map(|c| &c.angle)));
+    let loads = spec.loads.iter().filter_map(|l| l.scale.as_ref());
     let mut times: Vec<f64> = motion
         .omega
         .iter()
         .chain(&motion.origin)
         .flatten()
         .chain(angles)
+        .chain(lengths)
+        .chain(hub)
+        .chain(loads)
         .flat_map(|p| {
             let s = p.smoothness();
             let kinks = s.kink_times();
