@@ -8,8 +8,8 @@ use super::OutputError;
 use super::TIMESERIES_FILE;
 use super::files::{ensure_parent, io_error};
 use std::collections::HashSet;
-use std::fmt::Write as _;
 use std::fs::{self, File};
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Appends the shortest decimal text of `x` that parses back to the same
@@ -17,14 +17,168 @@ use std::path::{Path, PathBuf};
 /// scientific (`1e-7`, `6.02214076e23`) otherwise, the rule of Python's
 /// `repr`. Non-finite values print as `NaN`, `inf`, `-inf`, which Rust,
 /// Python and pandas all parse.
-fn push_number(out: &mut String, x: f64) {
+///
+/// The digits are Ryū's shortest round-trip digits (the `ryu` crate), the
+/// same as those of Rust's `{}` and `{:e}` (the shortest digits that read
+/// back, the nearest to the value among them), laid out here as Rust lays
+/// them out: `x` prints exactly as `format!("{x}")` inside the positional
+/// range and `format!("{x:e}")` outside it, at a quarter of their cost.
+fn push_number(out: &mut Vec<u8>, x: f64, ryu: &mut ryu::Buffer) {
+    if x.is_nan() {
+        out.extend_from_slice(b"NaN");
+        return;
+    }
+    if x.is_sign_negative() {
+        out.push(b'-');
+    }
+    if x.is_infinite() {
+        out.extend_from_slice(b"inf");
+        return;
+    }
+    if x == 0.0 {
+        out.push(b'0');
+        return;
+    }
+    let (digits, count, exponent) = shortest_digits(ryu.format_finite(x.abs()));
+    let digits = &digits[..count];
+    if halfway_above(x.abs(), digits, exponent) {
+        // Ryū rounds a tie to an even last digit, Rust upwards: Rust's own
+        // text for these rare values (the sign is written).
+        std_number(out, x.abs());
+        return;
+    }
+    // x = digits · 10^exponent; the scientific exponent of its first digit:
+    let scientific = exponent + count as i32 - 1;
+    if (-4..16).contains(&scientific) {
+        if exponent >= 0 {
+            out.extend_from_slice(digits);
+            out.extend(std::iter::repeat_n(b'0', exponent as usize));
+        } else if scientific >= 0 {
+            let point = (scientific + 1) as usize;
+            out.extend_from_slice(&digits[..point]);
+            out.push(b'.');
+            out.extend_from_slice(&digits[point..]);
+        } else {
+            out.extend_from_slice(b"0.");
+            out.extend(std::iter::repeat_n(b'0', (-scientific - 1) as usize));
+            out.extend_from_slice(digits);
+        }
+    } else {
+        out.push(digits[0]);
+        if count > 1 {
+            out.push(b'.');
+            out.extend_from_slice(&digits[1..]);
+        }
+        out.push(b'e');
+        push_exponent(out, scientific);
+    }
+}
+
+/// The finite, nonzero `x` as Rust's `{}` (positional range) or `{:e}`
+/// prints it.
+fn std_number(out: &mut Vec<u8>, x: f64) {
     let a = x.abs();
-    // Writing to a String cannot fail.
-    if !x.is_finite() || a == 0.0 || (1e-4..1e16).contains(&a) {
+    // Writing to a Vec cannot fail.
+    if (1e-4..1e16).contains(&a) {
         let _ = write!(out, "{x}");
     } else {
         let _ = write!(out, "{x:e}");
     }
+}
+
+/// Whether the positive `x` is exactly halfway between `digits · 10^exponent`
+/// and the next number of as many digits: `x = (10 d + 5) · 10^(exponent−1)`,
+/// decided in integers (`x = m · 2^k`; a tie needs the power of five of the
+/// right side to divide m, so large powers are no tie).
+fn halfway_above(x: f64, digits: &[u8], exponent: i32) -> bool {
+    let d = digits
+        .iter()
+        .fold(0u128, |d, &b| d * 10 + u128::from(b - b'0'));
+    let bits = x.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = u128::from(bits & ((1u64 << 52) - 1));
+    let (m, k) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1u128 << 52), biased - 1075)
+    };
+    let p = exponent - 1;
+    // m · 2^k = t · 2^p · 5^p with t = 10 d + 5.
+    let five = |e: i32| 5u128.checked_pow(e.unsigned_abs());
+    let (a, b) = if p >= 0 {
+        match five(p).and_then(|f| (10 * d + 5).checked_mul(f)) {
+            Some(b) => (m, b),
+            None => return false,
+        }
+    } else {
+        match five(p).and_then(|f| m.checked_mul(f)) {
+            Some(a) => (a, 10 * d + 5),
+            None => return false,
+        }
+    };
+    let shift = k - p;
+    if shift >= 0 {
+        let shift = shift.unsigned_abs();
+        shift < a.leading_zeros() && a << shift == b
+    } else {
+        let shift = shift.unsigned_abs();
+        shift < 128 && a.trailing_zeros() >= shift && a >> shift == b
+    }
+}
+
+/// The significant digits of a positive number's decimal text (Ryū's
+/// `1.5e-7`, `0.001`, `123.0` or `1e16`), without leading or trailing
+/// zeros, their count and the power of ten of the last one.
+fn shortest_digits(text: &str) -> ([u8; 24], usize, i32) {
+    let (mantissa, mut exponent) = match text.split_once('e') {
+        // Ryū writes a valid exponent of at most three digits.
+        Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
+        None => (text, 0),
+    };
+    let mut digits = [0u8; 24];
+    let mut count = 0;
+    let mut after_point = false;
+    for &b in mantissa.as_bytes() {
+        match b {
+            b'.' => after_point = true,
+            b'0' if count == 0 => {
+                if after_point {
+                    exponent -= 1;
+                }
+            }
+            _ => {
+                digits[count] = b;
+                count += 1;
+                if after_point {
+                    exponent -= 1;
+                }
+            }
+        }
+    }
+    while count > 1 && digits[count - 1] == b'0' {
+        count -= 1;
+        exponent += 1;
+    }
+    (digits, count, exponent)
+}
+
+/// Appends the decimal text of an exponent, a `-` but no `+`.
+fn push_exponent(out: &mut Vec<u8>, e: i32) {
+    if e < 0 {
+        out.push(b'-');
+    }
+    let mut n = e.unsigned_abs();
+    let mut text = [0u8; 10];
+    let mut k = text.len();
+    loop {
+        k -= 1;
+        text[k] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.extend_from_slice(&text[k..]);
 }
 
 /// The shortest decimal text of `x` that parses back to the same `f64`
@@ -33,9 +187,10 @@ fn push_number(out: &mut String, x: f64) {
 /// and zero, scientific (`1.5e-7`) otherwise. This is how
 /// [`TimeSeriesWriter`] prints every value.
 pub fn format_number(x: f64) -> String {
-    let mut s = String::new();
-    push_number(&mut s, x);
-    s
+    let mut s = Vec::with_capacity(FIELD_BYTES);
+    push_number(&mut s, x, &mut ryu::Buffer::new());
+    // Only ASCII digits, signs, points and letters were written.
+    String::from_utf8(s).unwrap_or_default()
 }
 
 /// Longest text of one value and its comma: 24 characters for the longest
@@ -45,9 +200,10 @@ const FIELD_BYTES: usize = 32;
 /// Writes `timeseries.csv`: a header line of column names, then one line of
 /// numbers per [`write_row`](Self::write_row).
 ///
-/// Each row goes to the file in one `write` call as soon as it is given (the
-/// CSV writer's buffer holds a whole row and is flushed after each), so a
-/// crash or kill leaves a valid CSV of complete rows.
+/// Each row goes to the file in one `write` call as soon as it is given (its
+/// line is built whole in a buffer first; the header goes through the CSV
+/// writer, which quotes names that need it), so a crash or kill leaves a
+/// valid CSV of complete rows.
 /// [`finish`](Self::finish) additionally syncs the file to disk. Dropping the
 /// writer without `finish` is fine (and is what an interrupted run does).
 ///
@@ -62,13 +218,14 @@ const FIELD_BYTES: usize = 32;
 /// ```
 #[derive(Debug)]
 pub struct TimeSeriesWriter {
-    /// The file behind a buffer larger than any line, flushed after each.
+    /// The file behind a buffer larger than the header line, flushed after
+    /// it; rows are written to the file itself.
     csv: csv::Writer<File>,
     path: PathBuf,
     columns: usize,
     rows: usize,
-    /// The text of one value, reused.
-    number: String,
+    /// The text of one row, reused.
+    line: Vec<u8>,
 }
 
 impl TimeSeriesWriter {
@@ -107,7 +264,7 @@ impl TimeSeriesWriter {
             path: path.to_path_buf(),
             columns: columns.len(),
             rows: 0,
-            number: String::with_capacity(FIELD_BYTES),
+            line: Vec::with_capacity(line),
         };
         writer
             .csv
@@ -141,17 +298,19 @@ impl TimeSeriesWriter {
                 found: values.len(),
             });
         }
-        for &v in values {
-            self.number.clear();
-            push_number(&mut self.number, v);
-            if let Err(source) = self.csv.write_field(&self.number) {
-                return Err(self.csv_error(source));
+        // Numbers need no quoting: the line goes to the file past the CSV
+        // writer, whose buffer is empty since the header was handed over.
+        self.line.clear();
+        let mut ryu = ryu::Buffer::new();
+        for (k, &v) in values.iter().enumerate() {
+            if k > 0 {
+                self.line.push(b',');
             }
+            push_number(&mut self.line, v, &mut ryu);
         }
-        if let Err(source) = self.csv.write_record(None::<&[u8]>) {
-            return Err(self.csv_error(source));
-        }
-        self.hand_over()?;
+        self.line.push(b'\n');
+        let mut file: &File = self.csv.get_ref();
+        file.write_all(&self.line).map_err(io_error(&self.path))?;
         self.rows += 1;
         Ok(())
     }
@@ -265,6 +424,61 @@ mod tests {
         for _ in 0..2000 {
             x = (x * 1.0e3).sin() * 10f64.powi(((x * 97.0) as i32) % 40 - 20);
             assert!(same(format_number(x).parse().unwrap(), x), "{x:e}");
+        }
+    }
+
+    /// The rule as Rust's own formatting states it, the text the writer
+    /// printed before it laid out Ryū's digits itself.
+    fn std_text(x: f64) -> String {
+        let a = x.abs();
+        if !x.is_finite() || a == 0.0 || (1e-4..1e16).contains(&a) {
+            format!("{x}")
+        } else {
+            format!("{x:e}")
+        }
+    }
+
+    #[test]
+    fn numbers_print_as_rusts_display_and_exponent_forms_do() {
+        let mut values = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            10.0,
+            1e15,
+            1e16,
+            1e16f64.next_down(),
+            1e-4,
+            1e-4f64.next_down(),
+            1e-5,
+            123456789.125,
+            0.1 + 0.2,
+            5e-324,
+            f64::MIN_POSITIVE,
+            f64::MAX,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            2.0f64.powi(60),
+            9007199254740993.0,
+        ];
+        for d in -330..=310 {
+            let p = 10f64.powi(d);
+            values.extend([p, p.next_up(), p.next_down(), 1.5 * p, -7.25 * p]);
+        }
+        // Bit patterns across every exponent (a linear congruential
+        // sequence), and short decimals of every size.
+        let mut bits = 0x9e37_79b9_7f4a_7c15u64;
+        for k in 0..200_000 {
+            bits = bits
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            values.push(f64::from_bits(bits));
+            values.push((k % 1000) as f64 * 10f64.powi((k % 50) as i32 - 25));
+        }
+        for x in values {
+            assert_eq!(format_number(x), std_text(x), "{:#x}", x.to_bits());
         }
     }
 
