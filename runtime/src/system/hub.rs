@@ -483,11 +483,13 @@ impl<K: BeamElement> BeamSystem<K> {
         let input = self.inputs[e];
         self.gather_state(e, q, q_dot, q_ddot);
         let s = &mut self.hub_scratch;
-        s.clear(n);
         if value_only {
+            // The value alone adds into `h` only.
+            s.h = [0.0; 3];
             K::joint_moment_value(&input, &self.q_e, &s.q_dot[..n], &s.q_ddot[..n], &mut s.h);
             return;
         }
+        s.clear(n);
         K::joint_moment(
             &input,
             &self.q_e,

@@ -988,16 +988,31 @@ impl<K: BeamElement> BeamSystem<K> {
     /// `kinetic_energy` of every element (½∫ρA|ṗ|² dx relative to the joint
     /// frame, the sliding speeds and transport terms included) plus the tip
     /// mass's; the `kinetic` of [`BeamSystem::energy_balance`]. For a fixed,
-    /// non-sliding beam it is `½ q̇ᵀ M q̇`.
+    /// non-sliding beam it is `½ q̇ᵀ M q̇`, and is computed so, element by
+    /// element from the generated element masses.
     pub fn kinetic_energy(&mut self, q: &[f64], q_dot: &[f64]) -> f64 {
-        let mut qd = vec![0.0; K::NDOF];
+        let n = K::NDOF;
+        let mut qd = vec![0.0; n];
         let mut kinetic = 0.0;
+        // At a fixed length the element's relative kinetic energy is the
+        // mass form ½ q̇ᵀ M q̇ (no transport terms), a third of the
+        // general kernel's operations.
+        let fixed = self.fixed_length();
         for e in 0..self.inputs.len() {
-            self.gather(e, q);
             for (i, d) in self.mesh.dofs(e).iter().enumerate() {
                 qd[i] = d.map_or(0.0, |g| q_dot[g]);
             }
-            kinetic += K::kinetic_energy(&self.inputs[e], &self.q_e, &qd);
+            if fixed {
+                self.a_e.fill(0.0);
+                K::mass(&self.inputs[e], &mut self.a_e);
+                let form: f64 = (0..n)
+                    .map(|i| qd[i] * (0..n).map(|j| self.a_e[i * n + j] * qd[j]).sum::<f64>())
+                    .sum();
+                kinetic += 0.5 * form;
+            } else {
+                self.gather(e, q);
+                kinetic += K::kinetic_energy(&self.inputs[e], &self.q_e, &qd);
+            }
         }
         if self.tip_mass > 0.0 {
             let p = self.tip_inputs();
