@@ -21,9 +21,11 @@
 //! [`Stepper::step`].
 
 use super::dormand_prince::DormandPrince;
+use super::energy_conserving::EnergyConserving;
 use super::generalized_alpha::GeneralizedAlpha;
 use super::newton::NewtonSettings;
 use super::radau::{ADAPTIVE_ITERATIONS, Radau5, RadauTolerances};
+use super::rosenbrock::Rodas4;
 use super::statics::{initial_acceleration, static_equilibrium};
 use super::{Counters, State, StepError};
 use crate::model::{InitialState, IntegratorKind, ModelSpec, SolverSpec};
@@ -146,6 +148,8 @@ enum Method {
     Implicit(GeneralizedAlpha),
     Explicit(DormandPrince),
     Radau(Box<Radau5>),
+    Energy(Box<EnergyConserving>),
+    Rosenbrock(Box<Rodas4>),
 }
 
 /// A beam, its integrator and its state, advanced one step at a time.
@@ -175,12 +179,17 @@ pub struct Stepper<K: BeamElement> {
     substates: Vec<State>,
     /// The smallest substep a retried fixed step took, s (∞: none).
     smallest_substep: f64,
+    /// Times a step must end at (the joint profiles' breakpoints, for
+    /// RODAS4, whose order needs a residual smooth within a step),
+    /// increasing.
+    breakpoints: Vec<f64>,
 }
 
 impl<K: BeamElement> Stepper<K> {
     /// Sets up a model at t = 0 (the initial state is not yet computed: call
     /// [`initialize`](Self::initialize) or [`set_state`](Self::set_state)).
-    /// The stop time is the model's t_end.
+    /// The stop time is the model's t_end. The energy-conserving integrator
+    /// steps with a fixed dt (`solver.adaptive` is taken as false).
     ///
     /// # Errors
     /// If the reference motion cannot be built.
@@ -189,6 +198,11 @@ impl<K: BeamElement> Stepper<K> {
         let parts = system.new_parts();
         system.set_time(0.0);
         let scale = system.total_length().max(1e-3);
+        let mut solver = spec.solver;
+        if solver.integrator == IntegratorKind::EnergyConserving {
+            // No error estimate: fixed steps (a scene refuses adaptive = true).
+            solver.adaptive = false;
+        }
         let newton = NewtonSettings {
             tolerance: spec.solver.newton_tolerance,
             scale,
@@ -216,6 +230,19 @@ impl<K: BeamElement> Stepper<K> {
                     spec.solver.max_iterations
                 },
             ))),
+            IntegratorKind::EnergyConserving => {
+                let midpoint = EnergyConserving::new(&system, newton, spec.solver.jacobian);
+                Method::Energy(Box::new(midpoint))
+            }
+            IntegratorKind::Rodas4 => Method::Rosenbrock(Box::new(Rodas4::new(
+                &system,
+                spec.solver.tolerance,
+                spec.solver.tolerance * scale,
+            ))),
+        };
+        let breakpoints = match spec.solver.integrator {
+            IntegratorKind::Rodas4 => profile_breakpoints(spec),
+            _ => Vec::new(),
         };
         let n = system.unknowns();
         let mut state = State::rest(n, 0.0);
@@ -226,7 +253,7 @@ impl<K: BeamElement> Stepper<K> {
         Ok(Stepper {
             system,
             parts,
-            solver: spec.solver,
+            solver,
             newton,
             method,
             previous: state.clone(),
@@ -240,6 +267,7 @@ impl<K: BeamElement> Stepper<K> {
             stop_time: spec.solver.t_end,
             substates: Vec::new(),
             smallest_substep: f64::INFINITY,
+            breakpoints,
         })
     }
 
@@ -326,7 +354,9 @@ impl<K: BeamElement> Stepper<K> {
     fn restart_from_state(&mut self) {
         match &mut self.method {
             Method::Radau(radau) => radau.restart(),
+            Method::Rosenbrock(rodas) => rodas.restart(),
             Method::Implicit(alpha) => alpha.restart(),
+            Method::Energy(midpoint) => midpoint.restart(),
             Method::Explicit(_) => {}
         }
         self.previous.clone_from(&self.state);
@@ -396,13 +426,20 @@ impl<K: BeamElement> Stepper<K> {
             if radau.interpolate(&self.previous, t, out).is_none() {
                 State::interpolate(&self.previous, &self.state, t, out);
             }
+        } else if let Method::Rosenbrock(rodas) = &self.method {
+            if rodas
+                .interpolate(&self.previous, &self.state, t, out)
+                .is_none()
+            {
+                State::interpolate(&self.previous, &self.state, t, out);
+            }
         } else {
             State::interpolate(&self.previous, &self.state, t, out);
         }
     }
 
     /// Tries one step of `h` into the candidate. Returns the error estimate
-    /// (0 for fixed generalized-α steps).
+    /// (0 for fixed generalized-α steps and energy-conserving ones).
     fn attempt(&mut self, h: f64) -> Result<f64, StepError> {
         let tol = self.solver.tolerance;
         match &mut self.method {
@@ -417,6 +454,14 @@ impl<K: BeamElement> Stepper<K> {
                 &mut self.counters,
             ),
             Method::Radau(radau) => radau.step(
+                &mut self.system,
+                &self.state,
+                h,
+                &mut self.candidate,
+                &mut self.counters,
+                self.solver.adaptive,
+            ),
+            Method::Rosenbrock(rodas) => rodas.step(
                 &mut self.system,
                 &self.state,
                 h,
@@ -439,6 +484,17 @@ impl<K: BeamElement> Stepper<K> {
                     0.0
                 })
             }
+            Method::Energy(midpoint) => {
+                midpoint.step(
+                    &mut self.system,
+                    &mut self.parts,
+                    &self.state,
+                    h,
+                    &mut self.candidate,
+                    &mut self.counters,
+                )?;
+                Ok(0.0)
+            }
         }
     }
 
@@ -452,11 +508,18 @@ impl<K: BeamElement> Stepper<K> {
         let adaptive = self.solver.adaptive || matches!(self.method, Method::Explicit(_));
         let order = match self.method {
             Method::Explicit(_) => 5.0,
-            Method::Radau(_) => 4.0,
-            Method::Implicit(_) => 3.0,
+            Method::Radau(_) | Method::Rosenbrock(_) => 4.0,
+            Method::Implicit(_) | Method::Energy(_) => 3.0,
         };
         let eps = self.time_epsilon();
-        let target = self.stop_time;
+        // The next breakpoint (if any, before the stop time) ends a step
+        // like the stop time does.
+        let target = self
+            .breakpoints
+            .iter()
+            .copied()
+            .find(|b| *b > self.state.t + eps)
+            .map_or(self.stop_time, |b| b.min(self.stop_time));
         if self.state.t >= target - eps {
             return Ok(Step::AtStopTime);
         }
@@ -503,6 +566,13 @@ impl<K: BeamElement> Stepper<K> {
                         radau.restart();
                     } else {
                         radau.accept(h_try);
+                    }
+                }
+                if let Method::Rosenbrock(rodas) = &mut self.method {
+                    if substepped {
+                        rodas.restart();
+                    } else {
+                        rodas.accept();
                     }
                 }
                 if !substepped {
@@ -616,6 +686,9 @@ impl<K: BeamElement> Stepper<K> {
                         if let Method::Radau(radau) = &mut self.method {
                             radau.accept(hs);
                         }
+                        if let Method::Rosenbrock(rodas) = &mut self.method {
+                            rodas.accept();
+                        }
                     }
                     Err(cause) => {
                         failed = Some(SubstepFailure {
@@ -649,6 +722,29 @@ impl<K: BeamElement> Stepper<K> {
         self.substates.clear();
         Err(finest)
     }
+}
+
+/// The breakpoints and kink times of the joint's profiles (rates, angles,
+/// origin) after t = 0, increasing, each once.
+fn profile_breakpoints(spec: &ModelSpec) -> Vec<f64> {
+    let motion = &spec.motion;
+    let angles = motion.rotation.iter().flat_map(|r| r.angles.iter());
+    let mut times: Vec<f64> = motion
+        .omega
+        .iter()
+        .chain(&motion.origin)
+        .flatten()
+        .chain(angles)
+        .flat_map(|p| {
+            let s = p.smoothness();
+            let kinks = s.kink_times();
+            s.breakpoints.into_iter().chain(kinks)
+        })
+        .filter(|t| *t > 0.0 && t.is_finite())
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    times
 }
 
 /// `t` rounded to the decimals of `step` (at most 12; `t` itself when the
