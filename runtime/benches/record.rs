@@ -1,6 +1,7 @@
-//! The cost of a record on the spin-up at 5e-6 (`scenes/kane-spin-up.toml`
-//! with 12 cubic-axial elements, small-strain measures at order 4, fixed-step
-//! Radau IIA at h = 0.1 s; docs/benchmarks.md):
+//! The cost of a record on the Kane spin-up as shipped
+//! (`scenes/kane-spin-up.toml`: 12 cubic-axial elements, small-strain
+//! measures at their whole energy, order 6, Radau IIA at a fixed step of
+//! 0.1 s; docs/benchmarks.md):
 //!
 //! - `record/evaluate`: `Simulation::record` at the state of t = 20 s (the
 //!   joint torque, root forces, energies, tip position and rotation).
@@ -28,7 +29,7 @@ use flexbeam::model::ModelSpec;
 use flexbeam::output::TimeSeriesWriter;
 use flexbeam::simulate::{Record, Simulation, simulate};
 use flexbeam::solve::Step;
-use flexbeam_generated::XyCubicAxialSmallStrainO4;
+use flexbeam_generated::{Kinematics, XyCubicAxialSmallStrainO6};
 use flexbeam_tests::support::load_scene;
 
 /// The state of the record benchmark, s: deflected, at the final spin.
@@ -39,22 +40,16 @@ const EVERY: [f64; 2] = [0.01, 0.1];
 /// counts (the least disturbed by other work on the machine).
 const REPEATS: usize = 7;
 
-/// The case with a record every `every` s.
+/// The shipped spin-up with a record every `every` s.
 fn spin_up(every: f64) -> ModelSpec {
     let every = format!("{every:?}");
-    load_scene(
-        "kane-spin-up.toml",
-        &[
-            ("model.kinematics", "small-strain"),
-            ("model.order", "4"),
-            ("model.element", "cubic-axial"),
-            ("segment.0.elements", "12"),
-            ("solver.integrator", "radau5"),
-            ("solver.adaptive", "false"),
-            ("solver.dt", "0.1"),
-            ("output.every", &every),
-        ],
-    )
+    let spec = load_scene("kane-spin-up.toml", &[("output.every", &every)]);
+    assert_eq!(
+        (spec.kinematics, spec.order, spec.segments[0].elements),
+        (Kinematics::SmallStrain, 6, 12),
+        "the benchmark's variant is the scene's"
+    );
+    spec
 }
 
 /// A scratch folder of this process for the CSV files.
@@ -98,7 +93,7 @@ fn std_line(line: &mut String, values: &[f64]) {
 
 fn record(c: &mut Criterion) {
     let spec = spin_up(0.01);
-    let mut sim = Simulation::<XyCubicAxialSmallStrainO4>::new(&spec).expect("the model sets up");
+    let mut sim = Simulation::<XyCubicAxialSmallStrainO6>::new(&spec).expect("the model sets up");
     sim.initialize(spec.initial)
         .expect("the initial state exists");
     while sim.state().t < AT - 1e-9 {
@@ -164,7 +159,7 @@ fn record(c: &mut Criterion) {
     let _ = std::fs::remove_dir_all(&dir);
 
     println!(
-        "\nrecords of the spin-up (12 cubic-axial elements, small-strain 4, Radau IIA h = 0.1 s), this run, fastest of {REPEATS}:"
+        "\nrecords of the spin-up (12 cubic-axial elements, small-strain 6, Radau IIA h = 0.1 s), this run, fastest of {REPEATS}:"
     );
     println!(
         "  evaluate a record (t = {AT} s):       {:>8.2} µs",

@@ -9,7 +9,10 @@
 //! fixed and adaptive steps; the energy-conserving midpoint scheme on the
 //! same nonlinear (both Newton policies), linear, hub and deploying cases;
 //! RODAS4 at fixed and adaptive steps, linear with constant matrices, on a
-//! hub and on a deploying arm.
+//! hub and on a deploying arm. A record (`Simulation::record`: the joint
+//! torque, root forces, energies, tip position and rotation) and the
+//! writing of its CSV row allocate nothing either, on the spin-up with a
+//! tip mass and a payload, on a hub and on a deploying arm.
 //!
 //! The allocator counts every thread's allocations, so this binary holds a
 //! single test: nothing else runs while it counts. The harness's own thread
@@ -18,6 +21,8 @@
 //! smaller count is taken: an allocation made by a step shows in both.
 
 use flexbeam::model::ModelSpec;
+use flexbeam::output::TimeSeriesWriter;
+use flexbeam::simulate::{Record, Simulation};
 use flexbeam::solve::{Step, Stepper};
 use flexbeam_generated::{BeamElement, XyCubicAxialSmallStrainO2, XyCubicAxialSmallStrainO4};
 use flexbeam_tests::support::load_scene;
@@ -66,6 +71,31 @@ fn allocations_of<K: BeamElement>(model: &ModelSpec) -> Count {
         after.steps - before.steps,
         after.factorizations - before.factorizations,
     )
+}
+
+/// The allocations (and reallocations) of `COUNTED` records after
+/// `WARM_UP` steps, each record's row written to a CSV file, with the
+/// records made (in the place of the steps; no factorization).
+fn record_allocations_of<K: BeamElement>(model: &ModelSpec) -> Count {
+    let mut sim = Simulation::<K>::new(model).unwrap();
+    sim.initialize(model.initial).unwrap();
+    sim.stepper().set_stop_time(f64::INFINITY);
+    for _ in 0..WARM_UP {
+        sim.stepper().step().unwrap();
+    }
+    let dir = std::env::temp_dir().join(format!("flexbeam-allocations-{}", std::process::id()));
+    let columns = Record::columns(sim.record().hub.is_some());
+    let mut writer = TimeSeriesWriter::create(&dir, &columns).unwrap();
+    let values = sim.record().values();
+    let region = Region::new(GLOBAL);
+    for _ in 0..COUNTED {
+        std::hint::black_box(sim.record());
+        writer.write_row(std::hint::black_box(&values)).unwrap();
+    }
+    let change = region.change();
+    drop(writer);
+    let _ = std::fs::remove_dir_all(&dir);
+    (change.allocations, change.reallocations, COUNTED as u64, 0)
 }
 
 #[test]
@@ -258,6 +288,32 @@ fn steps_allocate_nothing_after_warm_up() {
                 ],
             ),
             allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "records, spin-up with a tip mass and a payload",
+            {
+                let mut spec = spin_up(&[("model.order", "4")]);
+                spec.tip_mass = 2.0;
+                spec.tip_rotary_inertia = [1e-3, 2e-3, 3e-3];
+                spec
+            },
+            record_allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "records, hub",
+            load_scene(
+                "robot-arm.toml",
+                &[("model.kinematics", "small-strain"), ("model.order", "4")],
+            ),
+            record_allocations_of::<XyCubicAxialSmallStrainO4>,
+        ),
+        (
+            "records, deploying arm",
+            load_scene(
+                "telescopic-arm-deploy.toml",
+                &[("model.order", "4"), ("solver.t_end", "30.0")],
+            ),
+            record_allocations_of::<XyCubicAxialSmallStrainO4>,
         ),
     ];
     let mut failures = Vec::new();

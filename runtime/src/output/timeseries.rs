@@ -22,7 +22,9 @@ use std::path::{Path, PathBuf};
 /// same as those of Rust's `{}` and `{:e}` (the shortest digits that read
 /// back, the nearest to the value among them), laid out here as Rust lays
 /// them out: `x` prints exactly as `format!("{x}")` inside the positional
-/// range and `format!("{x:e}")` outside it, at a quarter of their cost.
+/// range and `format!("{x:e}")` outside it. Measured with callgrind on the
+/// Kane spin-up's rows: 6 % fewer instructions per number than `{}` through
+/// `fmt::write`, 28 % fewer per row than the CSV writer's fields.
 fn push_number(out: &mut Vec<u8>, x: f64, ryu: &mut ryu::Buffer) {
     if x.is_nan() {
         out.extend_from_slice(b"NaN");
@@ -388,7 +390,6 @@ pub fn read_time_series(path: &Path) -> Result<(Vec<String>, Vec<Vec<f64>>), Out
 mod tests {
     use super::*;
     use crate::output::testing::{COLUMNS, TempDir};
-    use std::io::Write as _;
 
     fn same(a: f64, b: f64) -> bool {
         a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())

@@ -484,7 +484,7 @@ impl<K: BeamElement> BeamSystem<K> {
         self.gather_state(e, q, q_dot, q_ddot);
         let s = &mut self.hub_scratch;
         if value_only {
-            // The value alone adds into `h` only.
+            // The value kernel adds into `h` alone.
             s.h = [0.0; 3];
             K::joint_moment_value(&input, &self.q_e, &s.q_dot[..n], &s.q_ddot[..n], &mut s.h);
             return;
@@ -531,13 +531,14 @@ impl<K: BeamElement> BeamSystem<K> {
         };
         let np = dofs.len();
         let s = &mut self.hub_scratch;
-        s.clear(np);
         for (i, d) in dofs.iter().enumerate() {
             s.point_q[i] = d.map_or(0.0, |g| q[g]);
             s.q_dot[i] = d.map_or(0.0, |g| q_dot[g]);
             s.q_ddot[i] = d.map_or(0.0, |g| q_ddot[g]);
         }
         if value_only {
+            // The value kernels add into `h` alone.
+            s.h = [0.0; 3];
             let kernel = if payload {
                 K::payload_joint_moment_value
             } else {
@@ -552,6 +553,7 @@ impl<K: BeamElement> BeamSystem<K> {
             );
             return Some(np);
         }
+        s.clear(np);
         let kernel = if payload {
             K::payload_joint_moment
         } else {
@@ -770,5 +772,96 @@ impl HubScratch {
         self.h_q_dot[..3 * n].fill(0.0);
         self.h_q_ddot[..3 * n].fill(0.0);
         self.h_motion = [0.0; 36];
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::ModelSpec;
+    use flexbeam_generated::with_variant_at;
+
+    /// A bent, moving, accelerating state, different in every unknown.
+    fn state(n: usize, seed: f64, amplitude: f64) -> Vec<f64> {
+        (0..n)
+            .map(|i| amplitude * (seed + 0.43 * i as f64).sin())
+            .collect()
+    }
+
+    /// Whether `a` and `b` agree to rounding, relative to `scale`.
+    fn close(a: [f64; 3], b: [f64; 3], scale: f64) -> bool {
+        (0..3).all(|k| (a[k] - b[k]).abs() <= 1e-12 * scale)
+    }
+
+    fn value_matches_the_full_path<K: BeamElement>(spec: &ModelSpec, t: f64) {
+        let mut system = BeamSystem::<K>::new(spec).unwrap();
+        system.set_time(t);
+        let n = system.unknowns();
+        let (q, q_dot, q_ddot) = (state(n, 0.3, 0.05), state(n, 1.1, 0.8), state(n, 2.9, 3.0));
+        system.sync_hub(&q, &q_dot, &q_ddot);
+        let mut full_total = [0.0; 3];
+        let mut scale = 0.0f64;
+        // Each value follows a full evaluation, whose outputs (the value
+        // and every derivative) are left in the scratch.
+        for e in 0..system.inputs.len() {
+            system.element_joint_moment(e, &q, &q_dot, &q_ddot, false);
+            let full = system.hub_scratch.h;
+            system.element_joint_moment(e, &q, &q_dot, &q_ddot, true);
+            let value = system.hub_scratch.h;
+            scale = scale.max(full.iter().fold(0.0, |m, h| m.max(h.abs())));
+            assert!(
+                close(value, full, scale),
+                "element {e}: {value:?} vs {full:?}"
+            );
+            (0..3).for_each(|k| full_total[k] += full[k]);
+        }
+        let mut points = 0;
+        for payload in [false, true] {
+            let Some(_) = system.point_joint_moment(payload, &q, &q_dot, &q_ddot, false) else {
+                continue;
+            };
+            let full = system.hub_scratch.h;
+            system.point_joint_moment(payload, &q, &q_dot, &q_ddot, true);
+            let value = system.hub_scratch.h;
+            assert!(full.iter().any(|h| *h != 0.0));
+            scale = scale.max(full.iter().fold(0.0, |m, h| m.max(h.abs())));
+            assert!(
+                close(value, full, scale),
+                "payload {payload}: {value:?} vs {full:?}"
+            );
+            (0..3).for_each(|k| full_total[k] += full[k]);
+            points += 1;
+        }
+        assert_eq!(points, 2, "the tip mass and the payload are there");
+        let loads = system.load_moment(&q);
+        let full_torque: [f64; 3] = std::array::from_fn(|k| full_total[k] - loads[k]);
+        let torque = system.joint_torque(&q, &q_dot, &q_ddot);
+        assert!(
+            close(torque, full_torque, scale),
+            "{torque:?} vs the full path's {full_torque:?}"
+        );
+    }
+
+    /// The joint torque of the records, from the value-only kernels (which
+    /// write the value alone), is the full kernels' value: per element, tip
+    /// mass and payload, each evaluated right after a full evaluation left
+    /// its derivatives in the scratch, and summed. The planar spin-up, the
+    /// robot arm on its hub and the spatial pitched blade, each with a tip
+    /// mass and a payload.
+    #[test]
+    fn value_only_joint_moment_is_the_full_paths_value() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
+        for (scene, t) in [
+            ("kane-spin-up", 8.0),
+            ("robot-arm", 0.3),
+            ("spinning-blade", 2.5),
+        ] {
+            let overrides = [("tip.mass", "0.5"), ("model.element", "cubic-axial")];
+            let mut spec =
+                crate::scene::load(&root.join(format!("{scene}.toml")), &overrides).unwrap();
+            spec.tip_rotary_inertia = [1e-3, 2e-3, 3e-3];
+            with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => value_matches_the_full_path::<K>(&spec, t))
+                .unwrap();
+        }
     }
 }

@@ -228,6 +228,9 @@ pub struct BeamSystem<K: BeamElement> {
     load_factor: f64,
     // Element scratch, allocated once.
     q_e: Vec<f64>,
+    /// An element's q̇ and q̈ (the records' kinetic energy and root forces).
+    qd_e: Vec<f64>,
+    qdd_e: Vec<f64>,
     r_e: Vec<f64>,
     a_e: Vec<f64>,
     b_e: Vec<f64>,
@@ -266,6 +269,12 @@ impl<K: BeamElement> BeamSystem<K> {
             .iter()
             .map(|&(f, d)| mesh.tip_unknown(f, d))
             .collect();
+        assert!(
+            K::POINT_MASS_FIELDS.len() <= POINT_UNKNOWNS
+                && K::PAYLOAD_UNKNOWNS.len() <= POINT_UNKNOWNS,
+            "{}: a point reads at most {POINT_UNKNOWNS} unknowns",
+            K::FIELDS
+        );
         let tip = LoadSpec::tip(&spec.tip_load);
         let loads = std::iter::once(tip)
             .filter(|l| l.force.iter().chain(&l.moment).any(|c| *c != 0.0))
@@ -297,6 +306,8 @@ impl<K: BeamElement> BeamSystem<K> {
             layout: Layout::of::<K>(),
             load_factor: 1.0,
             q_e: vec![0.0; n],
+            qd_e: vec![0.0; n],
+            qdd_e: vec![0.0; n],
             r_e: vec![0.0; n],
             a_e: vec![0.0; n * n],
             b_e: vec![0.0; n * n],
@@ -764,12 +775,9 @@ impl<K: BeamElement> BeamSystem<K> {
     /// its clamped unknowns.
     pub fn root_forces(&mut self, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> RootForces {
         let n = K::NDOF;
-        let (mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n]);
         for (i, d) in self.mesh.dofs(0).iter().enumerate() {
-            if let Some(g) = d {
-                qd[i] = q_dot[*g];
-                qdd[i] = q_ddot[*g];
-            }
+            self.qd_e[i] = d.map_or(0.0, |g| q_dot[g]);
+            self.qdd_e[i] = d.map_or(0.0, |g| q_ddot[g]);
         }
         self.gather(0, q);
         self.r_e.fill(0.0);
@@ -777,13 +785,15 @@ impl<K: BeamElement> BeamSystem<K> {
         if self.fixed_length() {
             input.flow = Default::default();
         }
-        K::residual(&input, &self.q_e, &qd, &qdd, &mut self.r_e);
+        K::residual(&input, &self.q_e, &self.qd_e, &self.qdd_e, &mut self.r_e);
         if self.disabled != 0 {
-            // The whole energy's nonlinear residual out, the kept parts' in.
-            let mut whole = vec![0.0; n];
-            K::strain_nonlinear_residual(&input, &self.q_e, &mut whole);
+            // The whole energy's nonlinear residual out, the kept parts' in
+            // (`f_e` holds the whole one until the loads below need it).
+            let whole = &mut self.f_e;
+            whole.fill(0.0);
+            K::strain_nonlinear_residual(&input, &self.q_e, whole);
             strain_nonlinear_residual::<K>(self.disabled, &input, &self.q_e, &mut self.r_e);
-            self.r_e.iter_mut().zip(&whole).for_each(|(r, w)| *r -= w);
+            self.r_e.iter_mut().zip(&*whole).for_each(|(r, w)| *r -= w);
         }
         // Point loads on the first element act on its clamped unknowns too:
         // the internal forces at the root balance them as well.
@@ -883,11 +893,11 @@ impl<K: BeamElement> BeamSystem<K> {
     /// functions at ξ = 1; for spatial fields the rotation vector of the
     /// section frame (the smallest rotation taking x to the tangent, then
     /// the twist; `(φ, −w', v')` for a linear model).
-    pub fn tip_rotation(&self, q: &[f64]) -> [f64; 3] {
+    pub fn tip_rotation(&mut self, q: &[f64]) -> [f64; 3] {
         let e = self.geometry.len() - 1;
-        let n = K::NDOF;
-        let (mut shape, mut shape_x) = (vec![0.0; n], vec![0.0; n]);
-        K::shape_functions(1.0, self.geometry[e].l, &mut shape, &mut shape_x);
+        // The element scratch holds the shape functions and their slopes.
+        K::shape_functions(1.0, self.geometry[e].l, &mut self.r_e, &mut self.f_e);
+        let (shape, shape_x) = (&self.r_e, &self.f_e);
         if K::FIELDS.is_spatial() {
             // r' = (1 + u', v', w') and the twist at the tip.
             let (mut r1, mut phi) = ([1.0, 0.0, 0.0], 0.0);
@@ -976,7 +986,7 @@ impl<K: BeamElement> BeamSystem<K> {
         if self.tip_mass > 0.0 {
             let p = self.tip_inputs();
             let (tq, tqd, tqdd) = (self.at_tip(q), self.at_tip(q_dot), self.at_tip(q_ddot));
-            let point = K::point_mass_energy(&p, &tq, &tqd, &tqdd);
+            let point = K::point_mass_energy(&p, tq.as_slice(), tqd.as_slice(), tqdd.as_slice());
             sum.kinetic += point.kinetic;
             sum.drive_inertia += point.drive_inertia;
         }
@@ -992,36 +1002,57 @@ impl<K: BeamElement> BeamSystem<K> {
     /// the element inputs ([`BeamSystem::set_time`]): the generated
     /// `kinetic_energy` of every element (½∫ρA|ṗ|² dx relative to the joint
     /// frame, the sliding speeds and transport terms included) plus the tip
-    /// mass's; the `kinetic` of [`BeamSystem::energy_balance`]. For a fixed,
-    /// non-sliding beam it is `½ q̇ᵀ M q̇`, and is computed so, element by
-    /// element from the generated element masses.
+    /// mass's; the `kinetic` of [`BeamSystem::energy_balance`]. For an
+    /// element that neither slides nor changes length it is `½ q̇ᵀ M q̇`,
+    /// and is computed so, from the generated element mass.
     pub fn kinetic_energy(&mut self, q: &[f64], q_dot: &[f64]) -> f64 {
+        self.kinetic_energy_of(q, q_dot, true)
+    }
+
+    /// [`BeamSystem::kinetic_energy`], from the element masses where
+    /// `mass_form` and the element's flow inputs are zero, from the general
+    /// kernel everywhere otherwise.
+    ///
+    /// The general kernel's `ṗ` is the velocity relative to the joint frame
+    /// (FORMULATION.md section 4, `p = (x + u, v, w)` in joint components):
+    /// the joint's rotation and acceleration do not enter it, only the
+    /// flow inputs (`V`, `l̇`, `ẋ_a`) do, through the transport velocity
+    /// `w = ṗ − N q̇` (docs/telescopic.md section 4). With them zero, `w = 0`
+    /// and `ṗ = N q̇`, so the energy is `½ q̇ᵀ M q̇` exactly, on a rotating
+    /// joint too (and for a spatial element its rotary part, kept to degree
+    /// 2, is `½ q̇ᵀ M_θ q̇` with the rotary part `M_θ` of the same mass).
+    fn kinetic_energy_of(&mut self, q: &[f64], q_dot: &[f64], mass_form: bool) -> f64 {
         let n = K::NDOF;
-        let mut qd = vec![0.0; n];
         let mut kinetic = 0.0;
-        // At a fixed length the element's relative kinetic energy is the
-        // mass form ½ q̇ᵀ M q̇ (no transport terms), a third of the
-        // general kernel's operations.
-        let fixed = self.fixed_length();
         for e in 0..self.inputs.len() {
             for (i, d) in self.mesh.dofs(e).iter().enumerate() {
-                qd[i] = d.map_or(0.0, |g| q_dot[g]);
+                self.qd_e[i] = d.map_or(0.0, |g| q_dot[g]);
             }
-            if fixed {
+            let input = &self.inputs[e];
+            let flow = &input.flow;
+            if mass_form && flow.v == 0.0 && flow.l_dot == 0.0 && flow.x_a_dot == 0.0 {
                 self.a_e.fill(0.0);
-                K::mass(&self.inputs[e], &mut self.a_e);
-                let form: f64 = (0..n)
-                    .map(|i| qd[i] * (0..n).map(|j| self.a_e[i * n + j] * qd[j]).sum::<f64>())
+                K::mass(input, &mut self.a_e);
+                let qd = &self.qd_e;
+                let form: f64 = self
+                    .a_e
+                    .chunks_exact(n)
+                    .zip(qd)
+                    .map(|(row, &qi)| qi * row.iter().zip(qd).map(|(m, &qj)| m * qj).sum::<f64>())
                     .sum();
                 kinetic += 0.5 * form;
             } else {
                 self.gather(e, q);
-                kinetic += K::kinetic_energy(&self.inputs[e], &self.q_e, &qd);
+                kinetic += K::kinetic_energy(&self.inputs[e], &self.q_e, &self.qd_e);
             }
         }
         if self.tip_mass > 0.0 {
             let p = self.tip_inputs();
-            kinetic += K::point_mass_kinetic_energy(&p, &self.at_tip(q), &self.at_tip(q_dot));
+            let (tq, tqd) = (
+                at_point(&self.tip_point, q),
+                at_point(&self.tip_point, q_dot),
+            );
+            kinetic += K::point_mass_kinetic_energy(&p, tq.as_slice(), tqd.as_slice());
         }
         if self.has_payload() {
             kinetic += self.payload_kinetic_energy(q, q_dot);
@@ -1031,21 +1062,45 @@ impl<K: BeamElement> BeamSystem<K> {
 
     /// The payload's rotational kinetic energy relative to the joint frame.
     fn payload_kinetic_energy(&self, q: &[f64], q_dot: &[f64]) -> f64 {
-        let at = |x: &[f64]| -> Vec<f64> {
-            self.payload_point
-                .iter()
-                .map(|d| d.map_or(0.0, |g| x[g]))
-                .collect()
-        };
-        K::payload_kinetic_energy(&self.tip_inputs(), &at(q), &at(q_dot))
+        let (pq, pqd) = (
+            at_point(&self.payload_point, q),
+            at_point(&self.payload_point, q_dot),
+        );
+        K::payload_kinetic_energy(&self.tip_inputs(), pq.as_slice(), pqd.as_slice())
     }
 
     /// The tip mass's unknowns of a global vector (0 where clamped).
-    fn at_tip(&self, x: &[f64]) -> Vec<f64> {
-        self.tip_point
-            .iter()
-            .map(|d| d.map_or(0.0, |g| x[g]))
-            .collect()
+    fn at_tip(&self, x: &[f64]) -> PointValues {
+        at_point(&self.tip_point, x)
+    }
+}
+
+/// Most unknowns a point mass or a payload reads (`K::POINT_MASS_FIELDS`,
+/// `K::PAYLOAD_UNKNOWNS`: at most the three displacements or slopes and the
+/// twist).
+const POINT_UNKNOWNS: usize = 6;
+
+/// A point's unknowns of a global vector, on the stack.
+struct PointValues {
+    values: [f64; POINT_UNKNOWNS],
+    len: usize,
+}
+
+impl PointValues {
+    fn as_slice(&self) -> &[f64] {
+        &self.values[..self.len]
+    }
+}
+
+/// The unknowns `dofs` of a global vector (0 where clamped).
+fn at_point(dofs: &[Option<usize>], x: &[f64]) -> PointValues {
+    let mut values = [0.0; POINT_UNKNOWNS];
+    for (v, d) in values.iter_mut().zip(dofs) {
+        *v = d.map_or(0.0, |g| x[g]);
+    }
+    PointValues {
+        values,
+        len: dofs.len(),
     }
 }
 
@@ -1111,6 +1166,62 @@ mod tests {
                 (kinetic - quadratic).abs() <= 1e-13 * quadratic,
                 "{kinetic} vs ½ q̇ᵀMq̇ = {quadratic}"
             );
+        }
+    }
+
+    /// A bent, moving state: every unknown of order `amplitude`, the rates
+    /// of order `rate`, different in each unknown.
+    fn bent(n: usize, amplitude: f64, rate: f64) -> (Vec<f64>, Vec<f64>) {
+        let q = (0..n)
+            .map(|i| amplitude * (0.7 + 0.41 * i as f64).sin())
+            .collect();
+        let q_dot = (0..n)
+            .map(|i| rate * (1.3 + 0.29 * i as f64).cos())
+            .collect();
+        (q, q_dot)
+    }
+
+    fn mass_form_matches_the_general_kernel<K: BeamElement>(spec: &ModelSpec, t: f64) {
+        let mut system = BeamSystem::<K>::new(spec).unwrap();
+        system.set_time(t);
+        assert!(system.fixed_length());
+        let omega = system.inputs[0].motion.omega;
+        assert!(
+            omega.iter().any(|w| w.abs() > 0.1),
+            "the joint turns: {omega:?}"
+        );
+        let (q, q_dot) = bent(system.unknowns(), 0.05, 0.8);
+        let shortcut = system.kinetic_energy(&q, &q_dot);
+        let general = system.kinetic_energy_of(&q, &q_dot, false);
+        assert!(general > 0.0);
+        assert!(
+            (shortcut - general).abs() <= 1e-12 * general,
+            "{}: ½ q̇ᵀMq̇ = {shortcut} vs the general kernel's {general}",
+            K::FIELDS
+        );
+    }
+
+    /// At a fixed length the records' kinetic energy, from the element
+    /// masses, is the general kernel's `½∫ρA|ṗ|² dx` (and the spatial
+    /// sections' rotary part) to rounding, on a bent, moving beam whose
+    /// joint turns: the energy relative to the joint frame carries no
+    /// transport terms without sliding (FORMULATION.md section 4). The
+    /// planar spin-up with a tip mass and payload, and the spatial pitched
+    /// blade with its sections' rotary inertia, both mid spin-up.
+    #[test]
+    fn kinetic_energy_from_the_masses_is_the_general_kernels_on_a_turning_joint() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
+        for (scene, t) in [("kane-spin-up", 8.0), ("spinning-blade", 2.5)] {
+            for element in ["plain", "cubic-axial"] {
+                let overrides = [("tip.mass", "2.0"), ("model.element", element)];
+                let mut spec =
+                    crate::scene::load(&root.join(format!("{scene}.toml")), &overrides).unwrap();
+                if element == "cubic-axial" {
+                    spec.tip_rotary_inertia = [1e-3, 2e-3, 3e-3];
+                }
+                with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => mass_form_matches_the_general_kernel::<K>(&spec, t))
+                    .unwrap();
+            }
         }
     }
 
