@@ -476,7 +476,7 @@ mod tests {
                 .wrapping_mul(6364136223846793005)
                 .wrapping_add(1442695040888963407);
             values.push(f64::from_bits(bits));
-            values.push((k % 1000) as f64 * 10f64.powi((k % 50) as i32 - 25));
+            values.push((k % 1000) as f64 * 10f64.powi(k % 50 - 25));
         }
         for x in values {
             assert_eq!(format_number(x), std_text(x), "{:#x}", x.to_bits());
