@@ -595,6 +595,23 @@ pub struct JointCoupling {
 }
 
 impl JointCoupling {
+    /// The coupling of an element through whose ends nothing flows (the
+    /// flow inputs l̇, l̈, ẋ_a, ẍ_a, V, V̇ zero: a fixed length on a fixed
+    /// place): every term holding one of them left out, the same values
+    /// there in fewer operations.
+    pub fn without_flow(&self) -> Self {
+        let flows = flow_inputs();
+        let reduce = |p: &Vec<Poly>| p.iter().map(|x| x.zero_vars(&flows)).collect();
+        JointCoupling {
+            moment: self.moment.clone().map(|x| x.zero_vars(&flows)),
+            moment_q: reduce(&self.moment_q),
+            moment_q_dot: reduce(&self.moment_q_dot),
+            moment_q_ddot: reduce(&self.moment_q_ddot),
+            moment_motion: reduce(&self.moment_motion),
+            residual_motion: reduce(&self.residual_motion),
+        }
+    }
+
     fn of(moment: [Poly; 3], residual: &[Poly], n: usize) -> Self {
         let by = |v: &dyn Fn(usize) -> Var, count: usize| -> Vec<Poly> {
             moment

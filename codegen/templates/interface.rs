@@ -480,6 +480,34 @@ pub trait BeamElement {
     /// [`Self::joint_moment`]'s `h` alone, without the derivatives (a
     /// record's joint torque).
     fn joint_moment_value(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]);
+    /// [`Self::joint_moment`] of an element whose flow inputs (`e.flow`)
+    /// are zero (a fixed length on a fixed place): the same values, the
+    /// terms of a varying length and of sliding left out.
+    /// Unless a variant has its own, the general kernel.
+    #[allow(clippy::too_many_arguments)]
+    fn joint_moment_fixed(
+        e: &ElementInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+        h_q: &mut [f64],
+        h_q_dot: &mut [f64],
+        h_q_ddot: &mut [f64],
+        h_motion: &mut [f64],
+    ) {
+        Self::joint_moment(e, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
+    }
+    /// [`Self::joint_moment_value`] of an element whose flow inputs are
+    /// zero, as [`Self::joint_moment_fixed`].
+    fn joint_moment_value_fixed(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) {
+        Self::joint_moment_value(e, q, q_dot, q_ddot, h)
+    }
+    /// [`Self::motion_gradient`] of an element whose flow inputs are zero,
+    /// as [`Self::joint_moment_fixed`].
+    fn motion_gradient_fixed(e: &ElementInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
+        Self::motion_gradient(e, q, q_dot, out)
+    }
     /// Adds the derivatives of the element's inertia residual with respect
     /// to the motion inputs, `out` = ∂r/∂(ω, ω̇, a_G, g) (NDOF × 12,
     /// row-major): the hub's column, through ω and ω̇ (docs/hub.md).

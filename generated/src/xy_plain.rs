@@ -3958,6 +3958,1649 @@ pub fn joint_moment_value(
         + (-0.08333333333333333 * l_p2_x_a_rhoa - 0.05 * l_p3_rhoa) * qdd5;
     h[2] += sum_5 + sum_6 + sum_7 + sum_8 + sum_9;
 }
+/// Adds the moment about the joint origin of the element's inertia and gravity forces in joint components, `h` = H (the torque the joint spends on it), and its derivatives (row-major): `h_q` = ∂H/∂q, `h_q_dot` = ∂H/∂q̇, `h_q_ddot` = ∂H/∂q̈ (3 × 6), `h_motion` = ∂H/∂(ω, ω̇, a_G, g) (3 × 12). Its flow inputs (`e.flow`) must be zero: a fixed length on a fixed place, where the terms of a varying length and of sliding vanish and are left out.
+pub fn joint_moment_fixed(
+    e: &ElementInputs,
+    q: &[f64],
+    q_dot: &[f64],
+    q_ddot: &[f64],
+    h: &mut [f64],
+    h_q: &mut [f64],
+    h_q_dot: &mut [f64],
+    h_q_ddot: &mut [f64],
+    h_motion: &mut [f64],
+) {
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(q_dot.len(), 6, "q_dot must hold 6 entries");
+    assert_eq!(q_ddot.len(), 6, "q_ddot must hold 6 entries");
+    assert_eq!(h.len(), 3, "h must hold 3 entries");
+    assert_eq!(h_q.len(), 18, "h_q must hold 18 entries");
+    assert_eq!(h_q_dot.len(), 18, "h_q_dot must hold 18 entries");
+    assert_eq!(h_q_ddot.len(), 18, "h_q_ddot must hold 18 entries");
+    assert_eq!(h_motion.len(), 36, "h_motion must hold 36 entries");
+    let q0 = q[0];
+    let q1 = q[1];
+    let q0_q1 = q0 * q1;
+    let l = e.l;
+    let rhoa = e.section.rho_a;
+    let omega_x = e.motion.omega[0];
+    let omega_z = e.motion.omega[2];
+    let l_rhoa = l * rhoa;
+    let l_rhoa_omega_x = l_rhoa * omega_x;
+    let l_rhoa_omega_x_omega_z = l_rhoa_omega_x * omega_z;
+    let omega_dot_y = e.motion.omega_dot[1];
+    let l_rhoa_omega_dot_y = l_rhoa * omega_dot_y;
+    let q2 = q[2];
+    let q0_q2 = q0 * q2;
+    let l_p2 = l * l;
+    let l_p2_rhoa = l_p2 * rhoa;
+    let l_p2_rhoa_omega_x = l_p2_rhoa * omega_x;
+    let l_p2_rhoa_omega_x_omega_z = l_p2_rhoa_omega_x * omega_z;
+    let l_p2_rhoa_omega_dot_y = l_p2_rhoa * omega_dot_y;
+    let q4 = q[4];
+    let q0_q4 = q0 * q4;
+    let q5 = q[5];
+    let q0_q5 = q0 * q5;
+    let x_a = e.x_a;
+    let l_x_a = l * x_a;
+    let l_x_a_rhoa = l_x_a * rhoa;
+    let l_x_a_rhoa_omega_x = l_x_a_rhoa * omega_x;
+    let l_x_a_rhoa_omega_x_omega_z = l_x_a_rhoa_omega_x * omega_z;
+    let l_x_a_rhoa_omega_dot_y = l_x_a_rhoa * omega_dot_y;
+    let a_gz = e.motion.a_g[2];
+    let l_rhoa_a_gz = l_rhoa * a_gz;
+    let g_z = e.motion.g[2];
+    let l_rhoa_g_z = l_rhoa * g_z;
+    let q1_q2 = q1 * q2;
+    let omega_y = e.motion.omega[1];
+    let l_p2_rhoa_omega_y = l_p2_rhoa * omega_y;
+    let l_p2_rhoa_omega_y_omega_z = l_p2_rhoa_omega_y * omega_z;
+    let omega_dot_x = e.motion.omega_dot[0];
+    let l_p2_rhoa_omega_dot_x = l_p2_rhoa * omega_dot_x;
+    let q3 = q[3];
+    let q1_q3 = q1 * q3;
+    let q1_q4 = q1 * q4;
+    let l_rhoa_omega_y = l_rhoa * omega_y;
+    let l_rhoa_omega_y_omega_z = l_rhoa_omega_y * omega_z;
+    let l_rhoa_omega_dot_x = l_rhoa * omega_dot_x;
+    let q1_q5 = q1 * q5;
+    let qd0 = q_dot[0];
+    let q1_qd0 = q1 * qd0;
+    let qd1 = q_dot[1];
+    let q1_qd1 = q1 * qd1;
+    let qd2 = q_dot[2];
+    let q1_qd2 = q1 * qd2;
+    let qd3 = q_dot[3];
+    let q1_qd3 = q1 * qd3;
+    let qd4 = q_dot[4];
+    let q1_qd4 = q1 * qd4;
+    let qd5 = q_dot[5];
+    let q1_qd5 = q1 * qd5;
+    let q1_p2 = q1 * q1;
+    let l_p2_x_a = l_p2 * x_a;
+    let l_p2_x_a_rhoa = l_p2_x_a * rhoa;
+    let l_p2_x_a_rhoa_omega_x = l_p2_x_a_rhoa * omega_x;
+    let l_p2_x_a_rhoa_omega_x_omega_z = l_p2_x_a_rhoa_omega_x * omega_z;
+    let l_p2_x_a_rhoa_omega_dot_y = l_p2_x_a_rhoa * omega_dot_y;
+    let l_p2_rhoa_a_gz = l_p2_rhoa * a_gz;
+    let l_p2_rhoa_g_z = l_p2_rhoa * g_z;
+    let l_p3 = l_p2 * l;
+    let l_p3_rhoa = l_p3 * rhoa;
+    let l_p3_rhoa_omega_x = l_p3_rhoa * omega_x;
+    let l_p3_rhoa_omega_x_omega_z = l_p3_rhoa_omega_x * omega_z;
+    let l_p3_rhoa_omega_dot_y = l_p3_rhoa * omega_dot_y;
+    let q2_q3 = q2 * q3;
+    let q2_q4 = q2 * q4;
+    let q2_q5 = q2 * q5;
+    let l_p3_rhoa_omega_y = l_p3_rhoa * omega_y;
+    let l_p3_rhoa_omega_y_omega_z = l_p3_rhoa_omega_y * omega_z;
+    let l_p3_rhoa_omega_dot_x = l_p3_rhoa * omega_dot_x;
+    let q2_qd0 = q2 * qd0;
+    let q2_qd1 = q2 * qd1;
+    let q2_qd2 = q2 * qd2;
+    let q2_qd3 = q2 * qd3;
+    let q2_qd4 = q2 * qd4;
+    let q2_qd5 = q2 * qd5;
+    let q2_p2 = q2 * q2;
+    let q3_q4 = q3 * q4;
+    let q3_q5 = q3 * q5;
+    let q4_q5 = q4 * q5;
+    let q4_qd0 = q4 * qd0;
+    let q4_qd1 = q4 * qd1;
+    let q4_qd2 = q4 * qd2;
+    let q4_qd3 = q4 * qd3;
+    let q4_qd4 = q4 * qd4;
+    let q4_qd5 = q4 * qd5;
+    let q4_p2 = q4 * q4;
+    let q5_qd0 = q5 * qd0;
+    let q5_qd1 = q5 * qd1;
+    let q5_qd2 = q5 * qd2;
+    let q5_qd3 = q5 * qd3;
+    let q5_qd4 = q5 * qd4;
+    let q5_qd5 = q5 * qd5;
+    let q5_p2 = q5 * q5;
+    let l_x_a_rhoa_a_gz = l_x_a_rhoa * a_gz;
+    let l_x_a_rhoa_g_z = l_x_a_rhoa * g_z;
+    let x_a_p2 = x_a * x_a;
+    let l_x_a_p2 = l * x_a_p2;
+    let l_x_a_p2_rhoa = l_x_a_p2 * rhoa;
+    let l_x_a_p2_rhoa_omega_x = l_x_a_p2_rhoa * omega_x;
+    let l_x_a_p2_rhoa_omega_x_omega_z = l_x_a_p2_rhoa_omega_x * omega_z;
+    let l_x_a_p2_rhoa_omega_dot_y = l_x_a_p2_rhoa * omega_dot_y;
+    let q0_q3 = q0 * q3;
+    let q0_qd0 = q0 * qd0;
+    let q0_qd1 = q0 * qd1;
+    let q0_qd2 = q0 * qd2;
+    let q0_qd3 = q0 * qd3;
+    let q0_qd4 = q0 * qd4;
+    let q0_qd5 = q0 * qd5;
+    let q0_p2 = q0 * q0;
+    let l_x_a_rhoa_omega_y = l_x_a_rhoa * omega_y;
+    let l_x_a_rhoa_omega_y_omega_z = l_x_a_rhoa_omega_y * omega_z;
+    let l_x_a_rhoa_omega_dot_x = l_x_a_rhoa * omega_dot_x;
+    let l_p2_x_a_rhoa_omega_y = l_p2_x_a_rhoa * omega_y;
+    let l_p2_x_a_rhoa_omega_y_omega_z = l_p2_x_a_rhoa_omega_y * omega_z;
+    let l_p2_x_a_rhoa_omega_dot_x = l_p2_x_a_rhoa * omega_dot_x;
+    let q3_qd0 = q3 * qd0;
+    let q3_qd1 = q3 * qd1;
+    let q3_qd2 = q3 * qd2;
+    let q3_qd3 = q3 * qd3;
+    let q3_qd4 = q3 * qd4;
+    let q3_qd5 = q3 * qd5;
+    let q3_p2 = q3 * q3;
+    let a_gy = e.motion.a_g[1];
+    let l_x_a_rhoa_a_gy = l_x_a_rhoa * a_gy;
+    let g_y = e.motion.g[1];
+    let l_x_a_rhoa_g_y = l_x_a_rhoa * g_y;
+    let l_x_a_p2_rhoa_omega_x_omega_y = l_x_a_p2_rhoa_omega_x * omega_y;
+    let omega_dot_z = e.motion.omega_dot[2];
+    let l_x_a_p2_rhoa_omega_dot_z = l_x_a_p2_rhoa * omega_dot_z;
+    let l_p2_x_a_rhoa_omega_x_omega_y = l_p2_x_a_rhoa_omega_x * omega_y;
+    let l_p2_x_a_rhoa_omega_dot_z = l_p2_x_a_rhoa * omega_dot_z;
+    let l_p2_rhoa_a_gy = l_p2_rhoa * a_gy;
+    let l_p2_rhoa_g_y = l_p2_rhoa * g_y;
+    let l_p3_rhoa_omega_x_omega_y = l_p3_rhoa_omega_x * omega_y;
+    let l_p3_rhoa_omega_dot_z = l_p3_rhoa * omega_dot_z;
+    let l_x_a_rhoa_omega_x_omega_y = l_x_a_rhoa_omega_x * omega_y;
+    let l_x_a_rhoa_omega_dot_z = l_x_a_rhoa * omega_dot_z;
+    let l_rhoa_a_gy = l_rhoa * a_gy;
+    let l_rhoa_g_y = l_rhoa * g_y;
+    let l_p2_rhoa_omega_x_omega_y = l_p2_rhoa_omega_x * omega_y;
+    let l_p2_rhoa_omega_dot_z = l_p2_rhoa * omega_dot_z;
+    let omega_x_p2 = omega_x * omega_x;
+    let l_rhoa_omega_x_p2 = l_rhoa * omega_x_p2;
+    let omega_y_p2 = omega_y * omega_y;
+    let l_rhoa_omega_y_p2 = l_rhoa * omega_y_p2;
+    let l_p2_rhoa_omega_x_p2 = l_p2_rhoa * omega_x_p2;
+    let l_p2_rhoa_omega_y_p2 = l_p2_rhoa * omega_y_p2;
+    let l_rhoa_omega_x_omega_y = l_rhoa_omega_x * omega_y;
+    let l_rhoa_omega_dot_z = l_rhoa * omega_dot_z;
+    let l_rhoa_omega_z = l_rhoa * omega_z;
+    let qdd1 = q_ddot[1];
+    let q0_qdd1 = q0 * qdd1;
+    let qdd2 = q_ddot[2];
+    let q0_qdd2 = q0 * qdd2;
+    let qdd4 = q_ddot[4];
+    let q0_qdd4 = q0 * qdd4;
+    let qdd5 = q_ddot[5];
+    let q0_qdd5 = q0 * qdd5;
+    let l_x_a_rhoa_omega_x_p2 = l_x_a_rhoa * omega_x_p2;
+    let l_x_a_rhoa_omega_y_p2 = l_x_a_rhoa * omega_y_p2;
+    let a_gx = e.motion.a_g[0];
+    let l_rhoa_a_gx = l_rhoa * a_gx;
+    let g_x = e.motion.g[0];
+    let l_rhoa_g_x = l_rhoa * g_x;
+    let l_p2_rhoa_omega_z = l_p2_rhoa * omega_z;
+    let qdd0 = q_ddot[0];
+    let q1_qdd0 = q1 * qdd0;
+    let qdd3 = q_ddot[3];
+    let q1_qdd3 = q1 * qdd3;
+    let l_p2_x_a_rhoa_omega_x_p2 = l_p2_x_a_rhoa * omega_x_p2;
+    let l_p2_x_a_rhoa_omega_y_p2 = l_p2_x_a_rhoa * omega_y_p2;
+    let l_p2_rhoa_a_gx = l_p2_rhoa * a_gx;
+    let l_p2_rhoa_g_x = l_p2_rhoa * g_x;
+    let l_p3_rhoa_omega_x_p2 = l_p3_rhoa * omega_x_p2;
+    let l_p3_rhoa_omega_y_p2 = l_p3_rhoa * omega_y_p2;
+    let l_p3_rhoa_omega_z = l_p3_rhoa * omega_z;
+    let q2_qdd0 = q2 * qdd0;
+    let q2_qdd3 = q2 * qdd3;
+    let q3_qdd1 = q3 * qdd1;
+    let q3_qdd2 = q3 * qdd2;
+    let q3_qdd4 = q3 * qdd4;
+    let q3_qdd5 = q3 * qdd5;
+    let q4_qdd0 = q4 * qdd0;
+    let q4_qdd3 = q4 * qdd3;
+    let q5_qdd0 = q5 * qdd0;
+    let q5_qdd3 = q5 * qdd3;
+    let l_x_a_rhoa_omega_z = l_x_a_rhoa * omega_z;
+    let l_p2_x_a_rhoa_omega_z = l_p2_x_a_rhoa * omega_z;
+    let l_x_a_p2_rhoa_omega_z = l_x_a_p2_rhoa * omega_z;
+    let l_x_a_p2_rhoa_omega_y = l_x_a_p2_rhoa * omega_y;
+    let sum_1 = (0.35 * l_rhoa_omega_x_omega_z - 0.35 * l_rhoa_omega_dot_y) * q0_q1
+        + (0.05 * l_p2_rhoa_omega_x_omega_z - 0.05 * l_p2_rhoa_omega_dot_y) * q0_q2
+        + (0.15 * l_rhoa_omega_x_omega_z - 0.15 * l_rhoa_omega_dot_y) * q0_q4
+        + (-0.03333333333333333 * l_p2_rhoa_omega_x_omega_z
+            + 0.03333333333333333 * l_p2_rhoa_omega_dot_y) * q0_q5
+        + (0.5 * l_x_a_rhoa_omega_x_omega_z - 0.5 * l_x_a_rhoa_omega_dot_y
+            + 0.5 * l_rhoa_a_gz - 0.5 * l_rhoa_g_z + 0.15 * l_p2_rhoa_omega_x_omega_z
+            - 0.15 * l_p2_rhoa_omega_dot_y) * q1
+        + (0.10476190476190476 * l_p2_rhoa_omega_y_omega_z
+            + 0.10476190476190476 * l_p2_rhoa_omega_dot_x) * q1_q2
+        + (0.15 * l_rhoa_omega_x_omega_z - 0.15 * l_rhoa_omega_dot_y) * q1_q3
+        + (0.2571428571428571 * l_rhoa_omega_y_omega_z
+            + 0.2571428571428571 * l_rhoa_omega_dot_x) * q1_q4
+        + (-0.06190476190476191 * l_p2_rhoa_omega_y_omega_z
+            - 0.06190476190476191 * l_p2_rhoa_omega_dot_x) * q1_q5
+        - 0.7 * l_rhoa_omega_y * q1_qd0 + 0.7428571428571429 * l_rhoa_omega_x * q1_qd1
+        + 0.10476190476190476 * l_p2_rhoa_omega_x * q1_qd2
+        - 0.3 * l_rhoa_omega_y * q1_qd3 + 0.2571428571428571 * l_rhoa_omega_x * q1_qd4
+        - 0.06190476190476191 * l_p2_rhoa_omega_x * q1_qd5
+        + (0.37142857142857144 * l_rhoa_omega_y_omega_z
+            + 0.37142857142857144 * l_rhoa_omega_dot_x) * q1_p2
+        + (0.08333333333333333 * l_p2_x_a_rhoa_omega_x_omega_z
+            - 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_y
+            + 0.08333333333333333 * l_p2_rhoa_a_gz - 0.08333333333333333 * l_p2_rhoa_g_z
+            + 0.03333333333333333 * l_p3_rhoa_omega_x_omega_z
+            - 0.03333333333333333 * l_p3_rhoa_omega_dot_y) * q2
+        + (0.03333333333333333 * l_p2_rhoa_omega_x_omega_z
+            - 0.03333333333333333 * l_p2_rhoa_omega_dot_y) * q2_q3
+        + (0.06190476190476191 * l_p2_rhoa_omega_y_omega_z
+            + 0.06190476190476191 * l_p2_rhoa_omega_dot_x) * q2_q4
+        + (-0.014285714285714285 * l_p3_rhoa_omega_y_omega_z
+            - 0.014285714285714285 * l_p3_rhoa_omega_dot_x) * q2_q5
+        - 0.1 * l_p2_rhoa_omega_y * q2_qd0
+        + 0.10476190476190476 * l_p2_rhoa_omega_x * q2_qd1
+        + 0.01904761904761905 * l_p3_rhoa_omega_x * q2_qd2
+        - 0.06666666666666667 * l_p2_rhoa_omega_y * q2_qd3;
+    let sum_2 = 0.06190476190476191 * l_p2_rhoa_omega_x * q2_qd4
+        - 0.014285714285714285 * l_p3_rhoa_omega_x * q2_qd5
+        + (0.009523809523809525 * l_p3_rhoa_omega_y_omega_z
+            + 0.009523809523809525 * l_p3_rhoa_omega_dot_x) * q2_p2
+        + (0.35 * l_rhoa_omega_x_omega_z - 0.35 * l_rhoa_omega_dot_y) * q3_q4
+        + (-0.05 * l_p2_rhoa_omega_x_omega_z + 0.05 * l_p2_rhoa_omega_dot_y) * q3_q5
+        + (0.5 * l_x_a_rhoa_omega_x_omega_z - 0.5 * l_x_a_rhoa_omega_dot_y
+            + 0.5 * l_rhoa_a_gz - 0.5 * l_rhoa_g_z + 0.35 * l_p2_rhoa_omega_x_omega_z
+            - 0.35 * l_p2_rhoa_omega_dot_y) * q4
+        + (-0.10476190476190476 * l_p2_rhoa_omega_y_omega_z
+            - 0.10476190476190476 * l_p2_rhoa_omega_dot_x) * q4_q5
+        - 0.3 * l_rhoa_omega_y * q4_qd0 + 0.2571428571428571 * l_rhoa_omega_x * q4_qd1
+        + 0.06190476190476191 * l_p2_rhoa_omega_x * q4_qd2
+        - 0.7 * l_rhoa_omega_y * q4_qd3 + 0.7428571428571429 * l_rhoa_omega_x * q4_qd4
+        - 0.10476190476190476 * l_p2_rhoa_omega_x * q4_qd5
+        + (0.37142857142857144 * l_rhoa_omega_y_omega_z
+            + 0.37142857142857144 * l_rhoa_omega_dot_x) * q4_p2
+        + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_x_omega_z
+            + 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_y
+            - 0.08333333333333333 * l_p2_rhoa_a_gz + 0.08333333333333333 * l_p2_rhoa_g_z
+            - 0.05 * l_p3_rhoa_omega_x_omega_z + 0.05 * l_p3_rhoa_omega_dot_y) * q5
+        + 0.06666666666666667 * l_p2_rhoa_omega_y * q5_qd0
+        - 0.06190476190476191 * l_p2_rhoa_omega_x * q5_qd1
+        - 0.014285714285714285 * l_p3_rhoa_omega_x * q5_qd2
+        + 0.1 * l_p2_rhoa_omega_y * q5_qd3
+        - 0.10476190476190476 * l_p2_rhoa_omega_x * q5_qd4
+        + 0.01904761904761905 * l_p3_rhoa_omega_x * q5_qd5
+        + (0.009523809523809525 * l_p3_rhoa_omega_y_omega_z
+            + 0.009523809523809525 * l_p3_rhoa_omega_dot_x) * q5_p2;
+    h[0] += sum_1 + sum_2;
+    let sum_3 = -l_x_a_rhoa_a_gz + l_x_a_rhoa_g_z - l_x_a_p2_rhoa_omega_x_omega_z
+        + l_x_a_p2_rhoa_omega_dot_y - l_p2_x_a_rhoa_omega_x_omega_z
+        + l_p2_x_a_rhoa_omega_dot_y - 0.5 * l_p2_rhoa_a_gz + 0.5 * l_p2_rhoa_g_z
+        - 0.3333333333333333 * l_p3_rhoa_omega_x_omega_z
+        + 0.3333333333333333 * l_p3_rhoa_omega_dot_y
+        + (-l_x_a_rhoa_omega_x_omega_z + l_x_a_rhoa_omega_dot_y - 0.5 * l_rhoa_a_gz
+            + 0.5 * l_rhoa_g_z - 0.3333333333333333 * l_p2_rhoa_omega_x_omega_z
+            + 0.3333333333333333 * l_p2_rhoa_omega_dot_y) * q0
+        + (-0.35 * l_rhoa_omega_y_omega_z - 0.35 * l_rhoa_omega_dot_x) * q0_q1
+        + (-0.05 * l_p2_rhoa_omega_y_omega_z - 0.05 * l_p2_rhoa_omega_dot_x) * q0_q2
+        + (-0.3333333333333333 * l_rhoa_omega_x_omega_z
+            + 0.3333333333333333 * l_rhoa_omega_dot_y) * q0_q3
+        + (-0.15 * l_rhoa_omega_y_omega_z - 0.15 * l_rhoa_omega_dot_x) * q0_q4
+        + (0.03333333333333333 * l_p2_rhoa_omega_y_omega_z
+            + 0.03333333333333333 * l_p2_rhoa_omega_dot_x) * q0_q5
+        + 0.6666666666666666 * l_rhoa_omega_y * q0_qd0 - 0.7 * l_rhoa_omega_x * q0_qd1
+        - 0.1 * l_p2_rhoa_omega_x * q0_qd2 + 0.3333333333333333 * l_rhoa_omega_y * q0_qd3
+        - 0.3 * l_rhoa_omega_x * q0_qd4
+        + 0.06666666666666667 * l_p2_rhoa_omega_x * q0_qd5
+        + (-0.3333333333333333 * l_rhoa_omega_x_omega_z
+            + 0.3333333333333333 * l_rhoa_omega_dot_y) * q0_p2
+        + (-0.5 * l_x_a_rhoa_omega_y_omega_z - 0.5 * l_x_a_rhoa_omega_dot_x
+            - 0.15 * l_p2_rhoa_omega_y_omega_z - 0.15 * l_p2_rhoa_omega_dot_x) * q1;
+    let sum_4 = (-0.15 * l_rhoa_omega_y_omega_z - 0.15 * l_rhoa_omega_dot_x) * q1_q3
+        + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_y_omega_z
+            - 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_x
+            - 0.03333333333333333 * l_p3_rhoa_omega_y_omega_z
+            - 0.03333333333333333 * l_p3_rhoa_omega_dot_x) * q2
+        + (-0.03333333333333333 * l_p2_rhoa_omega_y_omega_z
+            - 0.03333333333333333 * l_p2_rhoa_omega_dot_x) * q2_q3
+        + (-l_x_a_rhoa_omega_x_omega_z + l_x_a_rhoa_omega_dot_y - 0.5 * l_rhoa_a_gz
+            + 0.5 * l_rhoa_g_z - 0.6666666666666666 * l_p2_rhoa_omega_x_omega_z
+            + 0.6666666666666666 * l_p2_rhoa_omega_dot_y) * q3
+        + (-0.35 * l_rhoa_omega_y_omega_z - 0.35 * l_rhoa_omega_dot_x) * q3_q4
+        + (0.05 * l_p2_rhoa_omega_y_omega_z + 0.05 * l_p2_rhoa_omega_dot_x) * q3_q5
+        + 0.3333333333333333 * l_rhoa_omega_y * q3_qd0 - 0.3 * l_rhoa_omega_x * q3_qd1
+        - 0.06666666666666667 * l_p2_rhoa_omega_x * q3_qd2
+        + 0.6666666666666666 * l_rhoa_omega_y * q3_qd3 - 0.7 * l_rhoa_omega_x * q3_qd4
+        + 0.1 * l_p2_rhoa_omega_x * q3_qd5
+        + (-0.3333333333333333 * l_rhoa_omega_x_omega_z
+            + 0.3333333333333333 * l_rhoa_omega_dot_y) * q3_p2
+        + (-0.5 * l_x_a_rhoa_omega_y_omega_z - 0.5 * l_x_a_rhoa_omega_dot_x
+            - 0.35 * l_p2_rhoa_omega_y_omega_z - 0.35 * l_p2_rhoa_omega_dot_x) * q4
+        + (0.08333333333333333 * l_p2_x_a_rhoa_omega_y_omega_z
+            + 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_x
+            + 0.05 * l_p3_rhoa_omega_y_omega_z + 0.05 * l_p3_rhoa_omega_dot_x) * q5
+        + (l_x_a_rhoa_omega_y + 0.3333333333333333 * l_p2_rhoa_omega_y) * qd0
+        + (-l_x_a_rhoa_omega_x - 0.3 * l_p2_rhoa_omega_x) * qd1
+        + (-0.16666666666666666 * l_p2_x_a_rhoa_omega_x
+            - 0.06666666666666667 * l_p3_rhoa_omega_x) * qd2
+        + (l_x_a_rhoa_omega_y + 0.6666666666666666 * l_p2_rhoa_omega_y) * qd3
+        + (-l_x_a_rhoa_omega_x - 0.7 * l_p2_rhoa_omega_x) * qd4
+        + (0.16666666666666666 * l_p2_x_a_rhoa_omega_x + 0.1 * l_p3_rhoa_omega_x) * qd5;
+    h[1] += sum_3 + sum_4;
+    let sum_5 = l_x_a_rhoa_a_gy - l_x_a_rhoa_g_y + l_x_a_p2_rhoa_omega_x_omega_y
+        + l_x_a_p2_rhoa_omega_dot_z + l_p2_x_a_rhoa_omega_x_omega_y
+        + l_p2_x_a_rhoa_omega_dot_z + 0.5 * l_p2_rhoa_a_gy - 0.5 * l_p2_rhoa_g_y
+        + 0.3333333333333333 * l_p3_rhoa_omega_x_omega_y
+        + 0.3333333333333333 * l_p3_rhoa_omega_dot_z
+        + (l_x_a_rhoa_omega_x_omega_y + l_x_a_rhoa_omega_dot_z + 0.5 * l_rhoa_a_gy
+            - 0.5 * l_rhoa_g_y + 0.3333333333333333 * l_p2_rhoa_omega_x_omega_y
+            + 0.3333333333333333 * l_p2_rhoa_omega_dot_z) * q0
+        + (-0.35 * l_rhoa_omega_x_p2 + 0.35 * l_rhoa_omega_y_p2) * q0_q1
+        + (-0.05 * l_p2_rhoa_omega_x_p2 + 0.05 * l_p2_rhoa_omega_y_p2) * q0_q2
+        + (0.3333333333333333 * l_rhoa_omega_x_omega_y
+            + 0.3333333333333333 * l_rhoa_omega_dot_z) * q0_q3
+        + (-0.15 * l_rhoa_omega_x_p2 + 0.15 * l_rhoa_omega_y_p2) * q0_q4
+        + (0.03333333333333333 * l_p2_rhoa_omega_x_p2
+            - 0.03333333333333333 * l_p2_rhoa_omega_y_p2) * q0_q5
+        + 0.6666666666666666 * l_rhoa_omega_z * q0_qd0
+        + 0.3333333333333333 * l_rhoa_omega_z * q0_qd3 + 0.35 * l_rhoa * q0_qdd1
+        + 0.05 * l_p2_rhoa * q0_qdd2 + 0.15 * l_rhoa * q0_qdd4
+        - 0.03333333333333333 * l_p2_rhoa * q0_qdd5
+        + (0.3333333333333333 * l_rhoa_omega_x_omega_y
+            + 0.3333333333333333 * l_rhoa_omega_dot_z) * q0_p2
+        + (-0.5 * l_x_a_rhoa_omega_x_p2 + 0.5 * l_x_a_rhoa_omega_y_p2 - 0.5 * l_rhoa_a_gx
+            + 0.5 * l_rhoa_g_x - 0.15 * l_p2_rhoa_omega_x_p2
+            + 0.15 * l_p2_rhoa_omega_y_p2) * q1;
+    let sum_6 = (-0.10476190476190476 * l_p2_rhoa_omega_x_omega_y
+        + 0.10476190476190476 * l_p2_rhoa_omega_dot_z) * q1_q2
+        + (-0.15 * l_rhoa_omega_x_p2 + 0.15 * l_rhoa_omega_y_p2) * q1_q3
+        + (-0.2571428571428571 * l_rhoa_omega_x_omega_y
+            + 0.2571428571428571 * l_rhoa_omega_dot_z) * q1_q4
+        + (0.06190476190476191 * l_p2_rhoa_omega_x_omega_y
+            - 0.06190476190476191 * l_p2_rhoa_omega_dot_z) * q1_q5
+        + 0.7428571428571429 * l_rhoa_omega_z * q1_qd1
+        + 0.10476190476190476 * l_p2_rhoa_omega_z * q1_qd2
+        + 0.2571428571428571 * l_rhoa_omega_z * q1_qd4
+        - 0.06190476190476191 * l_p2_rhoa_omega_z * q1_qd5 - 0.35 * l_rhoa * q1_qdd0
+        - 0.15 * l_rhoa * q1_qdd3
+        + (-0.37142857142857144 * l_rhoa_omega_x_omega_y
+            + 0.37142857142857144 * l_rhoa_omega_dot_z) * q1_p2
+        + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_x_p2
+            + 0.08333333333333333 * l_p2_x_a_rhoa_omega_y_p2
+            - 0.08333333333333333 * l_p2_rhoa_a_gx + 0.08333333333333333 * l_p2_rhoa_g_x
+            - 0.03333333333333333 * l_p3_rhoa_omega_x_p2
+            + 0.03333333333333333 * l_p3_rhoa_omega_y_p2) * q2
+        + (-0.03333333333333333 * l_p2_rhoa_omega_x_p2
+            + 0.03333333333333333 * l_p2_rhoa_omega_y_p2) * q2_q3
+        + (-0.06190476190476191 * l_p2_rhoa_omega_x_omega_y
+            + 0.06190476190476191 * l_p2_rhoa_omega_dot_z) * q2_q4
+        + (0.014285714285714285 * l_p3_rhoa_omega_x_omega_y
+            - 0.014285714285714285 * l_p3_rhoa_omega_dot_z) * q2_q5
+        + 0.10476190476190476 * l_p2_rhoa_omega_z * q2_qd1
+        + 0.01904761904761905 * l_p3_rhoa_omega_z * q2_qd2
+        + 0.06190476190476191 * l_p2_rhoa_omega_z * q2_qd4
+        - 0.014285714285714285 * l_p3_rhoa_omega_z * q2_qd5 - 0.05 * l_p2_rhoa * q2_qdd0
+        - 0.03333333333333333 * l_p2_rhoa * q2_qdd3
+        + (-0.009523809523809525 * l_p3_rhoa_omega_x_omega_y
+            + 0.009523809523809525 * l_p3_rhoa_omega_dot_z) * q2_p2
+        + (l_x_a_rhoa_omega_x_omega_y + l_x_a_rhoa_omega_dot_z + 0.5 * l_rhoa_a_gy
+            - 0.5 * l_rhoa_g_y + 0.6666666666666666 * l_p2_rhoa_omega_x_omega_y
+            + 0.6666666666666666 * l_p2_rhoa_omega_dot_z) * q3
+        + (-0.35 * l_rhoa_omega_x_p2 + 0.35 * l_rhoa_omega_y_p2) * q3_q4;
+    let sum_7 = (0.05 * l_p2_rhoa_omega_x_p2 - 0.05 * l_p2_rhoa_omega_y_p2) * q3_q5
+        + 0.3333333333333333 * l_rhoa_omega_z * q3_qd0
+        + 0.6666666666666666 * l_rhoa_omega_z * q3_qd3 + 0.15 * l_rhoa * q3_qdd1
+        + 0.03333333333333333 * l_p2_rhoa * q3_qdd2 + 0.35 * l_rhoa * q3_qdd4
+        - 0.05 * l_p2_rhoa * q3_qdd5
+        + (0.3333333333333333 * l_rhoa_omega_x_omega_y
+            + 0.3333333333333333 * l_rhoa_omega_dot_z) * q3_p2
+        + (-0.5 * l_x_a_rhoa_omega_x_p2 + 0.5 * l_x_a_rhoa_omega_y_p2 - 0.5 * l_rhoa_a_gx
+            + 0.5 * l_rhoa_g_x - 0.35 * l_p2_rhoa_omega_x_p2
+            + 0.35 * l_p2_rhoa_omega_y_p2) * q4
+        + (0.10476190476190476 * l_p2_rhoa_omega_x_omega_y
+            - 0.10476190476190476 * l_p2_rhoa_omega_dot_z) * q4_q5
+        + 0.2571428571428571 * l_rhoa_omega_z * q4_qd1
+        + 0.06190476190476191 * l_p2_rhoa_omega_z * q4_qd2
+        + 0.7428571428571429 * l_rhoa_omega_z * q4_qd4
+        - 0.10476190476190476 * l_p2_rhoa_omega_z * q4_qd5 - 0.15 * l_rhoa * q4_qdd0
+        - 0.35 * l_rhoa * q4_qdd3
+        + (-0.37142857142857144 * l_rhoa_omega_x_omega_y
+            + 0.37142857142857144 * l_rhoa_omega_dot_z) * q4_p2
+        + (0.08333333333333333 * l_p2_x_a_rhoa_omega_x_p2
+            - 0.08333333333333333 * l_p2_x_a_rhoa_omega_y_p2
+            + 0.08333333333333333 * l_p2_rhoa_a_gx - 0.08333333333333333 * l_p2_rhoa_g_x
+            + 0.05 * l_p3_rhoa_omega_x_p2 - 0.05 * l_p3_rhoa_omega_y_p2) * q5
+        - 0.06190476190476191 * l_p2_rhoa_omega_z * q5_qd1
+        - 0.014285714285714285 * l_p3_rhoa_omega_z * q5_qd2
+        - 0.10476190476190476 * l_p2_rhoa_omega_z * q5_qd4
+        + 0.01904761904761905 * l_p3_rhoa_omega_z * q5_qd5
+        + 0.03333333333333333 * l_p2_rhoa * q5_qdd0 + 0.05 * l_p2_rhoa * q5_qdd3;
+    let sum_8 = (-0.009523809523809525 * l_p3_rhoa_omega_x_omega_y
+        + 0.009523809523809525 * l_p3_rhoa_omega_dot_z) * q5_p2
+        + (l_x_a_rhoa_omega_z + 0.3333333333333333 * l_p2_rhoa_omega_z) * qd0
+        + (l_x_a_rhoa_omega_z + 0.6666666666666666 * l_p2_rhoa_omega_z) * qd3
+        + (0.5 * l_x_a_rhoa + 0.15 * l_p2_rhoa) * qdd1
+        + (0.08333333333333333 * l_p2_x_a_rhoa + 0.03333333333333333 * l_p3_rhoa) * qdd2
+        + (0.5 * l_x_a_rhoa + 0.35 * l_p2_rhoa) * qdd4
+        + (-0.08333333333333333 * l_p2_x_a_rhoa - 0.05 * l_p3_rhoa) * qdd5;
+    h[2] += sum_5 + sum_6 + sum_7 + sum_8;
+    h_q[0]
+        += (0.35 * l_rhoa_omega_x_omega_z - 0.35 * l_rhoa_omega_dot_y) * q1
+            + (0.05 * l_p2_rhoa_omega_x_omega_z - 0.05 * l_p2_rhoa_omega_dot_y) * q2
+            + (0.15 * l_rhoa_omega_x_omega_z - 0.15 * l_rhoa_omega_dot_y) * q4
+            + (-0.03333333333333333 * l_p2_rhoa_omega_x_omega_z
+                + 0.03333333333333333 * l_p2_rhoa_omega_dot_y) * q5;
+    h_q[1]
+        += 0.5 * l_x_a_rhoa_omega_x_omega_z - 0.5 * l_x_a_rhoa_omega_dot_y
+            + 0.5 * l_rhoa_a_gz - 0.5 * l_rhoa_g_z + 0.15 * l_p2_rhoa_omega_x_omega_z
+            - 0.15 * l_p2_rhoa_omega_dot_y
+            + (0.35 * l_rhoa_omega_x_omega_z - 0.35 * l_rhoa_omega_dot_y) * q0
+            + (0.7428571428571429 * l_rhoa_omega_y_omega_z
+                + 0.7428571428571429 * l_rhoa_omega_dot_x) * q1
+            + (0.10476190476190476 * l_p2_rhoa_omega_y_omega_z
+                + 0.10476190476190476 * l_p2_rhoa_omega_dot_x) * q2
+            + (0.15 * l_rhoa_omega_x_omega_z - 0.15 * l_rhoa_omega_dot_y) * q3
+            + (0.2571428571428571 * l_rhoa_omega_y_omega_z
+                + 0.2571428571428571 * l_rhoa_omega_dot_x) * q4
+            + (-0.06190476190476191 * l_p2_rhoa_omega_y_omega_z
+                - 0.06190476190476191 * l_p2_rhoa_omega_dot_x) * q5
+            - 0.7 * l_rhoa_omega_y * qd0 + 0.7428571428571429 * l_rhoa_omega_x * qd1
+            + 0.10476190476190476 * l_p2_rhoa_omega_x * qd2 - 0.3 * l_rhoa_omega_y * qd3
+            + 0.2571428571428571 * l_rhoa_omega_x * qd4
+            - 0.06190476190476191 * l_p2_rhoa_omega_x * qd5;
+    h_q[2]
+        += 0.08333333333333333 * l_p2_x_a_rhoa_omega_x_omega_z
+            - 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_y
+            + 0.08333333333333333 * l_p2_rhoa_a_gz - 0.08333333333333333 * l_p2_rhoa_g_z
+            + 0.03333333333333333 * l_p3_rhoa_omega_x_omega_z
+            - 0.03333333333333333 * l_p3_rhoa_omega_dot_y
+            + (0.05 * l_p2_rhoa_omega_x_omega_z - 0.05 * l_p2_rhoa_omega_dot_y) * q0
+            + (0.10476190476190476 * l_p2_rhoa_omega_y_omega_z
+                + 0.10476190476190476 * l_p2_rhoa_omega_dot_x) * q1
+            + (0.01904761904761905 * l_p3_rhoa_omega_y_omega_z
+                + 0.01904761904761905 * l_p3_rhoa_omega_dot_x) * q2
+            + (0.03333333333333333 * l_p2_rhoa_omega_x_omega_z
+                - 0.03333333333333333 * l_p2_rhoa_omega_dot_y) * q3
+            + (0.06190476190476191 * l_p2_rhoa_omega_y_omega_z
+                + 0.06190476190476191 * l_p2_rhoa_omega_dot_x) * q4
+            + (-0.014285714285714285 * l_p3_rhoa_omega_y_omega_z
+                - 0.014285714285714285 * l_p3_rhoa_omega_dot_x) * q5
+            - 0.1 * l_p2_rhoa_omega_y * qd0
+            + 0.10476190476190476 * l_p2_rhoa_omega_x * qd1
+            + 0.01904761904761905 * l_p3_rhoa_omega_x * qd2
+            - 0.06666666666666667 * l_p2_rhoa_omega_y * qd3
+            + 0.06190476190476191 * l_p2_rhoa_omega_x * qd4
+            - 0.014285714285714285 * l_p3_rhoa_omega_x * qd5;
+    h_q[3]
+        += (0.15 * l_rhoa_omega_x_omega_z - 0.15 * l_rhoa_omega_dot_y) * q1
+            + (0.03333333333333333 * l_p2_rhoa_omega_x_omega_z
+                - 0.03333333333333333 * l_p2_rhoa_omega_dot_y) * q2
+            + (0.35 * l_rhoa_omega_x_omega_z - 0.35 * l_rhoa_omega_dot_y) * q4
+            + (-0.05 * l_p2_rhoa_omega_x_omega_z + 0.05 * l_p2_rhoa_omega_dot_y) * q5;
+    h_q[4]
+        += 0.5 * l_x_a_rhoa_omega_x_omega_z - 0.5 * l_x_a_rhoa_omega_dot_y
+            + 0.5 * l_rhoa_a_gz - 0.5 * l_rhoa_g_z + 0.35 * l_p2_rhoa_omega_x_omega_z
+            - 0.35 * l_p2_rhoa_omega_dot_y
+            + (0.15 * l_rhoa_omega_x_omega_z - 0.15 * l_rhoa_omega_dot_y) * q0
+            + (0.2571428571428571 * l_rhoa_omega_y_omega_z
+                + 0.2571428571428571 * l_rhoa_omega_dot_x) * q1
+            + (0.06190476190476191 * l_p2_rhoa_omega_y_omega_z
+                + 0.06190476190476191 * l_p2_rhoa_omega_dot_x) * q2
+            + (0.35 * l_rhoa_omega_x_omega_z - 0.35 * l_rhoa_omega_dot_y) * q3
+            + (0.7428571428571429 * l_rhoa_omega_y_omega_z
+                + 0.7428571428571429 * l_rhoa_omega_dot_x) * q4
+            + (-0.10476190476190476 * l_p2_rhoa_omega_y_omega_z
+                - 0.10476190476190476 * l_p2_rhoa_omega_dot_x) * q5
+            - 0.3 * l_rhoa_omega_y * qd0 + 0.2571428571428571 * l_rhoa_omega_x * qd1
+            + 0.06190476190476191 * l_p2_rhoa_omega_x * qd2 - 0.7 * l_rhoa_omega_y * qd3
+            + 0.7428571428571429 * l_rhoa_omega_x * qd4
+            - 0.10476190476190476 * l_p2_rhoa_omega_x * qd5;
+    h_q[5]
+        += -0.08333333333333333 * l_p2_x_a_rhoa_omega_x_omega_z
+            + 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_y
+            - 0.08333333333333333 * l_p2_rhoa_a_gz + 0.08333333333333333 * l_p2_rhoa_g_z
+            - 0.05 * l_p3_rhoa_omega_x_omega_z + 0.05 * l_p3_rhoa_omega_dot_y
+            + (-0.03333333333333333 * l_p2_rhoa_omega_x_omega_z
+                + 0.03333333333333333 * l_p2_rhoa_omega_dot_y) * q0
+            + (-0.06190476190476191 * l_p2_rhoa_omega_y_omega_z
+                - 0.06190476190476191 * l_p2_rhoa_omega_dot_x) * q1
+            + (-0.014285714285714285 * l_p3_rhoa_omega_y_omega_z
+                - 0.014285714285714285 * l_p3_rhoa_omega_dot_x) * q2
+            + (-0.05 * l_p2_rhoa_omega_x_omega_z + 0.05 * l_p2_rhoa_omega_dot_y) * q3
+            + (-0.10476190476190476 * l_p2_rhoa_omega_y_omega_z
+                - 0.10476190476190476 * l_p2_rhoa_omega_dot_x) * q4
+            + (0.01904761904761905 * l_p3_rhoa_omega_y_omega_z
+                + 0.01904761904761905 * l_p3_rhoa_omega_dot_x) * q5
+            + 0.06666666666666667 * l_p2_rhoa_omega_y * qd0
+            - 0.06190476190476191 * l_p2_rhoa_omega_x * qd1
+            - 0.014285714285714285 * l_p3_rhoa_omega_x * qd2
+            + 0.1 * l_p2_rhoa_omega_y * qd3
+            - 0.10476190476190476 * l_p2_rhoa_omega_x * qd4
+            + 0.01904761904761905 * l_p3_rhoa_omega_x * qd5;
+    h_q[6]
+        += -l_x_a_rhoa_omega_x_omega_z + l_x_a_rhoa_omega_dot_y - 0.5 * l_rhoa_a_gz
+            + 0.5 * l_rhoa_g_z - 0.3333333333333333 * l_p2_rhoa_omega_x_omega_z
+            + 0.3333333333333333 * l_p2_rhoa_omega_dot_y
+            + (-0.6666666666666666 * l_rhoa_omega_x_omega_z
+                + 0.6666666666666666 * l_rhoa_omega_dot_y) * q0
+            + (-0.35 * l_rhoa_omega_y_omega_z - 0.35 * l_rhoa_omega_dot_x) * q1
+            + (-0.05 * l_p2_rhoa_omega_y_omega_z - 0.05 * l_p2_rhoa_omega_dot_x) * q2
+            + (-0.3333333333333333 * l_rhoa_omega_x_omega_z
+                + 0.3333333333333333 * l_rhoa_omega_dot_y) * q3
+            + (-0.15 * l_rhoa_omega_y_omega_z - 0.15 * l_rhoa_omega_dot_x) * q4
+            + (0.03333333333333333 * l_p2_rhoa_omega_y_omega_z
+                + 0.03333333333333333 * l_p2_rhoa_omega_dot_x) * q5
+            + 0.6666666666666666 * l_rhoa_omega_y * qd0 - 0.7 * l_rhoa_omega_x * qd1
+            - 0.1 * l_p2_rhoa_omega_x * qd2 + 0.3333333333333333 * l_rhoa_omega_y * qd3
+            - 0.3 * l_rhoa_omega_x * qd4 + 0.06666666666666667 * l_p2_rhoa_omega_x * qd5;
+    h_q[7]
+        += -0.5 * l_x_a_rhoa_omega_y_omega_z - 0.5 * l_x_a_rhoa_omega_dot_x
+            - 0.15 * l_p2_rhoa_omega_y_omega_z - 0.15 * l_p2_rhoa_omega_dot_x
+            + (-0.35 * l_rhoa_omega_y_omega_z - 0.35 * l_rhoa_omega_dot_x) * q0
+            + (-0.15 * l_rhoa_omega_y_omega_z - 0.15 * l_rhoa_omega_dot_x) * q3;
+    h_q[8]
+        += -0.08333333333333333 * l_p2_x_a_rhoa_omega_y_omega_z
+            - 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_x
+            - 0.03333333333333333 * l_p3_rhoa_omega_y_omega_z
+            - 0.03333333333333333 * l_p3_rhoa_omega_dot_x
+            + (-0.05 * l_p2_rhoa_omega_y_omega_z - 0.05 * l_p2_rhoa_omega_dot_x) * q0
+            + (-0.03333333333333333 * l_p2_rhoa_omega_y_omega_z
+                - 0.03333333333333333 * l_p2_rhoa_omega_dot_x) * q3;
+    h_q[9]
+        += -l_x_a_rhoa_omega_x_omega_z + l_x_a_rhoa_omega_dot_y - 0.5 * l_rhoa_a_gz
+            + 0.5 * l_rhoa_g_z - 0.6666666666666666 * l_p2_rhoa_omega_x_omega_z
+            + 0.6666666666666666 * l_p2_rhoa_omega_dot_y
+            + (-0.3333333333333333 * l_rhoa_omega_x_omega_z
+                + 0.3333333333333333 * l_rhoa_omega_dot_y) * q0
+            + (-0.15 * l_rhoa_omega_y_omega_z - 0.15 * l_rhoa_omega_dot_x) * q1
+            + (-0.03333333333333333 * l_p2_rhoa_omega_y_omega_z
+                - 0.03333333333333333 * l_p2_rhoa_omega_dot_x) * q2
+            + (-0.6666666666666666 * l_rhoa_omega_x_omega_z
+                + 0.6666666666666666 * l_rhoa_omega_dot_y) * q3
+            + (-0.35 * l_rhoa_omega_y_omega_z - 0.35 * l_rhoa_omega_dot_x) * q4
+            + (0.05 * l_p2_rhoa_omega_y_omega_z + 0.05 * l_p2_rhoa_omega_dot_x) * q5
+            + 0.3333333333333333 * l_rhoa_omega_y * qd0 - 0.3 * l_rhoa_omega_x * qd1
+            - 0.06666666666666667 * l_p2_rhoa_omega_x * qd2
+            + 0.6666666666666666 * l_rhoa_omega_y * qd3 - 0.7 * l_rhoa_omega_x * qd4
+            + 0.1 * l_p2_rhoa_omega_x * qd5;
+    h_q[10]
+        += -0.5 * l_x_a_rhoa_omega_y_omega_z - 0.5 * l_x_a_rhoa_omega_dot_x
+            - 0.35 * l_p2_rhoa_omega_y_omega_z - 0.35 * l_p2_rhoa_omega_dot_x
+            + (-0.15 * l_rhoa_omega_y_omega_z - 0.15 * l_rhoa_omega_dot_x) * q0
+            + (-0.35 * l_rhoa_omega_y_omega_z - 0.35 * l_rhoa_omega_dot_x) * q3;
+    h_q[11]
+        += 0.08333333333333333 * l_p2_x_a_rhoa_omega_y_omega_z
+            + 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_x
+            + 0.05 * l_p3_rhoa_omega_y_omega_z + 0.05 * l_p3_rhoa_omega_dot_x
+            + (0.03333333333333333 * l_p2_rhoa_omega_y_omega_z
+                + 0.03333333333333333 * l_p2_rhoa_omega_dot_x) * q0
+            + (0.05 * l_p2_rhoa_omega_y_omega_z + 0.05 * l_p2_rhoa_omega_dot_x) * q3;
+    h_q[12]
+        += l_x_a_rhoa_omega_x_omega_y + l_x_a_rhoa_omega_dot_z + 0.5 * l_rhoa_a_gy
+            - 0.5 * l_rhoa_g_y + 0.3333333333333333 * l_p2_rhoa_omega_x_omega_y
+            + 0.3333333333333333 * l_p2_rhoa_omega_dot_z
+            + (0.6666666666666666 * l_rhoa_omega_x_omega_y
+                + 0.6666666666666666 * l_rhoa_omega_dot_z) * q0
+            + (-0.35 * l_rhoa_omega_x_p2 + 0.35 * l_rhoa_omega_y_p2) * q1
+            + (-0.05 * l_p2_rhoa_omega_x_p2 + 0.05 * l_p2_rhoa_omega_y_p2) * q2
+            + (0.3333333333333333 * l_rhoa_omega_x_omega_y
+                + 0.3333333333333333 * l_rhoa_omega_dot_z) * q3
+            + (-0.15 * l_rhoa_omega_x_p2 + 0.15 * l_rhoa_omega_y_p2) * q4
+            + (0.03333333333333333 * l_p2_rhoa_omega_x_p2
+                - 0.03333333333333333 * l_p2_rhoa_omega_y_p2) * q5
+            + 0.6666666666666666 * l_rhoa_omega_z * qd0
+            + 0.3333333333333333 * l_rhoa_omega_z * qd3 + 0.35 * l_rhoa * qdd1
+            + 0.05 * l_p2_rhoa * qdd2 + 0.15 * l_rhoa * qdd4
+            - 0.03333333333333333 * l_p2_rhoa * qdd5;
+    h_q[13]
+        += -0.5 * l_x_a_rhoa_omega_x_p2 + 0.5 * l_x_a_rhoa_omega_y_p2 - 0.5 * l_rhoa_a_gx
+            + 0.5 * l_rhoa_g_x - 0.15 * l_p2_rhoa_omega_x_p2
+            + 0.15 * l_p2_rhoa_omega_y_p2
+            + (-0.35 * l_rhoa_omega_x_p2 + 0.35 * l_rhoa_omega_y_p2) * q0
+            + (-0.7428571428571429 * l_rhoa_omega_x_omega_y
+                + 0.7428571428571429 * l_rhoa_omega_dot_z) * q1
+            + (-0.10476190476190476 * l_p2_rhoa_omega_x_omega_y
+                + 0.10476190476190476 * l_p2_rhoa_omega_dot_z) * q2
+            + (-0.15 * l_rhoa_omega_x_p2 + 0.15 * l_rhoa_omega_y_p2) * q3
+            + (-0.2571428571428571 * l_rhoa_omega_x_omega_y
+                + 0.2571428571428571 * l_rhoa_omega_dot_z) * q4
+            + (0.06190476190476191 * l_p2_rhoa_omega_x_omega_y
+                - 0.06190476190476191 * l_p2_rhoa_omega_dot_z) * q5
+            + 0.7428571428571429 * l_rhoa_omega_z * qd1
+            + 0.10476190476190476 * l_p2_rhoa_omega_z * qd2
+            + 0.2571428571428571 * l_rhoa_omega_z * qd4
+            - 0.06190476190476191 * l_p2_rhoa_omega_z * qd5 - 0.35 * l_rhoa * qdd0
+            - 0.15 * l_rhoa * qdd3;
+    h_q[14]
+        += -0.08333333333333333 * l_p2_x_a_rhoa_omega_x_p2
+            + 0.08333333333333333 * l_p2_x_a_rhoa_omega_y_p2
+            - 0.08333333333333333 * l_p2_rhoa_a_gx + 0.08333333333333333 * l_p2_rhoa_g_x
+            - 0.03333333333333333 * l_p3_rhoa_omega_x_p2
+            + 0.03333333333333333 * l_p3_rhoa_omega_y_p2
+            + (-0.05 * l_p2_rhoa_omega_x_p2 + 0.05 * l_p2_rhoa_omega_y_p2) * q0
+            + (-0.10476190476190476 * l_p2_rhoa_omega_x_omega_y
+                + 0.10476190476190476 * l_p2_rhoa_omega_dot_z) * q1
+            + (-0.01904761904761905 * l_p3_rhoa_omega_x_omega_y
+                + 0.01904761904761905 * l_p3_rhoa_omega_dot_z) * q2
+            + (-0.03333333333333333 * l_p2_rhoa_omega_x_p2
+                + 0.03333333333333333 * l_p2_rhoa_omega_y_p2) * q3
+            + (-0.06190476190476191 * l_p2_rhoa_omega_x_omega_y
+                + 0.06190476190476191 * l_p2_rhoa_omega_dot_z) * q4
+            + (0.014285714285714285 * l_p3_rhoa_omega_x_omega_y
+                - 0.014285714285714285 * l_p3_rhoa_omega_dot_z) * q5
+            + 0.10476190476190476 * l_p2_rhoa_omega_z * qd1
+            + 0.01904761904761905 * l_p3_rhoa_omega_z * qd2
+            + 0.06190476190476191 * l_p2_rhoa_omega_z * qd4
+            - 0.014285714285714285 * l_p3_rhoa_omega_z * qd5 - 0.05 * l_p2_rhoa * qdd0
+            - 0.03333333333333333 * l_p2_rhoa * qdd3;
+    h_q[15]
+        += l_x_a_rhoa_omega_x_omega_y + l_x_a_rhoa_omega_dot_z + 0.5 * l_rhoa_a_gy
+            - 0.5 * l_rhoa_g_y + 0.6666666666666666 * l_p2_rhoa_omega_x_omega_y
+            + 0.6666666666666666 * l_p2_rhoa_omega_dot_z
+            + (0.3333333333333333 * l_rhoa_omega_x_omega_y
+                + 0.3333333333333333 * l_rhoa_omega_dot_z) * q0
+            + (-0.15 * l_rhoa_omega_x_p2 + 0.15 * l_rhoa_omega_y_p2) * q1
+            + (-0.03333333333333333 * l_p2_rhoa_omega_x_p2
+                + 0.03333333333333333 * l_p2_rhoa_omega_y_p2) * q2
+            + (0.6666666666666666 * l_rhoa_omega_x_omega_y
+                + 0.6666666666666666 * l_rhoa_omega_dot_z) * q3
+            + (-0.35 * l_rhoa_omega_x_p2 + 0.35 * l_rhoa_omega_y_p2) * q4
+            + (0.05 * l_p2_rhoa_omega_x_p2 - 0.05 * l_p2_rhoa_omega_y_p2) * q5
+            + 0.3333333333333333 * l_rhoa_omega_z * qd0
+            + 0.6666666666666666 * l_rhoa_omega_z * qd3 + 0.15 * l_rhoa * qdd1
+            + 0.03333333333333333 * l_p2_rhoa * qdd2 + 0.35 * l_rhoa * qdd4
+            - 0.05 * l_p2_rhoa * qdd5;
+    h_q[16]
+        += -0.5 * l_x_a_rhoa_omega_x_p2 + 0.5 * l_x_a_rhoa_omega_y_p2 - 0.5 * l_rhoa_a_gx
+            + 0.5 * l_rhoa_g_x - 0.35 * l_p2_rhoa_omega_x_p2
+            + 0.35 * l_p2_rhoa_omega_y_p2
+            + (-0.15 * l_rhoa_omega_x_p2 + 0.15 * l_rhoa_omega_y_p2) * q0
+            + (-0.2571428571428571 * l_rhoa_omega_x_omega_y
+                + 0.2571428571428571 * l_rhoa_omega_dot_z) * q1
+            + (-0.06190476190476191 * l_p2_rhoa_omega_x_omega_y
+                + 0.06190476190476191 * l_p2_rhoa_omega_dot_z) * q2
+            + (-0.35 * l_rhoa_omega_x_p2 + 0.35 * l_rhoa_omega_y_p2) * q3
+            + (-0.7428571428571429 * l_rhoa_omega_x_omega_y
+                + 0.7428571428571429 * l_rhoa_omega_dot_z) * q4
+            + (0.10476190476190476 * l_p2_rhoa_omega_x_omega_y
+                - 0.10476190476190476 * l_p2_rhoa_omega_dot_z) * q5
+            + 0.2571428571428571 * l_rhoa_omega_z * qd1
+            + 0.06190476190476191 * l_p2_rhoa_omega_z * qd2
+            + 0.7428571428571429 * l_rhoa_omega_z * qd4
+            - 0.10476190476190476 * l_p2_rhoa_omega_z * qd5 - 0.15 * l_rhoa * qdd0
+            - 0.35 * l_rhoa * qdd3;
+    h_q[17]
+        += 0.08333333333333333 * l_p2_x_a_rhoa_omega_x_p2
+            - 0.08333333333333333 * l_p2_x_a_rhoa_omega_y_p2
+            + 0.08333333333333333 * l_p2_rhoa_a_gx - 0.08333333333333333 * l_p2_rhoa_g_x
+            + 0.05 * l_p3_rhoa_omega_x_p2 - 0.05 * l_p3_rhoa_omega_y_p2
+            + (0.03333333333333333 * l_p2_rhoa_omega_x_p2
+                - 0.03333333333333333 * l_p2_rhoa_omega_y_p2) * q0
+            + (0.06190476190476191 * l_p2_rhoa_omega_x_omega_y
+                - 0.06190476190476191 * l_p2_rhoa_omega_dot_z) * q1
+            + (0.014285714285714285 * l_p3_rhoa_omega_x_omega_y
+                - 0.014285714285714285 * l_p3_rhoa_omega_dot_z) * q2
+            + (0.05 * l_p2_rhoa_omega_x_p2 - 0.05 * l_p2_rhoa_omega_y_p2) * q3
+            + (0.10476190476190476 * l_p2_rhoa_omega_x_omega_y
+                - 0.10476190476190476 * l_p2_rhoa_omega_dot_z) * q4
+            + (-0.01904761904761905 * l_p3_rhoa_omega_x_omega_y
+                + 0.01904761904761905 * l_p3_rhoa_omega_dot_z) * q5
+            - 0.06190476190476191 * l_p2_rhoa_omega_z * qd1
+            - 0.014285714285714285 * l_p3_rhoa_omega_z * qd2
+            - 0.10476190476190476 * l_p2_rhoa_omega_z * qd4
+            + 0.01904761904761905 * l_p3_rhoa_omega_z * qd5
+            + 0.03333333333333333 * l_p2_rhoa * qdd0 + 0.05 * l_p2_rhoa * qdd3;
+    h_q_dot[0]
+        += -0.7 * l_rhoa_omega_y * q1 - 0.1 * l_p2_rhoa_omega_y * q2
+            - 0.3 * l_rhoa_omega_y * q4 + 0.06666666666666667 * l_p2_rhoa_omega_y * q5;
+    h_q_dot[1]
+        += 0.7428571428571429 * l_rhoa_omega_x * q1
+            + 0.10476190476190476 * l_p2_rhoa_omega_x * q2
+            + 0.2571428571428571 * l_rhoa_omega_x * q4
+            - 0.06190476190476191 * l_p2_rhoa_omega_x * q5;
+    h_q_dot[2]
+        += 0.10476190476190476 * l_p2_rhoa_omega_x * q1
+            + 0.01904761904761905 * l_p3_rhoa_omega_x * q2
+            + 0.06190476190476191 * l_p2_rhoa_omega_x * q4
+            - 0.014285714285714285 * l_p3_rhoa_omega_x * q5;
+    h_q_dot[3]
+        += -0.3 * l_rhoa_omega_y * q1 - 0.06666666666666667 * l_p2_rhoa_omega_y * q2
+            - 0.7 * l_rhoa_omega_y * q4 + 0.1 * l_p2_rhoa_omega_y * q5;
+    h_q_dot[4]
+        += 0.2571428571428571 * l_rhoa_omega_x * q1
+            + 0.06190476190476191 * l_p2_rhoa_omega_x * q2
+            + 0.7428571428571429 * l_rhoa_omega_x * q4
+            - 0.10476190476190476 * l_p2_rhoa_omega_x * q5;
+    h_q_dot[5]
+        += -0.06190476190476191 * l_p2_rhoa_omega_x * q1
+            - 0.014285714285714285 * l_p3_rhoa_omega_x * q2
+            - 0.10476190476190476 * l_p2_rhoa_omega_x * q4
+            + 0.01904761904761905 * l_p3_rhoa_omega_x * q5;
+    h_q_dot[6]
+        += l_x_a_rhoa_omega_y + 0.3333333333333333 * l_p2_rhoa_omega_y
+            + 0.6666666666666666 * l_rhoa_omega_y * q0
+            + 0.3333333333333333 * l_rhoa_omega_y * q3;
+    h_q_dot[7]
+        += -l_x_a_rhoa_omega_x - 0.3 * l_p2_rhoa_omega_x - 0.7 * l_rhoa_omega_x * q0
+            - 0.3 * l_rhoa_omega_x * q3;
+    h_q_dot[8]
+        += -0.16666666666666666 * l_p2_x_a_rhoa_omega_x
+            - 0.06666666666666667 * l_p3_rhoa_omega_x - 0.1 * l_p2_rhoa_omega_x * q0
+            - 0.06666666666666667 * l_p2_rhoa_omega_x * q3;
+    h_q_dot[9]
+        += l_x_a_rhoa_omega_y + 0.6666666666666666 * l_p2_rhoa_omega_y
+            + 0.3333333333333333 * l_rhoa_omega_y * q0
+            + 0.6666666666666666 * l_rhoa_omega_y * q3;
+    h_q_dot[10]
+        += -l_x_a_rhoa_omega_x - 0.7 * l_p2_rhoa_omega_x - 0.3 * l_rhoa_omega_x * q0
+            - 0.7 * l_rhoa_omega_x * q3;
+    h_q_dot[11]
+        += 0.16666666666666666 * l_p2_x_a_rhoa_omega_x + 0.1 * l_p3_rhoa_omega_x
+            + 0.06666666666666667 * l_p2_rhoa_omega_x * q0
+            + 0.1 * l_p2_rhoa_omega_x * q3;
+    h_q_dot[12]
+        += l_x_a_rhoa_omega_z + 0.3333333333333333 * l_p2_rhoa_omega_z
+            + 0.6666666666666666 * l_rhoa_omega_z * q0
+            + 0.3333333333333333 * l_rhoa_omega_z * q3;
+    h_q_dot[13]
+        += 0.7428571428571429 * l_rhoa_omega_z * q1
+            + 0.10476190476190476 * l_p2_rhoa_omega_z * q2
+            + 0.2571428571428571 * l_rhoa_omega_z * q4
+            - 0.06190476190476191 * l_p2_rhoa_omega_z * q5;
+    h_q_dot[14]
+        += 0.10476190476190476 * l_p2_rhoa_omega_z * q1
+            + 0.01904761904761905 * l_p3_rhoa_omega_z * q2
+            + 0.06190476190476191 * l_p2_rhoa_omega_z * q4
+            - 0.014285714285714285 * l_p3_rhoa_omega_z * q5;
+    h_q_dot[15]
+        += l_x_a_rhoa_omega_z + 0.6666666666666666 * l_p2_rhoa_omega_z
+            + 0.3333333333333333 * l_rhoa_omega_z * q0
+            + 0.6666666666666666 * l_rhoa_omega_z * q3;
+    h_q_dot[16]
+        += 0.2571428571428571 * l_rhoa_omega_z * q1
+            + 0.06190476190476191 * l_p2_rhoa_omega_z * q2
+            + 0.7428571428571429 * l_rhoa_omega_z * q4
+            - 0.10476190476190476 * l_p2_rhoa_omega_z * q5;
+    h_q_dot[17]
+        += -0.06190476190476191 * l_p2_rhoa_omega_z * q1
+            - 0.014285714285714285 * l_p3_rhoa_omega_z * q2
+            - 0.10476190476190476 * l_p2_rhoa_omega_z * q4
+            + 0.01904761904761905 * l_p3_rhoa_omega_z * q5;
+    h_q_ddot[12]
+        += -0.35 * l_rhoa * q1 - 0.05 * l_p2_rhoa * q2 - 0.15 * l_rhoa * q4
+            + 0.03333333333333333 * l_p2_rhoa * q5;
+    h_q_ddot[13]
+        += 0.5 * l_x_a_rhoa + 0.15 * l_p2_rhoa + 0.35 * l_rhoa * q0 + 0.15 * l_rhoa * q3;
+    h_q_ddot[14]
+        += 0.08333333333333333 * l_p2_x_a_rhoa + 0.03333333333333333 * l_p3_rhoa
+            + 0.05 * l_p2_rhoa * q0 + 0.03333333333333333 * l_p2_rhoa * q3;
+    h_q_ddot[15]
+        += -0.15 * l_rhoa * q1 - 0.03333333333333333 * l_p2_rhoa * q2
+            - 0.35 * l_rhoa * q4 + 0.05 * l_p2_rhoa * q5;
+    h_q_ddot[16]
+        += 0.5 * l_x_a_rhoa + 0.35 * l_p2_rhoa + 0.15 * l_rhoa * q0 + 0.35 * l_rhoa * q3;
+    h_q_ddot[17]
+        += -0.08333333333333333 * l_p2_x_a_rhoa - 0.05 * l_p3_rhoa
+            - 0.03333333333333333 * l_p2_rhoa * q0 - 0.05 * l_p2_rhoa * q3;
+    let sum_9 = 0.35 * l_rhoa_omega_z * q0_q1 + 0.05 * l_p2_rhoa_omega_z * q0_q2
+        + 0.15 * l_rhoa_omega_z * q0_q4 - 0.03333333333333333 * l_p2_rhoa_omega_z * q0_q5
+        + (0.5 * l_x_a_rhoa_omega_z + 0.15 * l_p2_rhoa_omega_z) * q1
+        + 0.15 * l_rhoa_omega_z * q1_q3 + 0.7428571428571429 * l_rhoa * q1_qd1
+        + 0.10476190476190476 * l_p2_rhoa * q1_qd2 + 0.2571428571428571 * l_rhoa * q1_qd4
+        - 0.06190476190476191 * l_p2_rhoa * q1_qd5
+        + (0.08333333333333333 * l_p2_x_a_rhoa_omega_z
+            + 0.03333333333333333 * l_p3_rhoa_omega_z) * q2
+        + 0.03333333333333333 * l_p2_rhoa_omega_z * q2_q3
+        + 0.10476190476190476 * l_p2_rhoa * q2_qd1
+        + 0.01904761904761905 * l_p3_rhoa * q2_qd2
+        + 0.06190476190476191 * l_p2_rhoa * q2_qd4
+        - 0.014285714285714285 * l_p3_rhoa * q2_qd5 + 0.35 * l_rhoa_omega_z * q3_q4
+        - 0.05 * l_p2_rhoa_omega_z * q3_q5
+        + (0.5 * l_x_a_rhoa_omega_z + 0.35 * l_p2_rhoa_omega_z) * q4
+        + 0.2571428571428571 * l_rhoa * q4_qd1 + 0.06190476190476191 * l_p2_rhoa * q4_qd2
+        + 0.7428571428571429 * l_rhoa * q4_qd4 - 0.10476190476190476 * l_p2_rhoa * q4_qd5
+        + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_z - 0.05 * l_p3_rhoa_omega_z) * q5;
+    let sum_10 = -0.06190476190476191 * l_p2_rhoa * q5_qd1
+        - 0.014285714285714285 * l_p3_rhoa * q5_qd2
+        - 0.10476190476190476 * l_p2_rhoa * q5_qd4
+        + 0.01904761904761905 * l_p3_rhoa * q5_qd5;
+    h_motion[0] += sum_9 + sum_10;
+    h_motion[1]
+        += 0.10476190476190476 * l_p2_rhoa_omega_z * q1_q2
+            + 0.2571428571428571 * l_rhoa_omega_z * q1_q4
+            - 0.06190476190476191 * l_p2_rhoa_omega_z * q1_q5 - 0.7 * l_rhoa * q1_qd0
+            - 0.3 * l_rhoa * q1_qd3 + 0.37142857142857144 * l_rhoa_omega_z * q1_p2
+            + 0.06190476190476191 * l_p2_rhoa_omega_z * q2_q4
+            - 0.014285714285714285 * l_p3_rhoa_omega_z * q2_q5 - 0.1 * l_p2_rhoa * q2_qd0
+            - 0.06666666666666667 * l_p2_rhoa * q2_qd3
+            + 0.009523809523809525 * l_p3_rhoa_omega_z * q2_p2
+            - 0.10476190476190476 * l_p2_rhoa_omega_z * q4_q5 - 0.3 * l_rhoa * q4_qd0
+            - 0.7 * l_rhoa * q4_qd3 + 0.37142857142857144 * l_rhoa_omega_z * q4_p2
+            + 0.06666666666666667 * l_p2_rhoa * q5_qd0 + 0.1 * l_p2_rhoa * q5_qd3
+            + 0.009523809523809525 * l_p3_rhoa_omega_z * q5_p2;
+    h_motion[2]
+        += 0.35 * l_rhoa_omega_x * q0_q1 + 0.05 * l_p2_rhoa_omega_x * q0_q2
+            + 0.15 * l_rhoa_omega_x * q0_q4
+            - 0.03333333333333333 * l_p2_rhoa_omega_x * q0_q5
+            + (0.5 * l_x_a_rhoa_omega_x + 0.15 * l_p2_rhoa_omega_x) * q1
+            + 0.10476190476190476 * l_p2_rhoa_omega_y * q1_q2
+            + 0.15 * l_rhoa_omega_x * q1_q3 + 0.2571428571428571 * l_rhoa_omega_y * q1_q4
+            - 0.06190476190476191 * l_p2_rhoa_omega_y * q1_q5
+            + 0.37142857142857144 * l_rhoa_omega_y * q1_p2
+            + (0.08333333333333333 * l_p2_x_a_rhoa_omega_x
+                + 0.03333333333333333 * l_p3_rhoa_omega_x) * q2
+            + 0.03333333333333333 * l_p2_rhoa_omega_x * q2_q3
+            + 0.06190476190476191 * l_p2_rhoa_omega_y * q2_q4
+            - 0.014285714285714285 * l_p3_rhoa_omega_y * q2_q5
+            + 0.009523809523809525 * l_p3_rhoa_omega_y * q2_p2
+            + 0.35 * l_rhoa_omega_x * q3_q4 - 0.05 * l_p2_rhoa_omega_x * q3_q5
+            + (0.5 * l_x_a_rhoa_omega_x + 0.35 * l_p2_rhoa_omega_x) * q4
+            - 0.10476190476190476 * l_p2_rhoa_omega_y * q4_q5
+            + 0.37142857142857144 * l_rhoa_omega_y * q4_p2
+            + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_x - 0.05 * l_p3_rhoa_omega_x)
+                * q5 + 0.009523809523809525 * l_p3_rhoa_omega_y * q5_p2;
+    h_motion[3]
+        += 0.10476190476190476 * l_p2_rhoa * q1_q2 + 0.2571428571428571 * l_rhoa * q1_q4
+            - 0.06190476190476191 * l_p2_rhoa * q1_q5
+            + 0.37142857142857144 * l_rhoa * q1_p2
+            + 0.06190476190476191 * l_p2_rhoa * q2_q4
+            - 0.014285714285714285 * l_p3_rhoa * q2_q5
+            + 0.009523809523809525 * l_p3_rhoa * q2_p2
+            - 0.10476190476190476 * l_p2_rhoa * q4_q5
+            + 0.37142857142857144 * l_rhoa * q4_p2
+            + 0.009523809523809525 * l_p3_rhoa * q5_p2;
+    h_motion[4]
+        += -0.35 * l_rhoa * q0_q1 - 0.05 * l_p2_rhoa * q0_q2 - 0.15 * l_rhoa * q0_q4
+            + 0.03333333333333333 * l_p2_rhoa * q0_q5
+            + (-0.5 * l_x_a_rhoa - 0.15 * l_p2_rhoa) * q1 - 0.15 * l_rhoa * q1_q3
+            + (-0.08333333333333333 * l_p2_x_a_rhoa - 0.03333333333333333 * l_p3_rhoa)
+                * q2 - 0.03333333333333333 * l_p2_rhoa * q2_q3 - 0.35 * l_rhoa * q3_q4
+            + 0.05 * l_p2_rhoa * q3_q5 + (-0.5 * l_x_a_rhoa - 0.35 * l_p2_rhoa) * q4
+            + (0.08333333333333333 * l_p2_x_a_rhoa + 0.05 * l_p3_rhoa) * q5;
+    h_motion[8]
+        += 0.5 * l_rhoa * q1 + 0.08333333333333333 * l_p2_rhoa * q2 + 0.5 * l_rhoa * q4
+            - 0.08333333333333333 * l_p2_rhoa * q5;
+    h_motion[11]
+        += -0.5 * l_rhoa * q1 - 0.08333333333333333 * l_p2_rhoa * q2 - 0.5 * l_rhoa * q4
+            + 0.08333333333333333 * l_p2_rhoa * q5;
+    h_motion[12]
+        += -l_x_a_p2_rhoa_omega_z - l_p2_x_a_rhoa_omega_z
+            - 0.3333333333333333 * l_p3_rhoa_omega_z
+            + (-l_x_a_rhoa_omega_z - 0.3333333333333333 * l_p2_rhoa_omega_z) * q0
+            - 0.3333333333333333 * l_rhoa_omega_z * q0_q3 - 0.7 * l_rhoa * q0_qd1
+            - 0.1 * l_p2_rhoa * q0_qd2 - 0.3 * l_rhoa * q0_qd4
+            + 0.06666666666666667 * l_p2_rhoa * q0_qd5
+            - 0.3333333333333333 * l_rhoa_omega_z * q0_p2
+            + (-l_x_a_rhoa_omega_z - 0.6666666666666666 * l_p2_rhoa_omega_z) * q3
+            - 0.3 * l_rhoa * q3_qd1 - 0.06666666666666667 * l_p2_rhoa * q3_qd2
+            - 0.7 * l_rhoa * q3_qd4 + 0.1 * l_p2_rhoa * q3_qd5
+            - 0.3333333333333333 * l_rhoa_omega_z * q3_p2
+            + (-l_x_a_rhoa - 0.3 * l_p2_rhoa) * qd1
+            + (-0.16666666666666666 * l_p2_x_a_rhoa - 0.06666666666666667 * l_p3_rhoa)
+                * qd2 + (-l_x_a_rhoa - 0.7 * l_p2_rhoa) * qd4
+            + (0.16666666666666666 * l_p2_x_a_rhoa + 0.1 * l_p3_rhoa) * qd5;
+    h_motion[13]
+        += -0.35 * l_rhoa_omega_z * q0_q1 - 0.05 * l_p2_rhoa_omega_z * q0_q2
+            - 0.15 * l_rhoa_omega_z * q0_q4
+            + 0.03333333333333333 * l_p2_rhoa_omega_z * q0_q5
+            + 0.6666666666666666 * l_rhoa * q0_qd0 + 0.3333333333333333 * l_rhoa * q0_qd3
+            + (-0.5 * l_x_a_rhoa_omega_z - 0.15 * l_p2_rhoa_omega_z) * q1
+            - 0.15 * l_rhoa_omega_z * q1_q3
+            + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_z
+                - 0.03333333333333333 * l_p3_rhoa_omega_z) * q2
+            - 0.03333333333333333 * l_p2_rhoa_omega_z * q2_q3
+            - 0.35 * l_rhoa_omega_z * q3_q4 + 0.05 * l_p2_rhoa_omega_z * q3_q5
+            + 0.3333333333333333 * l_rhoa * q3_qd0 + 0.6666666666666666 * l_rhoa * q3_qd3
+            + (-0.5 * l_x_a_rhoa_omega_z - 0.35 * l_p2_rhoa_omega_z) * q4
+            + (0.08333333333333333 * l_p2_x_a_rhoa_omega_z + 0.05 * l_p3_rhoa_omega_z)
+                * q5 + (l_x_a_rhoa + 0.3333333333333333 * l_p2_rhoa) * qd0
+            + (l_x_a_rhoa + 0.6666666666666666 * l_p2_rhoa) * qd3;
+    h_motion[14]
+        += -l_x_a_p2_rhoa_omega_x - l_p2_x_a_rhoa_omega_x
+            - 0.3333333333333333 * l_p3_rhoa_omega_x
+            + (-l_x_a_rhoa_omega_x - 0.3333333333333333 * l_p2_rhoa_omega_x) * q0
+            - 0.35 * l_rhoa_omega_y * q0_q1 - 0.05 * l_p2_rhoa_omega_y * q0_q2
+            - 0.3333333333333333 * l_rhoa_omega_x * q0_q3 - 0.15 * l_rhoa_omega_y * q0_q4
+            + 0.03333333333333333 * l_p2_rhoa_omega_y * q0_q5
+            - 0.3333333333333333 * l_rhoa_omega_x * q0_p2
+            + (-0.5 * l_x_a_rhoa_omega_y - 0.15 * l_p2_rhoa_omega_y) * q1
+            - 0.15 * l_rhoa_omega_y * q1_q3
+            + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_y
+                - 0.03333333333333333 * l_p3_rhoa_omega_y) * q2
+            - 0.03333333333333333 * l_p2_rhoa_omega_y * q2_q3
+            + (-l_x_a_rhoa_omega_x - 0.6666666666666666 * l_p2_rhoa_omega_x) * q3
+            - 0.35 * l_rhoa_omega_y * q3_q4 + 0.05 * l_p2_rhoa_omega_y * q3_q5
+            - 0.3333333333333333 * l_rhoa_omega_x * q3_p2
+            + (-0.5 * l_x_a_rhoa_omega_y - 0.35 * l_p2_rhoa_omega_y) * q4
+            + (0.08333333333333333 * l_p2_x_a_rhoa_omega_y + 0.05 * l_p3_rhoa_omega_y)
+                * q5;
+    h_motion[15]
+        += -0.35 * l_rhoa * q0_q1 - 0.05 * l_p2_rhoa * q0_q2 - 0.15 * l_rhoa * q0_q4
+            + 0.03333333333333333 * l_p2_rhoa * q0_q5
+            + (-0.5 * l_x_a_rhoa - 0.15 * l_p2_rhoa) * q1 - 0.15 * l_rhoa * q1_q3
+            + (-0.08333333333333333 * l_p2_x_a_rhoa - 0.03333333333333333 * l_p3_rhoa)
+                * q2 - 0.03333333333333333 * l_p2_rhoa * q2_q3 - 0.35 * l_rhoa * q3_q4
+            + 0.05 * l_p2_rhoa * q3_q5 + (-0.5 * l_x_a_rhoa - 0.35 * l_p2_rhoa) * q4
+            + (0.08333333333333333 * l_p2_x_a_rhoa + 0.05 * l_p3_rhoa) * q5;
+    h_motion[16]
+        += l_x_a_p2_rhoa + l_p2_x_a_rhoa + 0.3333333333333333 * l_p3_rhoa
+            + (l_x_a_rhoa + 0.3333333333333333 * l_p2_rhoa) * q0
+            + 0.3333333333333333 * l_rhoa * q0_q3 + 0.3333333333333333 * l_rhoa * q0_p2
+            + (l_x_a_rhoa + 0.6666666666666666 * l_p2_rhoa) * q3
+            + 0.3333333333333333 * l_rhoa * q3_p2;
+    h_motion[20]
+        += -l_x_a_rhoa - 0.5 * l_p2_rhoa - 0.5 * l_rhoa * q0 - 0.5 * l_rhoa * q3;
+    h_motion[23] += l_x_a_rhoa + 0.5 * l_p2_rhoa + 0.5 * l_rhoa * q0 + 0.5 * l_rhoa * q3;
+    let sum_11 = l_x_a_p2_rhoa_omega_y + l_p2_x_a_rhoa_omega_y
+        + 0.3333333333333333 * l_p3_rhoa_omega_y
+        + (l_x_a_rhoa_omega_y + 0.3333333333333333 * l_p2_rhoa_omega_y) * q0
+        - 0.7 * l_rhoa_omega_x * q0_q1 - 0.1 * l_p2_rhoa_omega_x * q0_q2
+        + 0.3333333333333333 * l_rhoa_omega_y * q0_q3 - 0.3 * l_rhoa_omega_x * q0_q4
+        + 0.06666666666666667 * l_p2_rhoa_omega_x * q0_q5
+        + 0.3333333333333333 * l_rhoa_omega_y * q0_p2
+        + (-l_x_a_rhoa_omega_x - 0.3 * l_p2_rhoa_omega_x) * q1
+        - 0.10476190476190476 * l_p2_rhoa_omega_y * q1_q2 - 0.3 * l_rhoa_omega_x * q1_q3
+        - 0.2571428571428571 * l_rhoa_omega_y * q1_q4
+        + 0.06190476190476191 * l_p2_rhoa_omega_y * q1_q5
+        - 0.37142857142857144 * l_rhoa_omega_y * q1_p2
+        + (-0.16666666666666666 * l_p2_x_a_rhoa_omega_x
+            - 0.06666666666666667 * l_p3_rhoa_omega_x) * q2
+        - 0.06666666666666667 * l_p2_rhoa_omega_x * q2_q3
+        - 0.06190476190476191 * l_p2_rhoa_omega_y * q2_q4
+        + 0.014285714285714285 * l_p3_rhoa_omega_y * q2_q5
+        - 0.009523809523809525 * l_p3_rhoa_omega_y * q2_p2
+        + (l_x_a_rhoa_omega_y + 0.6666666666666666 * l_p2_rhoa_omega_y) * q3
+        - 0.7 * l_rhoa_omega_x * q3_q4 + 0.1 * l_p2_rhoa_omega_x * q3_q5;
+    let sum_12 = 0.3333333333333333 * l_rhoa_omega_y * q3_p2
+        + (-l_x_a_rhoa_omega_x - 0.7 * l_p2_rhoa_omega_x) * q4
+        + 0.10476190476190476 * l_p2_rhoa_omega_y * q4_q5
+        - 0.37142857142857144 * l_rhoa_omega_y * q4_p2
+        + (0.16666666666666666 * l_p2_x_a_rhoa_omega_x + 0.1 * l_p3_rhoa_omega_x) * q5
+        - 0.009523809523809525 * l_p3_rhoa_omega_y * q5_p2;
+    h_motion[24] += sum_11 + sum_12;
+    let sum_13 = l_x_a_p2_rhoa_omega_x + l_p2_x_a_rhoa_omega_x
+        + 0.3333333333333333 * l_p3_rhoa_omega_x
+        + (l_x_a_rhoa_omega_x + 0.3333333333333333 * l_p2_rhoa_omega_x) * q0
+        + 0.7 * l_rhoa_omega_y * q0_q1 + 0.1 * l_p2_rhoa_omega_y * q0_q2
+        + 0.3333333333333333 * l_rhoa_omega_x * q0_q3 + 0.3 * l_rhoa_omega_y * q0_q4
+        - 0.06666666666666667 * l_p2_rhoa_omega_y * q0_q5
+        + 0.3333333333333333 * l_rhoa_omega_x * q0_p2
+        + (l_x_a_rhoa_omega_y + 0.3 * l_p2_rhoa_omega_y) * q1
+        - 0.10476190476190476 * l_p2_rhoa_omega_x * q1_q2 + 0.3 * l_rhoa_omega_y * q1_q3
+        - 0.2571428571428571 * l_rhoa_omega_x * q1_q4
+        + 0.06190476190476191 * l_p2_rhoa_omega_x * q1_q5
+        - 0.37142857142857144 * l_rhoa_omega_x * q1_p2
+        + (0.16666666666666666 * l_p2_x_a_rhoa_omega_y
+            + 0.06666666666666667 * l_p3_rhoa_omega_y) * q2
+        + 0.06666666666666667 * l_p2_rhoa_omega_y * q2_q3
+        - 0.06190476190476191 * l_p2_rhoa_omega_x * q2_q4
+        + 0.014285714285714285 * l_p3_rhoa_omega_x * q2_q5
+        - 0.009523809523809525 * l_p3_rhoa_omega_x * q2_p2
+        + (l_x_a_rhoa_omega_x + 0.6666666666666666 * l_p2_rhoa_omega_x) * q3
+        + 0.7 * l_rhoa_omega_y * q3_q4 - 0.1 * l_p2_rhoa_omega_y * q3_q5;
+    let sum_14 = 0.3333333333333333 * l_rhoa_omega_x * q3_p2
+        + (l_x_a_rhoa_omega_y + 0.7 * l_p2_rhoa_omega_y) * q4
+        + 0.10476190476190476 * l_p2_rhoa_omega_x * q4_q5
+        - 0.37142857142857144 * l_rhoa_omega_x * q4_p2
+        + (-0.16666666666666666 * l_p2_x_a_rhoa_omega_y - 0.1 * l_p3_rhoa_omega_y) * q5
+        - 0.009523809523809525 * l_p3_rhoa_omega_x * q5_p2;
+    h_motion[25] += sum_13 + sum_14;
+    h_motion[26]
+        += 0.6666666666666666 * l_rhoa * q0_qd0 + 0.3333333333333333 * l_rhoa * q0_qd3
+            + 0.7428571428571429 * l_rhoa * q1_qd1
+            + 0.10476190476190476 * l_p2_rhoa * q1_qd2
+            + 0.2571428571428571 * l_rhoa * q1_qd4
+            - 0.06190476190476191 * l_p2_rhoa * q1_qd5
+            + 0.10476190476190476 * l_p2_rhoa * q2_qd1
+            + 0.01904761904761905 * l_p3_rhoa * q2_qd2
+            + 0.06190476190476191 * l_p2_rhoa * q2_qd4
+            - 0.014285714285714285 * l_p3_rhoa * q2_qd5
+            + 0.3333333333333333 * l_rhoa * q3_qd0 + 0.6666666666666666 * l_rhoa * q3_qd3
+            + 0.2571428571428571 * l_rhoa * q4_qd1
+            + 0.06190476190476191 * l_p2_rhoa * q4_qd2
+            + 0.7428571428571429 * l_rhoa * q4_qd4
+            - 0.10476190476190476 * l_p2_rhoa * q4_qd5
+            - 0.06190476190476191 * l_p2_rhoa * q5_qd1
+            - 0.014285714285714285 * l_p3_rhoa * q5_qd2
+            - 0.10476190476190476 * l_p2_rhoa * q5_qd4
+            + 0.01904761904761905 * l_p3_rhoa * q5_qd5
+            + (l_x_a_rhoa + 0.3333333333333333 * l_p2_rhoa) * qd0
+            + (l_x_a_rhoa + 0.6666666666666666 * l_p2_rhoa) * qd3;
+    h_motion[29]
+        += l_x_a_p2_rhoa + l_p2_x_a_rhoa + 0.3333333333333333 * l_p3_rhoa
+            + (l_x_a_rhoa + 0.3333333333333333 * l_p2_rhoa) * q0
+            + 0.3333333333333333 * l_rhoa * q0_q3 + 0.3333333333333333 * l_rhoa * q0_p2
+            + 0.10476190476190476 * l_p2_rhoa * q1_q2
+            + 0.2571428571428571 * l_rhoa * q1_q4
+            - 0.06190476190476191 * l_p2_rhoa * q1_q5
+            + 0.37142857142857144 * l_rhoa * q1_p2
+            + 0.06190476190476191 * l_p2_rhoa * q2_q4
+            - 0.014285714285714285 * l_p3_rhoa * q2_q5
+            + 0.009523809523809525 * l_p3_rhoa * q2_p2
+            + (l_x_a_rhoa + 0.6666666666666666 * l_p2_rhoa) * q3
+            + 0.3333333333333333 * l_rhoa * q3_p2
+            - 0.10476190476190476 * l_p2_rhoa * q4_q5
+            + 0.37142857142857144 * l_rhoa * q4_p2
+            + 0.009523809523809525 * l_p3_rhoa * q5_p2;
+    h_motion[30]
+        += -0.5 * l_rhoa * q1 - 0.08333333333333333 * l_p2_rhoa * q2 - 0.5 * l_rhoa * q4
+            + 0.08333333333333333 * l_p2_rhoa * q5;
+    h_motion[31] += l_x_a_rhoa + 0.5 * l_p2_rhoa + 0.5 * l_rhoa * q0 + 0.5 * l_rhoa * q3;
+    h_motion[33]
+        += 0.5 * l_rhoa * q1 + 0.08333333333333333 * l_p2_rhoa * q2 + 0.5 * l_rhoa * q4
+            - 0.08333333333333333 * l_p2_rhoa * q5;
+    h_motion[34]
+        += -l_x_a_rhoa - 0.5 * l_p2_rhoa - 0.5 * l_rhoa * q0 - 0.5 * l_rhoa * q3;
+}
+/// Adds the derivatives of the element's inertia residual with respect to the motion inputs, `out` = ∂r/∂(ω, ω̇, a_G, g) (6 × 12, row-major). Its flow inputs (`e.flow`) must be zero: a fixed length on a fixed place, where the terms of a varying length and of sliding vanish and are left out.
+pub fn motion_gradient_fixed(
+    e: &ElementInputs,
+    q: &[f64],
+    q_dot: &[f64],
+    out: &mut [f64],
+) {
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(q_dot.len(), 6, "q_dot must hold 6 entries");
+    assert_eq!(out.len(), 72, "out must hold 72 entries");
+    let q1 = q[1];
+    let l = e.l;
+    let rhoa = e.section.rho_a;
+    let omega_y = e.motion.omega[1];
+    let l_rhoa = l * rhoa;
+    let l_rhoa_omega_y = l_rhoa * omega_y;
+    let q2 = q[2];
+    let l_p2 = l * l;
+    let l_p2_rhoa = l_p2 * rhoa;
+    let l_p2_rhoa_omega_y = l_p2_rhoa * omega_y;
+    let q4 = q[4];
+    let q5 = q[5];
+    let x_a = e.x_a;
+    let l_x_a = l * x_a;
+    let l_x_a_rhoa = l_x_a * rhoa;
+    let l_x_a_rhoa_omega_y = l_x_a_rhoa * omega_y;
+    let q0 = q[0];
+    let omega_x = e.motion.omega[0];
+    let l_rhoa_omega_x = l_rhoa * omega_x;
+    let l_p2_rhoa_omega_x = l_p2_rhoa * omega_x;
+    let q3 = q[3];
+    let omega_z = e.motion.omega[2];
+    let l_x_a_rhoa_omega_z = l_x_a_rhoa * omega_z;
+    let l_p2_rhoa_omega_z = l_p2_rhoa * omega_z;
+    let l_rhoa_omega_z = l_rhoa * omega_z;
+    let qd1 = q_dot[1];
+    let qd2 = q_dot[2];
+    let qd4 = q_dot[4];
+    let qd5 = q_dot[5];
+    let l_x_a_rhoa_omega_x = l_x_a_rhoa * omega_x;
+    let qd0 = q_dot[0];
+    let qd3 = q_dot[3];
+    let l_p2_x_a = l_p2 * x_a;
+    let l_p2_x_a_rhoa = l_p2_x_a * rhoa;
+    let l_p2_x_a_rhoa_omega_y = l_p2_x_a_rhoa * omega_y;
+    let l_p3 = l_p2 * l;
+    let l_p3_rhoa = l_p3 * rhoa;
+    let l_p3_rhoa_omega_y = l_p3_rhoa * omega_y;
+    let l_p3_rhoa_omega_x = l_p3_rhoa * omega_x;
+    let l_p2_x_a_rhoa_omega_x = l_p2_x_a_rhoa * omega_x;
+    let l_p3_rhoa_omega_z = l_p3_rhoa * omega_z;
+    out[0]
+        += 0.35 * l_rhoa_omega_y * q1 + 0.05 * l_p2_rhoa_omega_y * q2
+            + 0.15 * l_rhoa_omega_y * q4 - 0.03333333333333333 * l_p2_rhoa_omega_y * q5;
+    out[1]
+        += -l_x_a_rhoa_omega_y - 0.3333333333333333 * l_p2_rhoa_omega_y
+            - 0.6666666666666666 * l_rhoa_omega_y * q0 + 0.35 * l_rhoa_omega_x * q1
+            + 0.05 * l_p2_rhoa_omega_x * q2 - 0.3333333333333333 * l_rhoa_omega_y * q3
+            + 0.15 * l_rhoa_omega_x * q4 - 0.03333333333333333 * l_p2_rhoa_omega_x * q5;
+    out[2]
+        += -l_x_a_rhoa_omega_z - 0.3333333333333333 * l_p2_rhoa_omega_z
+            - 0.6666666666666666 * l_rhoa_omega_z * q0
+            - 0.3333333333333333 * l_rhoa_omega_z * q3 - 0.7 * l_rhoa * qd1
+            - 0.1 * l_p2_rhoa * qd2 - 0.3 * l_rhoa * qd4
+            + 0.06666666666666667 * l_p2_rhoa * qd5;
+    out[5]
+        += -0.35 * l_rhoa * q1 - 0.05 * l_p2_rhoa * q2 - 0.15 * l_rhoa * q4
+            + 0.03333333333333333 * l_p2_rhoa * q5;
+    out[6] += 0.5 * l_rhoa;
+    out[9] += -0.5 * l_rhoa;
+    out[12]
+        += 0.5 * l_x_a_rhoa_omega_y + 0.15 * l_p2_rhoa_omega_y
+            + 0.35 * l_rhoa_omega_y * q0 - 0.7428571428571429 * l_rhoa_omega_x * q1
+            - 0.10476190476190476 * l_p2_rhoa_omega_x * q2 + 0.15 * l_rhoa_omega_y * q3
+            - 0.2571428571428571 * l_rhoa_omega_x * q4
+            + 0.06190476190476191 * l_p2_rhoa_omega_x * q5;
+    out[13]
+        += 0.5 * l_x_a_rhoa_omega_x + 0.15 * l_p2_rhoa_omega_x
+            + 0.35 * l_rhoa_omega_x * q0 + 0.15 * l_rhoa_omega_x * q3;
+    out[14]
+        += -0.7428571428571429 * l_rhoa_omega_z * q1
+            - 0.10476190476190476 * l_p2_rhoa_omega_z * q2
+            - 0.2571428571428571 * l_rhoa_omega_z * q4
+            + 0.06190476190476191 * l_p2_rhoa_omega_z * q5 + 0.7 * l_rhoa * qd0
+            + 0.3 * l_rhoa * qd3;
+    out[17]
+        += 0.5 * l_x_a_rhoa + 0.15 * l_p2_rhoa + 0.35 * l_rhoa * q0 + 0.15 * l_rhoa * q3;
+    out[19] += 0.5 * l_rhoa;
+    out[22] += -0.5 * l_rhoa;
+    out[24]
+        += 0.08333333333333333 * l_p2_x_a_rhoa_omega_y
+            + 0.03333333333333333 * l_p3_rhoa_omega_y + 0.05 * l_p2_rhoa_omega_y * q0
+            - 0.10476190476190476 * l_p2_rhoa_omega_x * q1
+            - 0.01904761904761905 * l_p3_rhoa_omega_x * q2
+            + 0.03333333333333333 * l_p2_rhoa_omega_y * q3
+            - 0.06190476190476191 * l_p2_rhoa_omega_x * q4
+            + 0.014285714285714285 * l_p3_rhoa_omega_x * q5;
+    out[25]
+        += 0.08333333333333333 * l_p2_x_a_rhoa_omega_x
+            + 0.03333333333333333 * l_p3_rhoa_omega_x + 0.05 * l_p2_rhoa_omega_x * q0
+            + 0.03333333333333333 * l_p2_rhoa_omega_x * q3;
+    out[26]
+        += -0.10476190476190476 * l_p2_rhoa_omega_z * q1
+            - 0.01904761904761905 * l_p3_rhoa_omega_z * q2
+            - 0.06190476190476191 * l_p2_rhoa_omega_z * q4
+            + 0.014285714285714285 * l_p3_rhoa_omega_z * q5 + 0.1 * l_p2_rhoa * qd0
+            + 0.06666666666666667 * l_p2_rhoa * qd3;
+    out[29]
+        += 0.08333333333333333 * l_p2_x_a_rhoa + 0.03333333333333333 * l_p3_rhoa
+            + 0.05 * l_p2_rhoa * q0 + 0.03333333333333333 * l_p2_rhoa * q3;
+    out[31] += 0.08333333333333333 * l_p2_rhoa;
+    out[34] += -0.08333333333333333 * l_p2_rhoa;
+    out[36]
+        += 0.15 * l_rhoa_omega_y * q1 + 0.03333333333333333 * l_p2_rhoa_omega_y * q2
+            + 0.35 * l_rhoa_omega_y * q4 - 0.05 * l_p2_rhoa_omega_y * q5;
+    out[37]
+        += -l_x_a_rhoa_omega_y - 0.6666666666666666 * l_p2_rhoa_omega_y
+            - 0.3333333333333333 * l_rhoa_omega_y * q0 + 0.15 * l_rhoa_omega_x * q1
+            + 0.03333333333333333 * l_p2_rhoa_omega_x * q2
+            - 0.6666666666666666 * l_rhoa_omega_y * q3 + 0.35 * l_rhoa_omega_x * q4
+            - 0.05 * l_p2_rhoa_omega_x * q5;
+    out[38]
+        += -l_x_a_rhoa_omega_z - 0.6666666666666666 * l_p2_rhoa_omega_z
+            - 0.3333333333333333 * l_rhoa_omega_z * q0
+            - 0.6666666666666666 * l_rhoa_omega_z * q3 - 0.3 * l_rhoa * qd1
+            - 0.06666666666666667 * l_p2_rhoa * qd2 - 0.7 * l_rhoa * qd4
+            + 0.1 * l_p2_rhoa * qd5;
+    out[41]
+        += -0.15 * l_rhoa * q1 - 0.03333333333333333 * l_p2_rhoa * q2
+            - 0.35 * l_rhoa * q4 + 0.05 * l_p2_rhoa * q5;
+    out[42] += 0.5 * l_rhoa;
+    out[45] += -0.5 * l_rhoa;
+    out[48]
+        += 0.5 * l_x_a_rhoa_omega_y + 0.35 * l_p2_rhoa_omega_y
+            + 0.15 * l_rhoa_omega_y * q0 - 0.2571428571428571 * l_rhoa_omega_x * q1
+            - 0.06190476190476191 * l_p2_rhoa_omega_x * q2 + 0.35 * l_rhoa_omega_y * q3
+            - 0.7428571428571429 * l_rhoa_omega_x * q4
+            + 0.10476190476190476 * l_p2_rhoa_omega_x * q5;
+    out[49]
+        += 0.5 * l_x_a_rhoa_omega_x + 0.35 * l_p2_rhoa_omega_x
+            + 0.15 * l_rhoa_omega_x * q0 + 0.35 * l_rhoa_omega_x * q3;
+    out[50]
+        += -0.2571428571428571 * l_rhoa_omega_z * q1
+            - 0.06190476190476191 * l_p2_rhoa_omega_z * q2
+            - 0.7428571428571429 * l_rhoa_omega_z * q4
+            + 0.10476190476190476 * l_p2_rhoa_omega_z * q5 + 0.3 * l_rhoa * qd0
+            + 0.7 * l_rhoa * qd3;
+    out[53]
+        += 0.5 * l_x_a_rhoa + 0.35 * l_p2_rhoa + 0.15 * l_rhoa * q0 + 0.35 * l_rhoa * q3;
+    out[55] += 0.5 * l_rhoa;
+    out[58] += -0.5 * l_rhoa;
+    out[60]
+        += -0.08333333333333333 * l_p2_x_a_rhoa_omega_y - 0.05 * l_p3_rhoa_omega_y
+            - 0.03333333333333333 * l_p2_rhoa_omega_y * q0
+            + 0.06190476190476191 * l_p2_rhoa_omega_x * q1
+            + 0.014285714285714285 * l_p3_rhoa_omega_x * q2
+            - 0.05 * l_p2_rhoa_omega_y * q3
+            + 0.10476190476190476 * l_p2_rhoa_omega_x * q4
+            - 0.01904761904761905 * l_p3_rhoa_omega_x * q5;
+    out[61]
+        += -0.08333333333333333 * l_p2_x_a_rhoa_omega_x - 0.05 * l_p3_rhoa_omega_x
+            - 0.03333333333333333 * l_p2_rhoa_omega_x * q0
+            - 0.05 * l_p2_rhoa_omega_x * q3;
+    out[62]
+        += 0.06190476190476191 * l_p2_rhoa_omega_z * q1
+            + 0.014285714285714285 * l_p3_rhoa_omega_z * q2
+            + 0.10476190476190476 * l_p2_rhoa_omega_z * q4
+            - 0.01904761904761905 * l_p3_rhoa_omega_z * q5
+            - 0.06666666666666667 * l_p2_rhoa * qd0 - 0.1 * l_p2_rhoa * qd3;
+    out[65]
+        += -0.08333333333333333 * l_p2_x_a_rhoa - 0.05 * l_p3_rhoa
+            - 0.03333333333333333 * l_p2_rhoa * q0 - 0.05 * l_p2_rhoa * q3;
+    out[67] += -0.08333333333333333 * l_p2_rhoa;
+    out[70] += 0.08333333333333333 * l_p2_rhoa;
+}
+/// Adds the moment about the joint origin of the element's inertia and gravity forces in joint components, `h` = H (the torque the joint spends on it), without its derivatives. Its flow inputs (`e.flow`) must be zero: a fixed length on a fixed place, where the terms of a varying length and of sliding vanish and are left out.
+pub fn joint_moment_value_fixed(
+    e: &ElementInputs,
+    q: &[f64],
+    q_dot: &[f64],
+    q_ddot: &[f64],
+    h: &mut [f64],
+) {
+    assert_eq!(q.len(), 6, "q must hold 6 entries");
+    assert_eq!(q_dot.len(), 6, "q_dot must hold 6 entries");
+    assert_eq!(q_ddot.len(), 6, "q_ddot must hold 6 entries");
+    assert_eq!(h.len(), 3, "h must hold 3 entries");
+    let q0 = q[0];
+    let q1 = q[1];
+    let q0_q1 = q0 * q1;
+    let l = e.l;
+    let rhoa = e.section.rho_a;
+    let omega_x = e.motion.omega[0];
+    let omega_z = e.motion.omega[2];
+    let l_rhoa = l * rhoa;
+    let l_rhoa_omega_x = l_rhoa * omega_x;
+    let l_rhoa_omega_x_omega_z = l_rhoa_omega_x * omega_z;
+    let omega_dot_y = e.motion.omega_dot[1];
+    let l_rhoa_omega_dot_y = l_rhoa * omega_dot_y;
+    let q2 = q[2];
+    let q0_q2 = q0 * q2;
+    let l_p2 = l * l;
+    let l_p2_rhoa = l_p2 * rhoa;
+    let l_p2_rhoa_omega_x = l_p2_rhoa * omega_x;
+    let l_p2_rhoa_omega_x_omega_z = l_p2_rhoa_omega_x * omega_z;
+    let l_p2_rhoa_omega_dot_y = l_p2_rhoa * omega_dot_y;
+    let q4 = q[4];
+    let q0_q4 = q0 * q4;
+    let q5 = q[5];
+    let q0_q5 = q0 * q5;
+    let x_a = e.x_a;
+    let l_x_a = l * x_a;
+    let l_x_a_rhoa = l_x_a * rhoa;
+    let l_x_a_rhoa_omega_x = l_x_a_rhoa * omega_x;
+    let l_x_a_rhoa_omega_x_omega_z = l_x_a_rhoa_omega_x * omega_z;
+    let l_x_a_rhoa_omega_dot_y = l_x_a_rhoa * omega_dot_y;
+    let a_gz = e.motion.a_g[2];
+    let l_rhoa_a_gz = l_rhoa * a_gz;
+    let g_z = e.motion.g[2];
+    let l_rhoa_g_z = l_rhoa * g_z;
+    let q1_q2 = q1 * q2;
+    let omega_y = e.motion.omega[1];
+    let l_p2_rhoa_omega_y = l_p2_rhoa * omega_y;
+    let l_p2_rhoa_omega_y_omega_z = l_p2_rhoa_omega_y * omega_z;
+    let omega_dot_x = e.motion.omega_dot[0];
+    let l_p2_rhoa_omega_dot_x = l_p2_rhoa * omega_dot_x;
+    let q3 = q[3];
+    let q1_q3 = q1 * q3;
+    let q1_q4 = q1 * q4;
+    let l_rhoa_omega_y = l_rhoa * omega_y;
+    let l_rhoa_omega_y_omega_z = l_rhoa_omega_y * omega_z;
+    let l_rhoa_omega_dot_x = l_rhoa * omega_dot_x;
+    let q1_q5 = q1 * q5;
+    let qd0 = q_dot[0];
+    let q1_qd0 = q1 * qd0;
+    let qd1 = q_dot[1];
+    let q1_qd1 = q1 * qd1;
+    let qd2 = q_dot[2];
+    let q1_qd2 = q1 * qd2;
+    let qd3 = q_dot[3];
+    let q1_qd3 = q1 * qd3;
+    let qd4 = q_dot[4];
+    let q1_qd4 = q1 * qd4;
+    let qd5 = q_dot[5];
+    let q1_qd5 = q1 * qd5;
+    let q1_p2 = q1 * q1;
+    let l_p2_x_a = l_p2 * x_a;
+    let l_p2_x_a_rhoa = l_p2_x_a * rhoa;
+    let l_p2_x_a_rhoa_omega_x = l_p2_x_a_rhoa * omega_x;
+    let l_p2_x_a_rhoa_omega_x_omega_z = l_p2_x_a_rhoa_omega_x * omega_z;
+    let l_p2_x_a_rhoa_omega_dot_y = l_p2_x_a_rhoa * omega_dot_y;
+    let l_p2_rhoa_a_gz = l_p2_rhoa * a_gz;
+    let l_p2_rhoa_g_z = l_p2_rhoa * g_z;
+    let l_p3 = l_p2 * l;
+    let l_p3_rhoa = l_p3 * rhoa;
+    let l_p3_rhoa_omega_x = l_p3_rhoa * omega_x;
+    let l_p3_rhoa_omega_x_omega_z = l_p3_rhoa_omega_x * omega_z;
+    let l_p3_rhoa_omega_dot_y = l_p3_rhoa * omega_dot_y;
+    let q2_q3 = q2 * q3;
+    let q2_q4 = q2 * q4;
+    let q2_q5 = q2 * q5;
+    let l_p3_rhoa_omega_y = l_p3_rhoa * omega_y;
+    let l_p3_rhoa_omega_y_omega_z = l_p3_rhoa_omega_y * omega_z;
+    let l_p3_rhoa_omega_dot_x = l_p3_rhoa * omega_dot_x;
+    let q2_qd0 = q2 * qd0;
+    let q2_qd1 = q2 * qd1;
+    let q2_qd2 = q2 * qd2;
+    let q2_qd3 = q2 * qd3;
+    let q2_qd4 = q2 * qd4;
+    let q2_qd5 = q2 * qd5;
+    let q2_p2 = q2 * q2;
+    let q3_q4 = q3 * q4;
+    let q3_q5 = q3 * q5;
+    let q4_q5 = q4 * q5;
+    let q4_qd0 = q4 * qd0;
+    let q4_qd1 = q4 * qd1;
+    let q4_qd2 = q4 * qd2;
+    let q4_qd3 = q4 * qd3;
+    let q4_qd4 = q4 * qd4;
+    let q4_qd5 = q4 * qd5;
+    let q4_p2 = q4 * q4;
+    let q5_qd0 = q5 * qd0;
+    let q5_qd1 = q5 * qd1;
+    let q5_qd2 = q5 * qd2;
+    let q5_qd3 = q5 * qd3;
+    let q5_qd4 = q5 * qd4;
+    let q5_qd5 = q5 * qd5;
+    let q5_p2 = q5 * q5;
+    let l_x_a_rhoa_a_gz = l_x_a_rhoa * a_gz;
+    let l_x_a_rhoa_g_z = l_x_a_rhoa * g_z;
+    let x_a_p2 = x_a * x_a;
+    let l_x_a_p2 = l * x_a_p2;
+    let l_x_a_p2_rhoa = l_x_a_p2 * rhoa;
+    let l_x_a_p2_rhoa_omega_x = l_x_a_p2_rhoa * omega_x;
+    let l_x_a_p2_rhoa_omega_x_omega_z = l_x_a_p2_rhoa_omega_x * omega_z;
+    let l_x_a_p2_rhoa_omega_dot_y = l_x_a_p2_rhoa * omega_dot_y;
+    let q0_q3 = q0 * q3;
+    let q0_qd0 = q0 * qd0;
+    let q0_qd1 = q0 * qd1;
+    let q0_qd2 = q0 * qd2;
+    let q0_qd3 = q0 * qd3;
+    let q0_qd4 = q0 * qd4;
+    let q0_qd5 = q0 * qd5;
+    let q0_p2 = q0 * q0;
+    let l_x_a_rhoa_omega_y = l_x_a_rhoa * omega_y;
+    let l_x_a_rhoa_omega_y_omega_z = l_x_a_rhoa_omega_y * omega_z;
+    let l_x_a_rhoa_omega_dot_x = l_x_a_rhoa * omega_dot_x;
+    let l_p2_x_a_rhoa_omega_y = l_p2_x_a_rhoa * omega_y;
+    let l_p2_x_a_rhoa_omega_y_omega_z = l_p2_x_a_rhoa_omega_y * omega_z;
+    let l_p2_x_a_rhoa_omega_dot_x = l_p2_x_a_rhoa * omega_dot_x;
+    let q3_qd0 = q3 * qd0;
+    let q3_qd1 = q3 * qd1;
+    let q3_qd2 = q3 * qd2;
+    let q3_qd3 = q3 * qd3;
+    let q3_qd4 = q3 * qd4;
+    let q3_qd5 = q3 * qd5;
+    let q3_p2 = q3 * q3;
+    let a_gy = e.motion.a_g[1];
+    let l_x_a_rhoa_a_gy = l_x_a_rhoa * a_gy;
+    let g_y = e.motion.g[1];
+    let l_x_a_rhoa_g_y = l_x_a_rhoa * g_y;
+    let l_x_a_p2_rhoa_omega_x_omega_y = l_x_a_p2_rhoa_omega_x * omega_y;
+    let omega_dot_z = e.motion.omega_dot[2];
+    let l_x_a_p2_rhoa_omega_dot_z = l_x_a_p2_rhoa * omega_dot_z;
+    let l_p2_x_a_rhoa_omega_x_omega_y = l_p2_x_a_rhoa_omega_x * omega_y;
+    let l_p2_x_a_rhoa_omega_dot_z = l_p2_x_a_rhoa * omega_dot_z;
+    let l_p2_rhoa_a_gy = l_p2_rhoa * a_gy;
+    let l_p2_rhoa_g_y = l_p2_rhoa * g_y;
+    let l_p3_rhoa_omega_x_omega_y = l_p3_rhoa_omega_x * omega_y;
+    let l_p3_rhoa_omega_dot_z = l_p3_rhoa * omega_dot_z;
+    let l_x_a_rhoa_omega_x_omega_y = l_x_a_rhoa_omega_x * omega_y;
+    let l_x_a_rhoa_omega_dot_z = l_x_a_rhoa * omega_dot_z;
+    let l_rhoa_a_gy = l_rhoa * a_gy;
+    let l_rhoa_g_y = l_rhoa * g_y;
+    let l_p2_rhoa_omega_x_omega_y = l_p2_rhoa_omega_x * omega_y;
+    let l_p2_rhoa_omega_dot_z = l_p2_rhoa * omega_dot_z;
+    let omega_x_p2 = omega_x * omega_x;
+    let l_rhoa_omega_x_p2 = l_rhoa * omega_x_p2;
+    let omega_y_p2 = omega_y * omega_y;
+    let l_rhoa_omega_y_p2 = l_rhoa * omega_y_p2;
+    let l_p2_rhoa_omega_x_p2 = l_p2_rhoa * omega_x_p2;
+    let l_p2_rhoa_omega_y_p2 = l_p2_rhoa * omega_y_p2;
+    let l_rhoa_omega_x_omega_y = l_rhoa_omega_x * omega_y;
+    let l_rhoa_omega_dot_z = l_rhoa * omega_dot_z;
+    let l_rhoa_omega_z = l_rhoa * omega_z;
+    let qdd1 = q_ddot[1];
+    let q0_qdd1 = q0 * qdd1;
+    let qdd2 = q_ddot[2];
+    let q0_qdd2 = q0 * qdd2;
+    let qdd4 = q_ddot[4];
+    let q0_qdd4 = q0 * qdd4;
+    let qdd5 = q_ddot[5];
+    let q0_qdd5 = q0 * qdd5;
+    let l_x_a_rhoa_omega_x_p2 = l_x_a_rhoa * omega_x_p2;
+    let l_x_a_rhoa_omega_y_p2 = l_x_a_rhoa * omega_y_p2;
+    let a_gx = e.motion.a_g[0];
+    let l_rhoa_a_gx = l_rhoa * a_gx;
+    let g_x = e.motion.g[0];
+    let l_rhoa_g_x = l_rhoa * g_x;
+    let l_p2_rhoa_omega_z = l_p2_rhoa * omega_z;
+    let qdd0 = q_ddot[0];
+    let q1_qdd0 = q1 * qdd0;
+    let qdd3 = q_ddot[3];
+    let q1_qdd3 = q1 * qdd3;
+    let l_p2_x_a_rhoa_omega_x_p2 = l_p2_x_a_rhoa * omega_x_p2;
+    let l_p2_x_a_rhoa_omega_y_p2 = l_p2_x_a_rhoa * omega_y_p2;
+    let l_p2_rhoa_a_gx = l_p2_rhoa * a_gx;
+    let l_p2_rhoa_g_x = l_p2_rhoa * g_x;
+    let l_p3_rhoa_omega_x_p2 = l_p3_rhoa * omega_x_p2;
+    let l_p3_rhoa_omega_y_p2 = l_p3_rhoa * omega_y_p2;
+    let l_p3_rhoa_omega_z = l_p3_rhoa * omega_z;
+    let q2_qdd0 = q2 * qdd0;
+    let q2_qdd3 = q2 * qdd3;
+    let q3_qdd1 = q3 * qdd1;
+    let q3_qdd2 = q3 * qdd2;
+    let q3_qdd4 = q3 * qdd4;
+    let q3_qdd5 = q3 * qdd5;
+    let q4_qdd0 = q4 * qdd0;
+    let q4_qdd3 = q4 * qdd3;
+    let q5_qdd0 = q5 * qdd0;
+    let q5_qdd3 = q5 * qdd3;
+    let l_x_a_rhoa_omega_z = l_x_a_rhoa * omega_z;
+    let sum_1 = (0.35 * l_rhoa_omega_x_omega_z - 0.35 * l_rhoa_omega_dot_y) * q0_q1
+        + (0.05 * l_p2_rhoa_omega_x_omega_z - 0.05 * l_p2_rhoa_omega_dot_y) * q0_q2
+        + (0.15 * l_rhoa_omega_x_omega_z - 0.15 * l_rhoa_omega_dot_y) * q0_q4
+        + (-0.03333333333333333 * l_p2_rhoa_omega_x_omega_z
+            + 0.03333333333333333 * l_p2_rhoa_omega_dot_y) * q0_q5
+        + (0.5 * l_x_a_rhoa_omega_x_omega_z - 0.5 * l_x_a_rhoa_omega_dot_y
+            + 0.5 * l_rhoa_a_gz - 0.5 * l_rhoa_g_z + 0.15 * l_p2_rhoa_omega_x_omega_z
+            - 0.15 * l_p2_rhoa_omega_dot_y) * q1
+        + (0.10476190476190476 * l_p2_rhoa_omega_y_omega_z
+            + 0.10476190476190476 * l_p2_rhoa_omega_dot_x) * q1_q2
+        + (0.15 * l_rhoa_omega_x_omega_z - 0.15 * l_rhoa_omega_dot_y) * q1_q3
+        + (0.2571428571428571 * l_rhoa_omega_y_omega_z
+            + 0.2571428571428571 * l_rhoa_omega_dot_x) * q1_q4
+        + (-0.06190476190476191 * l_p2_rhoa_omega_y_omega_z
+            - 0.06190476190476191 * l_p2_rhoa_omega_dot_x) * q1_q5
+        - 0.7 * l_rhoa_omega_y * q1_qd0 + 0.7428571428571429 * l_rhoa_omega_x * q1_qd1
+        + 0.10476190476190476 * l_p2_rhoa_omega_x * q1_qd2
+        - 0.3 * l_rhoa_omega_y * q1_qd3 + 0.2571428571428571 * l_rhoa_omega_x * q1_qd4
+        - 0.06190476190476191 * l_p2_rhoa_omega_x * q1_qd5
+        + (0.37142857142857144 * l_rhoa_omega_y_omega_z
+            + 0.37142857142857144 * l_rhoa_omega_dot_x) * q1_p2
+        + (0.08333333333333333 * l_p2_x_a_rhoa_omega_x_omega_z
+            - 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_y
+            + 0.08333333333333333 * l_p2_rhoa_a_gz - 0.08333333333333333 * l_p2_rhoa_g_z
+            + 0.03333333333333333 * l_p3_rhoa_omega_x_omega_z
+            - 0.03333333333333333 * l_p3_rhoa_omega_dot_y) * q2
+        + (0.03333333333333333 * l_p2_rhoa_omega_x_omega_z
+            - 0.03333333333333333 * l_p2_rhoa_omega_dot_y) * q2_q3
+        + (0.06190476190476191 * l_p2_rhoa_omega_y_omega_z
+            + 0.06190476190476191 * l_p2_rhoa_omega_dot_x) * q2_q4
+        + (-0.014285714285714285 * l_p3_rhoa_omega_y_omega_z
+            - 0.014285714285714285 * l_p3_rhoa_omega_dot_x) * q2_q5
+        - 0.1 * l_p2_rhoa_omega_y * q2_qd0
+        + 0.10476190476190476 * l_p2_rhoa_omega_x * q2_qd1
+        + 0.01904761904761905 * l_p3_rhoa_omega_x * q2_qd2
+        - 0.06666666666666667 * l_p2_rhoa_omega_y * q2_qd3;
+    let sum_2 = 0.06190476190476191 * l_p2_rhoa_omega_x * q2_qd4
+        - 0.014285714285714285 * l_p3_rhoa_omega_x * q2_qd5
+        + (0.009523809523809525 * l_p3_rhoa_omega_y_omega_z
+            + 0.009523809523809525 * l_p3_rhoa_omega_dot_x) * q2_p2
+        + (0.35 * l_rhoa_omega_x_omega_z - 0.35 * l_rhoa_omega_dot_y) * q3_q4
+        + (-0.05 * l_p2_rhoa_omega_x_omega_z + 0.05 * l_p2_rhoa_omega_dot_y) * q3_q5
+        + (0.5 * l_x_a_rhoa_omega_x_omega_z - 0.5 * l_x_a_rhoa_omega_dot_y
+            + 0.5 * l_rhoa_a_gz - 0.5 * l_rhoa_g_z + 0.35 * l_p2_rhoa_omega_x_omega_z
+            - 0.35 * l_p2_rhoa_omega_dot_y) * q4
+        + (-0.10476190476190476 * l_p2_rhoa_omega_y_omega_z
+            - 0.10476190476190476 * l_p2_rhoa_omega_dot_x) * q4_q5
+        - 0.3 * l_rhoa_omega_y * q4_qd0 + 0.2571428571428571 * l_rhoa_omega_x * q4_qd1
+        + 0.06190476190476191 * l_p2_rhoa_omega_x * q4_qd2
+        - 0.7 * l_rhoa_omega_y * q4_qd3 + 0.7428571428571429 * l_rhoa_omega_x * q4_qd4
+        - 0.10476190476190476 * l_p2_rhoa_omega_x * q4_qd5
+        + (0.37142857142857144 * l_rhoa_omega_y_omega_z
+            + 0.37142857142857144 * l_rhoa_omega_dot_x) * q4_p2
+        + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_x_omega_z
+            + 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_y
+            - 0.08333333333333333 * l_p2_rhoa_a_gz + 0.08333333333333333 * l_p2_rhoa_g_z
+            - 0.05 * l_p3_rhoa_omega_x_omega_z + 0.05 * l_p3_rhoa_omega_dot_y) * q5
+        + 0.06666666666666667 * l_p2_rhoa_omega_y * q5_qd0
+        - 0.06190476190476191 * l_p2_rhoa_omega_x * q5_qd1
+        - 0.014285714285714285 * l_p3_rhoa_omega_x * q5_qd2
+        + 0.1 * l_p2_rhoa_omega_y * q5_qd3
+        - 0.10476190476190476 * l_p2_rhoa_omega_x * q5_qd4
+        + 0.01904761904761905 * l_p3_rhoa_omega_x * q5_qd5
+        + (0.009523809523809525 * l_p3_rhoa_omega_y_omega_z
+            + 0.009523809523809525 * l_p3_rhoa_omega_dot_x) * q5_p2;
+    h[0] += sum_1 + sum_2;
+    let sum_3 = -l_x_a_rhoa_a_gz + l_x_a_rhoa_g_z - l_x_a_p2_rhoa_omega_x_omega_z
+        + l_x_a_p2_rhoa_omega_dot_y - l_p2_x_a_rhoa_omega_x_omega_z
+        + l_p2_x_a_rhoa_omega_dot_y - 0.5 * l_p2_rhoa_a_gz + 0.5 * l_p2_rhoa_g_z
+        - 0.3333333333333333 * l_p3_rhoa_omega_x_omega_z
+        + 0.3333333333333333 * l_p3_rhoa_omega_dot_y
+        + (-l_x_a_rhoa_omega_x_omega_z + l_x_a_rhoa_omega_dot_y - 0.5 * l_rhoa_a_gz
+            + 0.5 * l_rhoa_g_z - 0.3333333333333333 * l_p2_rhoa_omega_x_omega_z
+            + 0.3333333333333333 * l_p2_rhoa_omega_dot_y) * q0
+        + (-0.35 * l_rhoa_omega_y_omega_z - 0.35 * l_rhoa_omega_dot_x) * q0_q1
+        + (-0.05 * l_p2_rhoa_omega_y_omega_z - 0.05 * l_p2_rhoa_omega_dot_x) * q0_q2
+        + (-0.3333333333333333 * l_rhoa_omega_x_omega_z
+            + 0.3333333333333333 * l_rhoa_omega_dot_y) * q0_q3
+        + (-0.15 * l_rhoa_omega_y_omega_z - 0.15 * l_rhoa_omega_dot_x) * q0_q4
+        + (0.03333333333333333 * l_p2_rhoa_omega_y_omega_z
+            + 0.03333333333333333 * l_p2_rhoa_omega_dot_x) * q0_q5
+        + 0.6666666666666666 * l_rhoa_omega_y * q0_qd0 - 0.7 * l_rhoa_omega_x * q0_qd1
+        - 0.1 * l_p2_rhoa_omega_x * q0_qd2 + 0.3333333333333333 * l_rhoa_omega_y * q0_qd3
+        - 0.3 * l_rhoa_omega_x * q0_qd4
+        + 0.06666666666666667 * l_p2_rhoa_omega_x * q0_qd5
+        + (-0.3333333333333333 * l_rhoa_omega_x_omega_z
+            + 0.3333333333333333 * l_rhoa_omega_dot_y) * q0_p2
+        + (-0.5 * l_x_a_rhoa_omega_y_omega_z - 0.5 * l_x_a_rhoa_omega_dot_x
+            - 0.15 * l_p2_rhoa_omega_y_omega_z - 0.15 * l_p2_rhoa_omega_dot_x) * q1;
+    let sum_4 = (-0.15 * l_rhoa_omega_y_omega_z - 0.15 * l_rhoa_omega_dot_x) * q1_q3
+        + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_y_omega_z
+            - 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_x
+            - 0.03333333333333333 * l_p3_rhoa_omega_y_omega_z
+            - 0.03333333333333333 * l_p3_rhoa_omega_dot_x) * q2
+        + (-0.03333333333333333 * l_p2_rhoa_omega_y_omega_z
+            - 0.03333333333333333 * l_p2_rhoa_omega_dot_x) * q2_q3
+        + (-l_x_a_rhoa_omega_x_omega_z + l_x_a_rhoa_omega_dot_y - 0.5 * l_rhoa_a_gz
+            + 0.5 * l_rhoa_g_z - 0.6666666666666666 * l_p2_rhoa_omega_x_omega_z
+            + 0.6666666666666666 * l_p2_rhoa_omega_dot_y) * q3
+        + (-0.35 * l_rhoa_omega_y_omega_z - 0.35 * l_rhoa_omega_dot_x) * q3_q4
+        + (0.05 * l_p2_rhoa_omega_y_omega_z + 0.05 * l_p2_rhoa_omega_dot_x) * q3_q5
+        + 0.3333333333333333 * l_rhoa_omega_y * q3_qd0 - 0.3 * l_rhoa_omega_x * q3_qd1
+        - 0.06666666666666667 * l_p2_rhoa_omega_x * q3_qd2
+        + 0.6666666666666666 * l_rhoa_omega_y * q3_qd3 - 0.7 * l_rhoa_omega_x * q3_qd4
+        + 0.1 * l_p2_rhoa_omega_x * q3_qd5
+        + (-0.3333333333333333 * l_rhoa_omega_x_omega_z
+            + 0.3333333333333333 * l_rhoa_omega_dot_y) * q3_p2
+        + (-0.5 * l_x_a_rhoa_omega_y_omega_z - 0.5 * l_x_a_rhoa_omega_dot_x
+            - 0.35 * l_p2_rhoa_omega_y_omega_z - 0.35 * l_p2_rhoa_omega_dot_x) * q4
+        + (0.08333333333333333 * l_p2_x_a_rhoa_omega_y_omega_z
+            + 0.08333333333333333 * l_p2_x_a_rhoa_omega_dot_x
+            + 0.05 * l_p3_rhoa_omega_y_omega_z + 0.05 * l_p3_rhoa_omega_dot_x) * q5
+        + (l_x_a_rhoa_omega_y + 0.3333333333333333 * l_p2_rhoa_omega_y) * qd0
+        + (-l_x_a_rhoa_omega_x - 0.3 * l_p2_rhoa_omega_x) * qd1
+        + (-0.16666666666666666 * l_p2_x_a_rhoa_omega_x
+            - 0.06666666666666667 * l_p3_rhoa_omega_x) * qd2
+        + (l_x_a_rhoa_omega_y + 0.6666666666666666 * l_p2_rhoa_omega_y) * qd3
+        + (-l_x_a_rhoa_omega_x - 0.7 * l_p2_rhoa_omega_x) * qd4
+        + (0.16666666666666666 * l_p2_x_a_rhoa_omega_x + 0.1 * l_p3_rhoa_omega_x) * qd5;
+    h[1] += sum_3 + sum_4;
+    let sum_5 = l_x_a_rhoa_a_gy - l_x_a_rhoa_g_y + l_x_a_p2_rhoa_omega_x_omega_y
+        + l_x_a_p2_rhoa_omega_dot_z + l_p2_x_a_rhoa_omega_x_omega_y
+        + l_p2_x_a_rhoa_omega_dot_z + 0.5 * l_p2_rhoa_a_gy - 0.5 * l_p2_rhoa_g_y
+        + 0.3333333333333333 * l_p3_rhoa_omega_x_omega_y
+        + 0.3333333333333333 * l_p3_rhoa_omega_dot_z
+        + (l_x_a_rhoa_omega_x_omega_y + l_x_a_rhoa_omega_dot_z + 0.5 * l_rhoa_a_gy
+            - 0.5 * l_rhoa_g_y + 0.3333333333333333 * l_p2_rhoa_omega_x_omega_y
+            + 0.3333333333333333 * l_p2_rhoa_omega_dot_z) * q0
+        + (-0.35 * l_rhoa_omega_x_p2 + 0.35 * l_rhoa_omega_y_p2) * q0_q1
+        + (-0.05 * l_p2_rhoa_omega_x_p2 + 0.05 * l_p2_rhoa_omega_y_p2) * q0_q2
+        + (0.3333333333333333 * l_rhoa_omega_x_omega_y
+            + 0.3333333333333333 * l_rhoa_omega_dot_z) * q0_q3
+        + (-0.15 * l_rhoa_omega_x_p2 + 0.15 * l_rhoa_omega_y_p2) * q0_q4
+        + (0.03333333333333333 * l_p2_rhoa_omega_x_p2
+            - 0.03333333333333333 * l_p2_rhoa_omega_y_p2) * q0_q5
+        + 0.6666666666666666 * l_rhoa_omega_z * q0_qd0
+        + 0.3333333333333333 * l_rhoa_omega_z * q0_qd3 + 0.35 * l_rhoa * q0_qdd1
+        + 0.05 * l_p2_rhoa * q0_qdd2 + 0.15 * l_rhoa * q0_qdd4
+        - 0.03333333333333333 * l_p2_rhoa * q0_qdd5
+        + (0.3333333333333333 * l_rhoa_omega_x_omega_y
+            + 0.3333333333333333 * l_rhoa_omega_dot_z) * q0_p2
+        + (-0.5 * l_x_a_rhoa_omega_x_p2 + 0.5 * l_x_a_rhoa_omega_y_p2 - 0.5 * l_rhoa_a_gx
+            + 0.5 * l_rhoa_g_x - 0.15 * l_p2_rhoa_omega_x_p2
+            + 0.15 * l_p2_rhoa_omega_y_p2) * q1;
+    let sum_6 = (-0.10476190476190476 * l_p2_rhoa_omega_x_omega_y
+        + 0.10476190476190476 * l_p2_rhoa_omega_dot_z) * q1_q2
+        + (-0.15 * l_rhoa_omega_x_p2 + 0.15 * l_rhoa_omega_y_p2) * q1_q3
+        + (-0.2571428571428571 * l_rhoa_omega_x_omega_y
+            + 0.2571428571428571 * l_rhoa_omega_dot_z) * q1_q4
+        + (0.06190476190476191 * l_p2_rhoa_omega_x_omega_y
+            - 0.06190476190476191 * l_p2_rhoa_omega_dot_z) * q1_q5
+        + 0.7428571428571429 * l_rhoa_omega_z * q1_qd1
+        + 0.10476190476190476 * l_p2_rhoa_omega_z * q1_qd2
+        + 0.2571428571428571 * l_rhoa_omega_z * q1_qd4
+        - 0.06190476190476191 * l_p2_rhoa_omega_z * q1_qd5 - 0.35 * l_rhoa * q1_qdd0
+        - 0.15 * l_rhoa * q1_qdd3
+        + (-0.37142857142857144 * l_rhoa_omega_x_omega_y
+            + 0.37142857142857144 * l_rhoa_omega_dot_z) * q1_p2
+        + (-0.08333333333333333 * l_p2_x_a_rhoa_omega_x_p2
+            + 0.08333333333333333 * l_p2_x_a_rhoa_omega_y_p2
+            - 0.08333333333333333 * l_p2_rhoa_a_gx + 0.08333333333333333 * l_p2_rhoa_g_x
+            - 0.03333333333333333 * l_p3_rhoa_omega_x_p2
+            + 0.03333333333333333 * l_p3_rhoa_omega_y_p2) * q2
+        + (-0.03333333333333333 * l_p2_rhoa_omega_x_p2
+            + 0.03333333333333333 * l_p2_rhoa_omega_y_p2) * q2_q3
+        + (-0.06190476190476191 * l_p2_rhoa_omega_x_omega_y
+            + 0.06190476190476191 * l_p2_rhoa_omega_dot_z) * q2_q4
+        + (0.014285714285714285 * l_p3_rhoa_omega_x_omega_y
+            - 0.014285714285714285 * l_p3_rhoa_omega_dot_z) * q2_q5
+        + 0.10476190476190476 * l_p2_rhoa_omega_z * q2_qd1
+        + 0.01904761904761905 * l_p3_rhoa_omega_z * q2_qd2
+        + 0.06190476190476191 * l_p2_rhoa_omega_z * q2_qd4
+        - 0.014285714285714285 * l_p3_rhoa_omega_z * q2_qd5 - 0.05 * l_p2_rhoa * q2_qdd0
+        - 0.03333333333333333 * l_p2_rhoa * q2_qdd3
+        + (-0.009523809523809525 * l_p3_rhoa_omega_x_omega_y
+            + 0.009523809523809525 * l_p3_rhoa_omega_dot_z) * q2_p2
+        + (l_x_a_rhoa_omega_x_omega_y + l_x_a_rhoa_omega_dot_z + 0.5 * l_rhoa_a_gy
+            - 0.5 * l_rhoa_g_y + 0.6666666666666666 * l_p2_rhoa_omega_x_omega_y
+            + 0.6666666666666666 * l_p2_rhoa_omega_dot_z) * q3
+        + (-0.35 * l_rhoa_omega_x_p2 + 0.35 * l_rhoa_omega_y_p2) * q3_q4;
+    let sum_7 = (0.05 * l_p2_rhoa_omega_x_p2 - 0.05 * l_p2_rhoa_omega_y_p2) * q3_q5
+        + 0.3333333333333333 * l_rhoa_omega_z * q3_qd0
+        + 0.6666666666666666 * l_rhoa_omega_z * q3_qd3 + 0.15 * l_rhoa * q3_qdd1
+        + 0.03333333333333333 * l_p2_rhoa * q3_qdd2 + 0.35 * l_rhoa * q3_qdd4
+        - 0.05 * l_p2_rhoa * q3_qdd5
+        + (0.3333333333333333 * l_rhoa_omega_x_omega_y
+            + 0.3333333333333333 * l_rhoa_omega_dot_z) * q3_p2
+        + (-0.5 * l_x_a_rhoa_omega_x_p2 + 0.5 * l_x_a_rhoa_omega_y_p2 - 0.5 * l_rhoa_a_gx
+            + 0.5 * l_rhoa_g_x - 0.35 * l_p2_rhoa_omega_x_p2
+            + 0.35 * l_p2_rhoa_omega_y_p2) * q4
+        + (0.10476190476190476 * l_p2_rhoa_omega_x_omega_y
+            - 0.10476190476190476 * l_p2_rhoa_omega_dot_z) * q4_q5
+        + 0.2571428571428571 * l_rhoa_omega_z * q4_qd1
+        + 0.06190476190476191 * l_p2_rhoa_omega_z * q4_qd2
+        + 0.7428571428571429 * l_rhoa_omega_z * q4_qd4
+        - 0.10476190476190476 * l_p2_rhoa_omega_z * q4_qd5 - 0.15 * l_rhoa * q4_qdd0
+        - 0.35 * l_rhoa * q4_qdd3
+        + (-0.37142857142857144 * l_rhoa_omega_x_omega_y
+            + 0.37142857142857144 * l_rhoa_omega_dot_z) * q4_p2
+        + (0.08333333333333333 * l_p2_x_a_rhoa_omega_x_p2
+            - 0.08333333333333333 * l_p2_x_a_rhoa_omega_y_p2
+            + 0.08333333333333333 * l_p2_rhoa_a_gx - 0.08333333333333333 * l_p2_rhoa_g_x
+            + 0.05 * l_p3_rhoa_omega_x_p2 - 0.05 * l_p3_rhoa_omega_y_p2) * q5
+        - 0.06190476190476191 * l_p2_rhoa_omega_z * q5_qd1
+        - 0.014285714285714285 * l_p3_rhoa_omega_z * q5_qd2
+        - 0.10476190476190476 * l_p2_rhoa_omega_z * q5_qd4
+        + 0.01904761904761905 * l_p3_rhoa_omega_z * q5_qd5
+        + 0.03333333333333333 * l_p2_rhoa * q5_qdd0 + 0.05 * l_p2_rhoa * q5_qdd3;
+    let sum_8 = (-0.009523809523809525 * l_p3_rhoa_omega_x_omega_y
+        + 0.009523809523809525 * l_p3_rhoa_omega_dot_z) * q5_p2
+        + (l_x_a_rhoa_omega_z + 0.3333333333333333 * l_p2_rhoa_omega_z) * qd0
+        + (l_x_a_rhoa_omega_z + 0.6666666666666666 * l_p2_rhoa_omega_z) * qd3
+        + (0.5 * l_x_a_rhoa + 0.15 * l_p2_rhoa) * qdd1
+        + (0.08333333333333333 * l_p2_x_a_rhoa + 0.03333333333333333 * l_p3_rhoa) * qdd2
+        + (0.5 * l_x_a_rhoa + 0.35 * l_p2_rhoa) * qdd4
+        + (-0.08333333333333333 * l_p2_x_a_rhoa - 0.05 * l_p3_rhoa) * qdd5;
+    h[2] += sum_5 + sum_6 + sum_7 + sum_8;
+}
 /// Adds the linear strain stiffness K (the quadratic strain energy's Hessian).
 pub fn stiffness(e: &ElementInputs, k: &mut [f64]) {
     crate::strain_plain::stiffness(e, e.section.eiz, k)
@@ -4604,6 +6247,36 @@ impl<S: StrainModel> BeamElement for XyPlain<S> {
         h: &mut [f64],
     ) {
         joint_moment_value(e, q, q_dot, q_ddot, h)
+    }
+    fn joint_moment_fixed(
+        e: &ElementInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+        h_q: &mut [f64],
+        h_q_dot: &mut [f64],
+        h_q_ddot: &mut [f64],
+        h_motion: &mut [f64],
+    ) {
+        joint_moment_fixed(e, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
+    }
+    fn motion_gradient_fixed(
+        e: &ElementInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        out: &mut [f64],
+    ) {
+        motion_gradient_fixed(e, q, q_dot, out)
+    }
+    fn joint_moment_value_fixed(
+        e: &ElementInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+    ) {
+        joint_moment_value_fixed(e, q, q_dot, q_ddot, h)
     }
     fn energy_flow(
         e: &ElementInputs,

@@ -343,6 +343,49 @@ fn lane_strain_kernels_equal_the_one_element_kernels_bit_for_bit() {
     );
 }
 
+/// With every flow input zero (a fixed length on a fixed place) the joint
+/// coupling kernels emitted without the flow terms (`joint_moment_fixed`,
+/// `joint_moment_value_fixed`, `motion_gradient_fixed`) give the general
+/// kernels' values, the moment, its derivatives and the motion gradient,
+/// to round-off; the general kernels are checked against the physics in
+/// tests/tests/hub.rs.
+#[test]
+fn joint_kernels_without_flow_terms_equal_the_general_ones_at_a_fixed_length() {
+    each_variant(|v, rng| {
+        let mut e = random_inputs(rng);
+        e.flow = Flow::default();
+        with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
+            let n = K::NDOF;
+            let (q, qd, qdd) = (rng.vec(n, 0.3), rng.vec(n, 0.3), rng.vec(n, 0.3));
+            let evaluate = |fixed: bool| {
+                let sizes = [3, 3 * n, 3 * n, 3 * n, 36, n * 12, 3];
+                let mut o: Vec<Vec<f64>> = sizes.iter().map(|m| vec![0.0; *m]).collect();
+                let [h, h_q, h_qd, h_qdd, h_m, g, value] = &mut o[..] else { unreachable!() };
+                if fixed {
+                    K::joint_moment_fixed(&e, &q, &qd, &qdd, h, h_q, h_qd, h_qdd, h_m);
+                    K::motion_gradient_fixed(&e, &q, &qd, g);
+                    K::joint_moment_value_fixed(&e, &q, &qd, &qdd, value);
+                } else {
+                    K::joint_moment(&e, &q, &qd, &qdd, h, h_q, h_qd, h_qdd, h_m);
+                    K::motion_gradient(&e, &q, &qd, g);
+                    K::joint_moment_value(&e, &q, &qd, &qdd, value);
+                }
+                o
+            };
+            let (general, fixed) = (evaluate(false), evaluate(true));
+            let names = ["h", "h_q", "h_q_dot", "h_q_ddot", "h_motion", "motion gradient", "value"];
+            for ((name, a), b) in names.iter().zip(&general).zip(&fixed) {
+                let scale = max_abs(a).max(1e-300);
+                assert!(scale > 1e-6, "{}: {name} vanishes", v.name);
+                assert!(max_diff(a, b) <= 1e-13 * scale, "{}: {name} {a:?} against {b:?}", v.name);
+            }
+            let moment = max_abs(&general[0]);
+            assert!(max_diff(&general[0], &general[6]) <= 1e-13 * moment, "{}: the value is the moment", v.name);
+        })
+        .unwrap();
+    });
+}
+
 /// With l̇ = 0 and ẋ_a = V the mesh moves with its material: nothing flows
 /// through the element ends, so the deformation terms are those of the fixed
 /// element and the flow part is the inertia of a rigid axial motion, the

@@ -171,14 +171,36 @@ pub(crate) fn element_module(
         element_input(),
         &parameter_source,
     ));
+    let coupling = s.joint_coupling(inertia);
     items.extend(joint_coupling_kernels(
-        "",
+        ("", ""),
         "the element",
-        &s.joint_coupling(inertia),
+        &coupling,
         n,
-        element_input(),
+        (element_input(), ""),
         &parameter_source,
     ));
+    // The spatial elements keep the trait's fixed-length kernels, the
+    // general ones: theirs would add a third to their modules' code.
+    let flowless = !s.fields.is_spatial();
+    if flowless {
+        items.extend(joint_coupling_kernels(
+        ("", "_fixed"),
+        "the element",
+        &coupling.without_flow(),
+        n,
+        (
+            element_input(),
+            " Its flow inputs (`e.flow`) must be zero: a fixed length on a fixed place, where the terms of a varying length and of sliding vanish and are left out.",
+        ),
+        &parameter_source,
+    ));
+    }
+    let fixed_kernels = flowless.then(|| quote! {
+        fn joint_moment_fixed(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) { joint_moment_fixed(e, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion) }
+        fn motion_gradient_fixed(e: &ElementInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) { motion_gradient_fixed(e, q, q_dot, out) }
+        fn joint_moment_value_fixed(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) { joint_moment_value_fixed(e, q, q_dot, q_ddot, h) }
+    });
     items.extend(strain_wrappers(s));
     let fields = fields_path(s.fields);
     let kind = element_path(s.element);
@@ -227,6 +249,7 @@ pub(crate) fn element_module(
             fn joint_moment(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) { joint_moment(e, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion) }
             fn motion_gradient(e: &ElementInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) { motion_gradient(e, q, q_dot, out) }
             fn joint_moment_value(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) { joint_moment_value(e, q, q_dot, q_ddot, h) }
+            #fixed_kernels
             fn energy_flow(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> EnergyFlow {
                 let (mut inertia, mut strain) = ([0.0; 2], [0.0; 2]);
                 energy_flow(e, q, q_dot, q_ddot, &mut inertia);

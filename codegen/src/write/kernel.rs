@@ -241,13 +241,15 @@ pub(crate) fn state_kernel_outputs(
 /// `<prefix>joint_moment(input, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot,
 /// h_motion)`, `<prefix>motion_gradient(input, q, q_dot, out)` and the
 /// moment alone, `<prefix>joint_moment_value(input, q, q_dot, q_ddot, h)`
-/// (a record's joint torque needs no derivatives).
+/// (a record's joint torque needs no derivatives). Each name ends in
+/// `suffix`, and `note` ends each doc (the kernels of an element without
+/// flow terms, [`crate::element::JointCoupling::without_flow`]).
 pub(crate) fn joint_coupling_kernels(
-    prefix: &str,
+    (prefix, suffix): (&str, &str),
     what: &str,
     coupling: &crate::element::JointCoupling,
     n: usize,
-    input: TokenStream,
+    (input, note): (TokenStream, &str),
     source: &crate::emit::ParameterSource,
 ) -> [TokenStream; 3] {
     let output = |name: &'static str, entries: &[crate::poly::Poly]| Output {
@@ -256,9 +258,9 @@ pub(crate) fn joint_coupling_kernels(
         symmetric: None,
     };
     let moment = state_kernel_outputs(
-        &format!("{prefix}joint_moment"),
+        &format!("{prefix}joint_moment{suffix}"),
         &format!(
-            "Adds the moment about the joint origin of {what}'s inertia and gravity forces in joint components, `h` = H (the torque the joint spends on it), and its derivatives (row-major): `h_q` = ∂H/∂q, `h_q_dot` = ∂H/∂q̇, `h_q_ddot` = ∂H/∂q̈ (3 × {n}), `h_motion` = ∂H/∂(ω, ω̇, a_G, g) (3 × 12)."
+            "Adds the moment about the joint origin of {what}'s inertia and gravity forces in joint components, `h` = H (the torque the joint spends on it), and its derivatives (row-major): `h_q` = ∂H/∂q, `h_q_dot` = ∂H/∂q̇, `h_q_ddot` = ∂H/∂q̈ (3 × {n}), `h_motion` = ∂H/∂(ω, ω̇, a_G, g) (3 × 12).{note}"
         ),
         2,
         vec![
@@ -273,9 +275,9 @@ pub(crate) fn joint_coupling_kernels(
         source,
     );
     let value = state_kernel_outputs(
-        &format!("{prefix}joint_moment_value"),
+        &format!("{prefix}joint_moment_value{suffix}"),
         &format!(
-            "Adds the moment about the joint origin of {what}'s inertia and gravity forces in joint components, `h` = H (the torque the joint spends on it), without its derivatives."
+            "Adds the moment about the joint origin of {what}'s inertia and gravity forces in joint components, `h` = H (the torque the joint spends on it), without its derivatives.{note}"
         ),
         2,
         vec![output("h", &coupling.moment)],
@@ -284,9 +286,9 @@ pub(crate) fn joint_coupling_kernels(
         source,
     );
     let gradient = state_kernel_outputs(
-        &format!("{prefix}motion_gradient"),
+        &format!("{prefix}motion_gradient{suffix}"),
         &format!(
-            "Adds the derivatives of {what}'s inertia residual with respect to the motion inputs, `out` = ∂r/∂(ω, ω̇, a_G, g) ({n} × 12, row-major)."
+            "Adds the derivatives of {what}'s inertia residual with respect to the motion inputs, `out` = ∂r/∂(ω, ω̇, a_G, g) ({n} × 12, row-major).{note}"
         ),
         1,
         vec![output("out", &coupling.residual_motion)],

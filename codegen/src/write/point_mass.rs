@@ -111,11 +111,11 @@ pub(crate) fn point_mass_module() -> Result<String, GenerateError> {
     for fields in Fields::ALL {
         let n = point_mass_fields(fields).len();
         items.extend(joint_coupling_kernels(
-            &format!("{}_", fields.name()),
+            (&format!("{}_", fields.name()), ""),
             &format!("a point mass on [{}]", unknowns(fields)),
             &crate::element::point_mass_joint_coupling(fields),
             n,
-            quote!(p: &PointInputs),
+            (quote!(p: &PointInputs), ""),
             &point_source,
         ));
     }
@@ -202,11 +202,11 @@ fn payload_kernels(fields: Fields, items: &mut Vec<TokenStream>) {
         &point_source,
     ));
     items.extend(joint_coupling_kernels(
-        &format!("{prefix}_payload_"),
+        (&format!("{prefix}_payload_"), ""),
         &format!("a payload's rotary inertia on [{unknowns}]"),
         &crate::element::payload_joint_coupling(fields),
         n,
-        quote!(p: &PointInputs),
+        (quote!(p: &PointInputs), ""),
         &point_source,
     ));
 }

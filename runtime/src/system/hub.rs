@@ -19,7 +19,29 @@
 use super::BeamSystem;
 use crate::model::HubSpec;
 use crate::solve::banded::BandedMatrix;
-use flexbeam_generated::{BeamElement, Motion};
+use flexbeam_generated::{BeamElement, ElementInputs, Flow, Motion};
+
+/// A joint-moment kernel: `(input, q, q̇, q̈, h, h_q, h_q̇, h_q̈, h_motion)`.
+pub(super) type Moment = fn(
+    &ElementInputs,
+    &[f64],
+    &[f64],
+    &[f64],
+    &mut [f64],
+    &mut [f64],
+    &mut [f64],
+    &mut [f64],
+    &mut [f64],
+);
+/// A motion-gradient kernel: `(input, q, q̇, out)`.
+pub(super) type Gradient = fn(&ElementInputs, &[f64], &[f64], &mut [f64]);
+
+/// Whether nothing flows through the element's ends (every flow input zero:
+/// a fixed length on a fixed place), where the kernels emitted without the
+/// flow terms (`*_fixed`) give the same values in fewer operations.
+pub(super) fn without_flow(input: &ElementInputs) -> bool {
+    input.flow == Flow::default()
+}
 
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [
@@ -294,8 +316,16 @@ impl<K: BeamElement> BeamSystem<K> {
             }
             let s = &mut self.hub_scratch;
             s.clear(n);
-            K::motion_gradient(&input, &self.q_e, &s.q_dot[..n], &mut s.gradient[..n * 12]);
-            K::joint_moment(
+            let (gradient, moment) = if without_flow(&input) {
+                (
+                    K::motion_gradient_fixed as Gradient,
+                    K::joint_moment_fixed as Moment,
+                )
+            } else {
+                (K::motion_gradient as Gradient, K::joint_moment as Moment)
+            };
+            gradient(&input, &self.q_e, &s.q_dot[..n], &mut s.gradient[..n * 12]);
+            moment(
                 &input,
                 &self.q_e,
                 &s.q_dot[..n],
@@ -486,11 +516,21 @@ impl<K: BeamElement> BeamSystem<K> {
         if value_only {
             // The value kernel adds into `h` alone.
             s.h = [0.0; 3];
-            K::joint_moment_value(&input, &self.q_e, &s.q_dot[..n], &s.q_ddot[..n], &mut s.h);
+            let value = if without_flow(&input) {
+                K::joint_moment_value_fixed
+            } else {
+                K::joint_moment_value
+            };
+            value(&input, &self.q_e, &s.q_dot[..n], &s.q_ddot[..n], &mut s.h);
             return;
         }
         s.clear(n);
-        K::joint_moment(
+        let moment = if without_flow(&input) {
+            K::joint_moment_fixed as Moment
+        } else {
+            K::joint_moment as Moment
+        };
+        moment(
             &input,
             &self.q_e,
             &s.q_dot[..n],

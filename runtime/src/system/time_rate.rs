@@ -80,7 +80,12 @@ impl<K: BeamElement> BeamSystem<K> {
             }
             let gradient = &mut scratch.gradient[..n * 12];
             gradient.fill(0.0);
-            K::motion_gradient(&self.inputs[e], &self.q_e, &scratch.q_dot[..n], gradient);
+            let kernel = if super::hub::without_flow(&self.inputs[e]) {
+                K::motion_gradient_fixed as super::hub::Gradient
+            } else {
+                K::motion_gradient
+            };
+            kernel(&self.inputs[e], &self.q_e, &scratch.q_dot[..n], gradient);
             add(self.mesh.dofs(e), gradient, out);
         }
         for payload in [false, true] {

@@ -400,6 +400,15 @@ macro_rules! exact_variant {
             fn joint_moment_value(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) {
                 <$meta as BeamElement>::joint_moment_value(e, q, q_dot, q_ddot, h)
             }
+            fn joint_moment_fixed(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) {
+                <$meta as BeamElement>::joint_moment_fixed(e, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
+            }
+            fn joint_moment_value_fixed(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) {
+                <$meta as BeamElement>::joint_moment_value_fixed(e, q, q_dot, q_ddot, h)
+            }
+            fn motion_gradient_fixed(e: &ElementInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
+                <$meta as BeamElement>::motion_gradient_fixed(e, q, q_dot, out)
+            }
             fn point_mass_joint_moment_value(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) {
                 <$meta as BeamElement>::point_mass_joint_moment_value(p, q, q_dot, q_ddot, h)
             }
