@@ -1,56 +1,48 @@
 //! The study's plots: work-precision and convergence in the mesh.
 
-use super::cases::{CUBIC_AXIAL_ELEMENTS, Integrator, PLAIN_ELEMENTS};
+use super::cases::Integrator;
 use super::pareto;
-use super::report::{Row, points};
+use super::report::Row;
 use super::run::Reference;
 use flexbeam::output::plot_xy;
 use flexbeam_generated::ElementKind;
 use std::path::Path;
 
 pub(super) fn plot(out: &Path, rows: &[Row], reference: &Reference) -> Result<(), String> {
-    // Work-precision: one curve per integrator and mesh, completed runs
-    // only. The palette has ten colours; the cubic-axial curves come
-    // first, so a colour used twice marks a plain curve, orders of
-    // magnitude higher.
-    let mut series: Vec<(String, Vec<(f64, f64)>)> = vec![(
-        "Pareto front".to_owned(),
-        pareto::front_curve(&points(rows, reference)),
-    )];
-    for (element, counts) in [
-        (ElementKind::CubicAxial, CUBIC_AXIAL_ELEMENTS),
-        (ElementKind::Plain, PLAIN_ELEMENTS),
+    // Work-precision: the front of all runs and each integrator's own
+    // front (one colour each), the cubic-axial runs in one plot and the
+    // plain ones, orders of magnitude less accurate, in another.
+    for (element, stem, title) in [
+        (
+            ElementKind::CubicAxial,
+            "work-precision",
+            "Kane spin-up (4 rad/s, order 4), cubic-axial element: work-precision",
+        ),
+        (
+            ElementKind::Plain,
+            "work-precision-plain",
+            "Kane spin-up (4 rad/s, order 4), plain element: work-precision",
+        ),
     ] {
-        for integrator in Integrator::ALL {
-            for n in counts {
-                let points: Vec<(f64, f64)> = rows
-                    .iter()
-                    .filter(|r| {
-                        r.case.integrator == integrator
-                            && r.case.element == element
-                            && r.case.elements == n
-                    })
-                    .filter_map(|r| Some((r.run.wall_time, r.relative_error(reference)?)))
-                    .collect();
-                if !points.is_empty() {
-                    series.push((
-                        format!("{}, {} ×{n}", integrator.label(), element.name()),
-                        points,
-                    ));
-                }
-            }
-        }
+        let runs: Vec<(Integrator, (f64, f64))> = rows
+            .iter()
+            .filter(|r| r.case.element == element)
+            .map(|r| {
+                let error = r.relative_error(reference).unwrap_or(f64::NAN);
+                (r.case.integrator, (r.run.wall_time, error))
+            })
+            .collect();
+        plot_xy(
+            &out.join(stem),
+            title,
+            "wall time [s]",
+            "max |tip_v − tip_v_ref| / max |tip_v_ref|",
+            &pareto::plot_curves(&runs),
+            true,
+            true,
+        )
+        .map_err(|e| e.to_string())?;
     }
-    plot_xy(
-        &out.join("work-precision"),
-        "Kane spin-up (4 rad/s, order 4): work-precision",
-        "wall time [s]",
-        "max |tip_v − tip_v_ref| / max |tip_v_ref|",
-        &series,
-        true,
-        true,
-    )
-    .map_err(|e| e.to_string())?;
 
     // Convergence in the mesh at the smallest fixed step of the study.
     let dt = rows

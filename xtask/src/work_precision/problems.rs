@@ -398,7 +398,7 @@ fn reference(problem: Problem, root: &Path, quick: bool) -> Result<Reference, St
             let (main, check) = (main?, check?);
             for (case, r) in [(&main_case, &main), (&check_case, &check)] {
                 if r.outcome != RunOutcome::Completed {
-                    return Err(format!("{}: {:?}", case.describe(), r.outcome));
+                    return Err(format!("{}: {}", case.describe(), r.outcome));
                 }
             }
             let max_tip_v = main.records.iter().map(|r| r[1].abs()).fold(0.0, f64::max);
@@ -542,10 +542,7 @@ pub(super) fn study(
             "  {:<40} {:>8.2} s  {}",
             case.describe(),
             run.wall_time,
-            measure.map_or_else(
-                || format!("{:?}", run.outcome),
-                |m| format!("{:.3e}", m.error)
-            )
+            measure.map_or_else(|| run.outcome.to_string(), |m| format!("{:.3e}", m.error))
         );
         rows.push(Row { case, run, measure });
     }
@@ -554,7 +551,7 @@ pub(super) fn study(
     let points: Vec<(f64, f64)> = rows.iter().map(Row::point).collect();
     let front = pareto::front(&points);
     write_csv(problem, &dir.join("work-precision.csv"), &rows, &front)?;
-    plot(problem, &dir, &rows, &points)?;
+    plot(problem, &dir, &rows)?;
     print_table(problem, &rows, &front, &reference);
     Ok(rows
         .iter()
@@ -610,29 +607,20 @@ fn write_csv(problem: Problem, path: &Path, rows: &[Row], front: &[bool]) -> Res
             number(r.measure.map(|m| m.second)),
             number(r.measure.and_then(|m| m.third)),
             on.to_string(),
-            format!("{:?}", r.run.outcome),
+            r.run.outcome.to_string(),
         ])
         .map_err(fail)?;
     }
     w.flush().map_err(|e| format!("{}: {e}", path.display()))
 }
 
-fn plot(problem: Problem, dir: &Path, rows: &[Row], points: &[(f64, f64)]) -> Result<(), String> {
-    let mut series: Vec<(String, Vec<(f64, f64)>)> =
-        vec![("Pareto front".to_owned(), pareto::front_curve(points))];
-    for integrator in Integrator::ALL {
-        for n in problem.meshes() {
-            let curve: Vec<(f64, f64)> = rows
-                .iter()
-                .filter(|r| r.case.integrator == integrator && r.case.elements == n)
-                .map(Row::point)
-                .filter(|p| p.1.is_finite())
-                .collect();
-            if !curve.is_empty() {
-                series.push((format!("{} ×{n}", integrator.label()), curve));
-            }
-        }
-    }
+fn plot(problem: Problem, dir: &Path, rows: &[Row]) -> Result<(), String> {
+    // The front of all runs and each integrator's own front, one colour each.
+    let runs: Vec<(Integrator, (f64, f64))> = rows
+        .iter()
+        .map(|r| (r.case.integrator, r.point()))
+        .collect();
+    let series = pareto::plot_curves(&runs);
     plot_xy(
         &dir.join("work-precision"),
         &format!("{}: work-precision", problem.title()),
@@ -673,7 +661,7 @@ fn print_table(problem: Problem, rows: &[Row], front: &[bool], reference: &Refer
                 format!("{:.3e}", m.second),
                 m.third.map_or_else(|| "-".into(), |a| format!("{a:.4}")),
             ),
-            None => (format!("{:?}", r.run.outcome), String::new(), String::new()),
+            None => (r.run.outcome.to_string(), String::new(), String::new()),
         };
         println!(
             "{:<26} {:>3} {:>8} {:>8} {:>7} {:>7} {:>7} {:>10} {:>10} {:>6}  {}",

@@ -27,19 +27,11 @@ impl Row {
     }
 
     pub(super) fn outcome(&self) -> String {
-        let so_far = match self.partial_error {
-            Some(e) => format!(" (error until then {e:.3e} m)"),
-            None => String::new(),
-        };
-        match &self.run.outcome {
-            RunOutcome::Completed => "completed".into(),
-            RunOutcome::Failed { time, reason } => {
-                format!("failed at t = {time} s{so_far}: {reason}")
+        match (&self.run.outcome, self.partial_error) {
+            (RunOutcome::Failed { .. } | RunOutcome::OverBudget { .. }, Some(e)) => {
+                format!("{} (error until then {e:.3e} m)", self.run.outcome)
             }
-            RunOutcome::OverBudget { time, budget } => {
-                format!("failed: over the {budget} s wall-time budget at t = {time} s{so_far}")
-            }
-            RunOutcome::Skipped { because } => format!("skipped: {because}"),
+            (outcome, _) => outcome.to_string(),
         }
     }
 

@@ -32,6 +32,23 @@ pub(super) enum RunOutcome {
     },
 }
 
+impl std::fmt::Display for RunOutcome {
+    /// The outcome in words, as the tables and CSV files print it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RunOutcome::Completed => f.write_str("completed"),
+            RunOutcome::Failed { time, reason } => write!(f, "failed at t = {time} s: {reason}"),
+            RunOutcome::OverBudget { time, budget } => {
+                write!(
+                    f,
+                    "failed: over the {budget} s wall-time budget at t = {time} s"
+                )
+            }
+            RunOutcome::Skipped { because } => write!(f, "skipped: {because}"),
+        }
+    }
+}
+
 /// What a run delivered.
 #[derive(Clone, Debug)]
 pub(super) struct Run {
@@ -144,7 +161,7 @@ pub(super) fn run_completed(case: &Case, scene_file: &Path) -> Result<Run, Strin
     let model = case.model(scene_file)?;
     let r = run(&model, None)?;
     if r.outcome != RunOutcome::Completed {
-        return Err(format!("{}: {:?}", case.describe(), r.outcome));
+        return Err(format!("{}: {}", case.describe(), r.outcome));
     }
     Ok(r)
 }
