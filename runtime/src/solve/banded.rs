@@ -425,6 +425,65 @@ impl BandedMatrix {
         }
     }
 
+    /// `y += Σₖ Aₖ·xₖ` for `K` matrices of one shape, in one pass over
+    /// the band: each row's entries of all the matrices are multiplied and
+    /// summed together, without a product vector per matrix (the residual
+    /// `M q̈ + D q̇ + G q̇ + K q + K_ref q` is five such terms). The sums are
+    /// those of [`mul_vec`](Self::mul_vec) taken in another order, so they
+    /// agree to rounding, not bit for bit.
+    ///
+    /// # Panics
+    /// If the matrices differ in shape, a vector does not have length `n`,
+    /// or a matrix is factored.
+    pub fn add_mul_vecs<const K: usize>(terms: [(&BandedMatrix, &[f64]); K], y: &mut [f64]) {
+        let Some((first_matrix, _)) = terms.first() else {
+            return;
+        };
+        let (n, kl, ku, b) = first_matrix.shape();
+        for (a, x) in &terms {
+            a.assert_assembling("add_mul_vecs");
+            first_matrix.assert_same_shape(a, "add_mul_vecs");
+            assert_eq!(x.len(), n, "banded add_mul_vecs: x has the wrong length");
+        }
+        assert_eq!(y.len(), n, "banded add_mul_vecs: y has the wrong length");
+        let m = n - b;
+        let (y_band, y_border) = y.split_at_mut(m);
+        for (i, yi) in y_band.iter_mut().enumerate() {
+            let first = i.saturating_sub(kl);
+            let last = (i + ku).min(m - 1);
+            let start = first_matrix.position(i, first);
+            let len = last + 1 - first;
+            let rows: [&[f64]; K] = std::array::from_fn(|k| &terms[k].0.data[start..start + len]);
+            let xs: [&[f64]; K] = std::array::from_fn(|k| &terms[k].1[first..=last]);
+            let mut sum = 0.0;
+            for j in 0..len {
+                for k in 0..K {
+                    sum += rows[k][j] * xs[k][j];
+                }
+            }
+            *yi += sum;
+        }
+        if b > 0 {
+            // y_a += C·x_b, column by column; y_b += R·x_a + D·x_b.
+            for (a, x) in &terms {
+                let (x_band, x_border) = x.split_at(m);
+                if m > 0 {
+                    for (column, &xk) in a.right.chunks_exact(m).zip(x_border) {
+                        for (yi, c) in y_band.iter_mut().zip(column) {
+                            *yi += c * xk;
+                        }
+                    }
+                }
+                for (k, yk) in y_border.iter_mut().enumerate() {
+                    let r = &a.bottom[k * m..(k + 1) * m];
+                    let d = &a.corner[k * b..(k + 1) * b];
+                    *yk += r.iter().zip(x_band).map(|(a, x)| a * x).sum::<f64>()
+                        + d.iter().zip(x_border).map(|(a, x)| a * x).sum::<f64>();
+                }
+            }
+        }
+    }
+
     /// Factors the matrix in place, without allocating: `P·B = L·U` with
     /// partial pivoting within the band (LAPACK's `dgbtf2`), then, with a
     /// border, `Y = B⁻¹·C` and the LU with partial pivoting of the Schur
@@ -1196,6 +1255,58 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The one-pass sum of products against `mul_vec` of each term, on
+    /// band-only and bordered matrices of every test shape.
+    #[test]
+    fn add_mul_vecs_is_the_sum_of_the_products() {
+        let mut rng = Rng(23);
+        for (kl, ku) in SHAPES {
+            for border in [0, 2] {
+                let n = 13;
+                let matrices: Vec<BandedMatrix> = (0..3)
+                    .map(|_| {
+                        let a = random_bordered(n, kl, ku, border, Diagonal::Random, &mut rng);
+                        bordered_from(&a, kl, ku, border)
+                    })
+                    .collect();
+                let xs: Vec<Vec<f64>> = (0..3)
+                    .map(|_| (0..n).map(|_| rng.uniform()).collect())
+                    .collect();
+                let y0: Vec<f64> = (0..n).map(|_| rng.uniform()).collect();
+                let mut expected = y0.clone();
+                let mut product = vec![0.0; n];
+                for (a, x) in matrices.iter().zip(&xs) {
+                    a.mul_vec(x, &mut product);
+                    expected.iter_mut().zip(&product).for_each(|(e, p)| *e += p);
+                }
+                let mut y = y0.clone();
+                BandedMatrix::add_mul_vecs(
+                    [
+                        (&matrices[0], &xs[0][..]),
+                        (&matrices[1], &xs[1][..]),
+                        (&matrices[2], &xs[2][..]),
+                    ],
+                    &mut y,
+                );
+                assert_close(
+                    &y,
+                    &expected,
+                    1e-14,
+                    &format!("kl {kl}, ku {ku}, border {border}"),
+                );
+                assert!(y.iter().zip(&y0).all(|(y, y0)| y != y0));
+            }
+        }
+    }
+
+    #[test]
+    #[should_panic(expected = "shapes differ")]
+    fn add_mul_vecs_refuses_matrices_of_different_shapes() {
+        let (a, b) = (BandedMatrix::new(5, 1, 1), BandedMatrix::new(5, 2, 1));
+        let (x, mut y) = (vec![1.0; 5], vec![0.0; 5]);
+        BandedMatrix::add_mul_vecs([(&a, &x[..]), (&b, &x[..])], &mut y);
     }
 
     #[test]

@@ -239,8 +239,6 @@ pub struct BeamSystem<K: BeamElement> {
     b_e: Vec<f64>,
     c_e: Vec<f64>,
     f_e: Vec<f64>,
-    /// Global-size scratch for matrix-vector products.
-    product: Vec<f64>,
     /// The torque-driven hub, its angle the last unknown.
     hub: Option<hub::Hub>,
     hub_scratch: hub::HubScratch,
@@ -317,7 +315,6 @@ impl<K: BeamElement> BeamSystem<K> {
             b_e: vec![0.0; n * n],
             c_e: vec![0.0; n * n],
             f_e: vec![0.0; n],
-            product: Vec::new(),
             hub: spec.hub.clone().map(|h| hub::Hub::new(h, mesh_unknowns)),
             hub_scratch: hub::HubScratch::new(n.max(6)),
             _variant: PhantomData,
@@ -757,21 +754,18 @@ impl<K: BeamElement> BeamSystem<K> {
         q_ddot: &[f64],
         r: &mut [f64],
     ) {
-        let n = self.unknowns();
-        let mut tmp = std::mem::take(&mut self.product);
-        tmp.resize(n, 0.0);
         r.iter_mut().zip(&parts.load).for_each(|(r, f)| *r = -f);
-        for (m, x) in [
-            (&parts.mass, q_ddot),
-            (&parts.damping, q_dot),
-            (&parts.gyroscopic, q_dot),
-            (&parts.stiffness, q),
-            (&parts.reference_stiffness, q),
-        ] {
-            m.mul_vec(x, &mut tmp);
-            r.iter_mut().zip(&tmp).for_each(|(r, t)| *r += t);
-        }
-        self.product = tmp;
+        // The five linear terms in one pass over the band.
+        BandedMatrix::add_mul_vecs(
+            [
+                (&parts.mass, q_ddot),
+                (&parts.damping, q_dot),
+                (&parts.gyroscopic, q_dot),
+                (&parts.stiffness, q),
+                (&parts.reference_stiffness, q),
+            ],
+            r,
+        );
         self.add_nonlinear(q, r, None);
         self.add_hub(q, q_dot, q_ddot, r, None);
     }
