@@ -209,6 +209,22 @@ mod tests {
         assert_eq!(names, [OsString::from(SUMMARY_FILE)]);
     }
 
+    /// A summary's numbers read back as the numbers written, to the last
+    /// bit (serde_json's `float_roundtrip`; its default parser reads
+    /// 0.40011549257722323, a maximum of the Kane spin-up, one ulp low).
+    #[test]
+    fn summary_numbers_read_back_exactly() {
+        let dir = TempDir::new("exact");
+        let values: [f64; 5] = [0.40011549257722323, 0.1, 1.0 / 3.0, 6.02214076e23, 5e-324];
+        let path = write_summary(&dir.0, &serde_json::json!({ "values": values })).unwrap();
+        let back: serde_json::Value =
+            serde_json::from_str(&fs::read_to_string(path).unwrap()).unwrap();
+        for (i, x) in values.iter().enumerate() {
+            let read = back["values"][i].as_f64().unwrap();
+            assert_eq!(read.to_bits(), x.to_bits(), "{x:e} read back as {read:e}");
+        }
+    }
+
     #[test]
     fn removing_known_files_keeps_every_other_file() {
         let dir = TempDir::new("known");
