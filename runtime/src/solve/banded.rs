@@ -425,12 +425,15 @@ impl BandedMatrix {
         }
     }
 
-    /// `y += Σₖ Aₖ·xₖ` for `K` matrices of one shape, in one pass over
-    /// the band: each row's entries of all the matrices are multiplied and
-    /// summed together, without a product vector per matrix (the residual
-    /// `M q̈ + D q̇ + G q̇ + K q + K_ref q` is five such terms). The sums are
-    /// those of [`mul_vec`](Self::mul_vec) taken in another order, so they
-    /// agree to rounding, not bit for bit.
+    /// `y += A₁·x₁ + A₂·x₂ + …` for `K` matrices of one shape, in one pass
+    /// over the rows: each row's `K` products are summed side by side (one
+    /// accumulator each, in the order of [`mul_vec`](Self::mul_vec)) and
+    /// then added to `y` term by term, without a product vector per matrix
+    /// (the residual `M q̈ + D q̇ + G q̇ + K q + K_ref q` is five such terms).
+    /// The result is bit for bit that of `mul_vec` of each term added to
+    /// `y` in turn: each product keeps its own rounding, so a row whose
+    /// stiffness terms cancel (short, stiff elements) does not round the
+    /// mass terms at the stiffness's magnitude.
     ///
     /// # Panics
     /// If the matrices differ in shape, a vector does not have length `n`,
@@ -455,31 +458,32 @@ impl BandedMatrix {
             let len = last + 1 - first;
             let rows: [&[f64]; K] = std::array::from_fn(|k| &terms[k].0.data[start..start + len]);
             let xs: [&[f64]; K] = std::array::from_fn(|k| &terms[k].1[first..=last]);
-            let mut sum = 0.0;
+            let mut sums = [0.0; K];
             for j in 0..len {
                 for k in 0..K {
-                    sum += rows[k][j] * xs[k][j];
+                    sums[k] += rows[k][j] * xs[k][j];
                 }
             }
-            *yi += sum;
-        }
-        if b > 0 {
-            // y_a += C·x_b, column by column; y_b += R·x_a + D·x_b.
-            for (a, x) in &terms {
-                let (x_band, x_border) = x.split_at(m);
-                if m > 0 {
-                    for (column, &xk) in a.right.chunks_exact(m).zip(x_border) {
-                        for (yi, c) in y_band.iter_mut().zip(column) {
-                            *yi += c * xk;
-                        }
+            if b > 0 {
+                // + C·x_b, column by column.
+                for (k, (a, x)) in terms.iter().enumerate() {
+                    for (column, &xc) in a.right.chunks_exact(m).zip(&x[m..]) {
+                        sums[k] += column[i] * xc;
                     }
                 }
-                for (k, yk) in y_border.iter_mut().enumerate() {
-                    let r = &a.bottom[k * m..(k + 1) * m];
-                    let d = &a.corner[k * b..(k + 1) * b];
-                    *yk += r.iter().zip(x_band).map(|(a, x)| a * x).sum::<f64>()
-                        + d.iter().zip(x_border).map(|(a, x)| a * x).sum::<f64>();
-                }
+            }
+            for s in sums {
+                *yi += s;
+            }
+        }
+        // The border rows: R·x_a + D·x_b.
+        for (k, yk) in y_border.iter_mut().enumerate() {
+            for (a, x) in &terms {
+                let (x_band, x_border) = x.split_at(m);
+                let r = &a.bottom[k * m..(k + 1) * m];
+                let d = &a.corner[k * b..(k + 1) * b];
+                *yk += r.iter().zip(x_band).map(|(a, x)| a * x).sum::<f64>()
+                    + d.iter().zip(x_border).map(|(a, x)| a * x).sum::<f64>();
             }
         }
     }
@@ -1257,8 +1261,9 @@ mod tests {
         }
     }
 
-    /// The one-pass sum of products against `mul_vec` of each term, on
-    /// band-only and bordered matrices of every test shape.
+    /// The one-pass sum of products against `mul_vec` of each term added
+    /// in turn, bit for bit, on band-only and bordered matrices of every
+    /// test shape.
     #[test]
     fn add_mul_vecs_is_the_sum_of_the_products() {
         let mut rng = Rng(23);
@@ -1290,11 +1295,11 @@ mod tests {
                     ],
                     &mut y,
                 );
-                assert_close(
-                    &y,
-                    &expected,
-                    1e-14,
-                    &format!("kl {kl}, ku {ku}, border {border}"),
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(
+                    bits(&y),
+                    bits(&expected),
+                    "kl {kl}, ku {ku}, border {border}"
                 );
                 assert!(y.iter().zip(&y0).all(|(y, y0)| y != y0));
             }
