@@ -370,12 +370,31 @@ impl BandedMatrix {
             m * m,
             block.len()
         );
+        self.add_scaled_block_with(dofs, factor, |p| block[p]);
+    }
+
+    /// [`add_scaled_block`](Self::add_scaled_block) of a block given entry
+    /// by entry: `entry(r · m + c)` is its row `r`, column `c` (`m` the
+    /// number of indices), read where the block lives, e.g. one lane of a
+    /// lane kernel's tangent, without copying it into a buffer first.
+    ///
+    /// # Panics
+    /// If an entry falls outside the band and the border, or the matrix is
+    /// factored.
+    pub fn add_scaled_block_with(
+        &mut self,
+        dofs: &[Option<usize>],
+        factor: f64,
+        entry: impl Fn(usize) -> f64,
+    ) {
+        self.assert_assembling("add_block");
+        let m = dofs.len();
         let banded = self.n - self.border;
         for (r, &row) in dofs.iter().enumerate() {
             let Some(i) = row else { continue };
             for (c, &column) in dofs.iter().enumerate() {
                 let Some(j) = column else { continue };
-                let value = factor * block[r * m + c];
+                let value = factor * entry(r * m + c);
                 if i < banded && j < banded && self.band_contains(i, j) {
                     let p = self.position(i, j);
                     self.data[p] += value;

@@ -2,7 +2,8 @@
 //! [`WIDTH`] consecutive elements through the variant's lane kernels
 //! (`BeamElement::strain_nonlinear_lanes`), their prepared coefficients
 //! kept in lanes, their unknowns gathered into lanes per call and the
-//! outputs spread back to each element's unknowns. The same values as one
+//! outputs spread back to each element's unknowns (the tangent straight
+//! from its lanes into the iteration matrix). The same values as one
 //! element per call, bit for bit (the lane kernels are the one-element
 //! kernels lane by lane).
 
@@ -21,8 +22,6 @@ pub(super) struct StrainLanes {
     q: Vec<Lanes<WIDTH>>,
     r: Vec<Lanes<WIDTH>>,
     k: Vec<Lanes<WIDTH>>,
-    /// One element's tangent, spread from `k`.
-    k_e: Vec<f64>,
 }
 
 impl StrainLanes {
@@ -49,7 +48,6 @@ impl StrainLanes {
         self.q.resize(n, Lanes::ZERO);
         self.r.resize(n, Lanes::ZERO);
         self.k.resize(n * n, Lanes::ZERO);
-        self.k_e.resize(n * n, 0.0);
     }
 
     /// Adds the strain residual beyond linear of the elements of every
@@ -64,7 +62,6 @@ impl StrainLanes {
         mut tangent: Option<(&mut BandedMatrix, f64)>,
     ) -> usize {
         let nc = K::STRAIN_COEFFICIENTS;
-        let n = K::NDOF;
         let groups = self.c.len() / nc;
         for g in 0..groups {
             let first = g * WIDTH;
@@ -91,10 +88,9 @@ impl StrainLanes {
                     }
                 }
                 if let Some((matrix, factor)) = tangent.as_mut() {
-                    for (o, x) in self.k_e.iter_mut().zip(&self.k) {
-                        *o = x.0[j];
-                    }
-                    matrix.add_scaled_block(dofs, *factor, &self.k_e[..n * n]);
+                    // Lane j of the tangent, read in place.
+                    let k = &self.k;
+                    matrix.add_scaled_block_with(dofs, *factor, |p| k[p].0[j]);
                 }
             }
         }
