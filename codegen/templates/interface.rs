@@ -290,8 +290,10 @@ pub struct PointMassEnergy {
     pub drive_inertia: f64,
 }
 
-/// A generated element variant. Implemented only by generated code.
-pub trait BeamElement {
+/// A generated element variant. Implemented only by generated code (and
+/// the test oracles), by types without borrowed data: `'static`, so that a
+/// system of any variant can be held as a trait object.
+pub trait BeamElement: 'static {
     /// Number of element unknowns.
     const NDOF: usize;
     /// The unknowns of one node, in order.
@@ -588,7 +590,7 @@ pub trait BeamElement {
 /// XyCubicAxial<SmallStrainO6>`), so what does not depend on the strain
 /// measures (inertia, flow, point masses) is written once. Implemented only
 /// by generated code.
-pub trait StrainModel {
+pub trait StrainModel: 'static {
     /// The strain measures.
     const KINEMATICS: Kinematics;
     /// Model order N of the strain energy.

@@ -93,7 +93,7 @@ fn std_line(line: &mut String, values: &[f64]) {
 
 fn record(c: &mut Criterion) {
     let spec = spin_up(0.01);
-    let mut sim = Simulation::<XyCubicAxialSmallStrainO6>::new(&spec).expect("the model sets up");
+    let mut sim = Simulation::of::<XyCubicAxialSmallStrainO6>(&spec).expect("the model sets up");
     sim.initialize(spec.initial)
         .expect("the initial state exists");
     while sim.state().t < AT - 1e-9 {

@@ -18,6 +18,7 @@
 //! order 2.
 
 use std::hint::black_box;
+use std::marker::PhantomData;
 use std::ops::ControlFlow;
 use std::time::{Duration, Instant};
 
@@ -70,7 +71,7 @@ fn spin_up(kinematics: &str, order: u8, elements: usize, t_end: f64) -> ModelSpe
 }
 
 /// Advances `sim` by `steps` accepted fixed steps.
-fn advance<K: BeamElement>(sim: &mut Simulation<K>, steps: u64) {
+fn advance(sim: &mut Simulation, steps: u64) {
     for _ in 0..steps {
         let step = sim.stepper().step();
         assert!(
@@ -83,7 +84,8 @@ fn advance<K: BeamElement>(sim: &mut Simulation<K>, steps: u64) {
 /// A spin-up paused at [`START`], ready to step.
 struct SpinUp<K: BeamElement> {
     spec: ModelSpec,
-    sim: Simulation<K>,
+    sim: Simulation,
+    _variant: PhantomData<K>,
 }
 
 impl<K: BeamElement> SpinUp<K> {
@@ -96,11 +98,15 @@ impl<K: BeamElement> SpinUp<K> {
         // t_end beyond END: the run never ends by itself.
         let spec = spin_up(K::KINEMATICS.name(), K::ORDER, elements, 2.0 * END);
         let sim = Self::started(&spec);
-        SpinUp { spec, sim }
+        SpinUp {
+            spec,
+            sim,
+            _variant: PhantomData,
+        }
     }
 
-    fn started(spec: &ModelSpec) -> Simulation<K> {
-        let mut sim = Simulation::<K>::new(spec).expect("the model sets up");
+    fn started(spec: &ModelSpec) -> Simulation {
+        let mut sim = Simulation::of::<K>(spec).expect("the model sets up");
         sim.initialize(spec.initial)
             .expect("the initial state exists");
         advance(&mut sim, (START / DT).round() as u64);

@@ -75,8 +75,8 @@ fn spin_up(integrator: &str, dt: f64, jacobian: &str) -> ModelSpec {
 }
 
 /// A stepper at [`START`].
-fn started(spec: &ModelSpec) -> Stepper<Variant> {
-    let mut stepper = Stepper::<Variant>::new(spec).expect("the model sets up");
+fn started(spec: &ModelSpec) -> Stepper {
+    let mut stepper = Stepper::of::<Variant>(spec).expect("the model sets up");
     stepper.initialize(spec.initial).expect("the initial state");
     stepper.set_stop_time(START);
     while !stepper.at_stop_time() {
@@ -86,7 +86,7 @@ fn started(spec: &ModelSpec) -> Stepper<Variant> {
     stepper
 }
 
-fn step(stepper: &mut Stepper<Variant>) {
+fn step(stepper: &mut Stepper) {
     let step = stepper.step();
     assert!(matches!(step, Ok(Step::Accepted { .. })), "{step:?}");
 }

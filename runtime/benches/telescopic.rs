@@ -17,6 +17,7 @@
 //! repetitions of 500 steps) and the ratio deploying / fixed.
 
 use std::hint::black_box;
+use std::marker::PhantomData;
 use std::time::{Duration, Instant};
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -40,19 +41,21 @@ fn load(name: &str, order: u8) -> ModelSpec {
 /// A run of the scene, advanced with the public stepper.
 struct Arm<K: BeamElement> {
     spec: ModelSpec,
-    stepper: Stepper<K>,
+    stepper: Stepper,
+    _variant: PhantomData<K>,
 }
 
 impl<K: BeamElement> Arm<K> {
     fn new(spec: &ModelSpec) -> Self {
         assert!(!spec.solver.adaptive, "the benchmark times fixed steps");
-        let mut stepper = Stepper::<K>::new(spec).expect("the model sets up");
+        let mut stepper = Stepper::of::<K>(spec).expect("the model sets up");
         stepper
             .initialize(InitialState::Rest)
             .expect("the initial state exists");
         let mut s = Arm {
             spec: spec.clone(),
             stepper,
+            _variant: PhantomData,
         };
         while s.stepper.state().t < START - 0.5 * DT {
             s.step();

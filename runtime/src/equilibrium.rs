@@ -8,7 +8,7 @@ use crate::simulate::{Record, SetupError, record_of};
 use crate::solve::statics::{PathFailure, static_path};
 use crate::solve::{Counters, State};
 use crate::system::BeamSystem;
-use flexbeam_generated::{BeamElement, with_variant_at};
+use flexbeam_generated::BeamElement;
 use std::time::Instant;
 
 /// One equilibrium of a load path.
@@ -107,8 +107,7 @@ pub fn solve_static(
     observe: &mut dyn FnMut(&StaticPoint),
 ) -> Result<StaticResult, SetupError> {
     let variant = SetupError::variant_of(spec)?;
-    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => solve_static_of::<K>(spec, variant, steps, observe))
-        .ok_or_else(|| SetupError::no_variant(spec))?
+    solve_static_with(BeamSystem::new(spec)?, spec, variant, steps, observe)
 }
 
 /// [`solve_static`] with the element `K` (any implementation of the
@@ -122,9 +121,19 @@ pub fn solve_static_of<K: BeamElement>(
     steps: usize,
     observe: &mut dyn FnMut(&StaticPoint),
 ) -> Result<StaticResult, SetupError> {
+    solve_static_with(BeamSystem::of::<K>(spec)?, spec, variant, steps, observe)
+}
+
+/// [`solve_static`] on `system`, built from `spec`.
+fn solve_static_with(
+    mut system: BeamSystem,
+    spec: &ModelSpec,
+    variant: String,
+    steps: usize,
+    observe: &mut dyn FnMut(&StaticPoint),
+) -> Result<StaticResult, SetupError> {
     let steps = steps.max(1);
     let started = Instant::now();
-    let mut system = BeamSystem::<K>::new(spec)?;
     let mut parts = system.new_parts();
     system.set_time(0.0);
     let n = system.unknowns();
@@ -137,7 +146,7 @@ pub fn solve_static_of<K: BeamElement>(
     };
     let factors: Vec<f64> = (1..=steps).map(|k| k as f64 / steps as f64).collect();
     let mut path = Vec::with_capacity(steps);
-    let point_at = |system: &mut BeamSystem<K>, load_factor: f64, q: &[f64], iterations: u64| {
+    let point_at = |system: &mut BeamSystem, load_factor: f64, q: &[f64], iterations: u64| {
         let tip = system.tip_displacement(q);
         let length = system.total_length();
         let motion = system.motion();

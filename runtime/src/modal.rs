@@ -39,10 +39,19 @@
 use crate::model::ModelSpec;
 use crate::motion::MotionProfile;
 use crate::solve::{Counters, NewtonSettings, State, static_equilibrium, steady_state};
-use crate::system::{Assembly, BeamSystem, LinearParts, bending_field};
-use flexbeam_generated::{Axis, BeamElement, Field, with_variant_at};
+use crate::system::{Assembly, BeamSystem, Builder, LinearParts, SetupError};
+use flexbeam_generated::{Axis, BeamElement, Field};
 use nalgebra::{Complex, DMatrix, DVector};
 use std::collections::BTreeMap;
+
+impl From<SetupError> for ModalError {
+    fn from(e: SetupError) -> Self {
+        match e {
+            SetupError::Reference(e) => ModalError::Reference(e),
+            SetupError::NoVariant { .. } => ModalError::NoVariant,
+        }
+    }
+}
 
 /// Why a modal analysis could not be done.
 #[derive(Debug, thiserror::Error)]
@@ -289,11 +298,12 @@ struct Linearized {
     tip: [f64; 3],
 }
 
-fn linearize<K: BeamElement>(
+fn linearize(
+    build: Builder,
     spec: &ModelSpec,
     axis: Axis,
     omega: f64,
-) -> Result<(Linearized, BeamSystem<K>), ModalError> {
+) -> Result<(Linearized, BeamSystem), ModalError> {
     let k = axis_index(axis);
     if omega != 0.0 && (0..3).any(|j| j != k && spec.motion.gravity[j] != 0.0) {
         return Err(ModalError::UnsteadyGravity {
@@ -303,7 +313,7 @@ fn linearize<K: BeamElement>(
         });
     }
     let s = spinning_at(spec, axis, omega, 0.0);
-    let mut system = BeamSystem::<K>::new(&s)?;
+    let mut system = build(&s)?;
     let mut parts: LinearParts = system.new_parts();
     let n = system.unknowns();
     let mut state = State::rest(n, 0.0);
@@ -593,8 +603,8 @@ impl ModeKind {
 
 /// The places of the nodes at t = 0 and, for a shape by global unknown, the
 /// nodal amplitudes of each field's value unknowns.
-fn nodal_amplitudes<K: BeamElement>(
-    system: &BeamSystem<K>,
+fn nodal_amplitudes(
+    system: &BeamSystem,
     shape: &[f64],
 ) -> (Vec<f64>, BTreeMap<&'static str, Vec<f64>>) {
     let mesh = system.mesh();
@@ -602,15 +612,16 @@ fn nodal_amplitudes<K: BeamElement>(
     mesh.geometry(0.0, &mut geometry);
     let mut nodes: Vec<f64> = geometry.iter().map(|g| g.x_a).collect();
     nodes.extend(geometry.last().map(|g| g.x_a + g.l));
-    let per_node = K::DOFS.len();
-    let mut out: BTreeMap<&'static str, Vec<f64>> = K::DOFS
+    let dofs = system.element_dofs();
+    let per_node = dofs.len();
+    let mut out: BTreeMap<&'static str, Vec<f64>> = dofs
         .iter()
         .filter(|d| d.derivative == 0)
         .map(|d| (d.field.name(), vec![0.0; nodes.len()]))
         .collect();
     for e in 0..mesh.element_count() {
         for (i, g) in mesh.dofs(e).iter().enumerate() {
-            let dof = K::DOFS[i % per_node];
+            let dof = dofs[i % per_node];
             if let (0, Some(g), Some(values)) = (dof.derivative, g, out.get_mut(dof.field.name())) {
                 values[e + i / per_node] = shape[*g];
             }
@@ -621,22 +632,24 @@ fn nodal_amplitudes<K: BeamElement>(
 
 /// The kind of each mesh unknown (a hub's angle, not a mesh unknown, has
 /// none: the list stops before it).
-fn dof_kinds<K: BeamElement>(system: &BeamSystem<K>, axis: Axis) -> Vec<ModeKind> {
+fn dof_kinds(system: &BeamSystem, axis: Axis) -> Vec<ModeKind> {
+    let dofs = system.element_dofs();
     let n = system.mesh().unknowns();
     let mut kinds = vec![ModeKind::Axial; n];
     for e in 0..system.mesh().element_count() {
         for (d, g) in system.mesh().dofs(e).iter().enumerate() {
             if let Some(g) = g {
-                kinds[*g] = ModeKind::of(K::DOFS[d % K::DOFS.len()].field, axis);
+                kinds[*g] = ModeKind::of(dofs[d % dofs.len()].field, axis);
             }
         }
     }
     kinds
 }
 
-fn nondimensional_scale<K: BeamElement>(spec: &ModelSpec) -> f64 {
+/// `sqrt(ρA L⁴ / EI)` of the root section, EI of `lateral`'s bending.
+fn nondimensional_scale(spec: &ModelSpec, lateral: Field) -> f64 {
     let root = &spec.segments[0].section;
-    let ei = bending_field::<K>()
+    let ei = lateral
         .bending_stiffness(root)
         .expect("a lateral field bends the section");
     let length: f64 = spec
@@ -660,7 +673,7 @@ pub fn modes_of<K: BeamElement>(
     omega: f64,
     count: usize,
 ) -> Result<ModalResult, ModalError> {
-    modes_of_about::<K>(spec, Axis::Z, omega, count)
+    modes_with(BeamSystem::of::<K>, spec, Axis::Z, omega, count)
 }
 
 /// [`modes_of`] spinning about any joint axis.
@@ -673,14 +686,26 @@ pub fn modes_of_about<K: BeamElement>(
     omega: f64,
     count: usize,
 ) -> Result<ModalResult, ModalError> {
-    let (lin, system) = linearize::<K>(spec, axis, omega)?;
+    modes_with(BeamSystem::of::<K>, spec, axis, omega, count)
+}
+
+/// The modes of the system `build` makes of the model spinning about
+/// `axis`.
+fn modes_with(
+    build: Builder,
+    spec: &ModelSpec,
+    axis: Axis,
+    omega: f64,
+    count: usize,
+) -> Result<ModalResult, ModalError> {
+    let (lin, system) = linearize(build, spec, axis, omega)?;
     let n = lin.mass.nrows();
     let damped_c = &lin.gyroscopic + &lin.damping;
     let has_damping = lin.damping.iter().any(|x| *x != 0.0);
     // The eigenvalues of the inverse form `undamped` are 1/(λ − σ).
     let (undamped, lambdas, damped_lambdas, sigma) = if system.has_hub() {
         // K_t is singular with a free hub: shift by σ = 1/T.
-        let sigma = 1.0 / nondimensional_scale::<K>(spec);
+        let sigma = 1.0 / nondimensional_scale(spec, system.bending_field());
         let (lambdas, undamped) =
             shifted_eigenvalues(&lin.mass, &lin.gyroscopic, &lin.stiffness, sigma, omega)?;
         let damped = if has_damping {
@@ -719,7 +744,7 @@ pub fn modes_of_about<K: BeamElement>(
         }
     };
     let kinds = dof_kinds(&system, axis);
-    let scale = nondimensional_scale::<K>(spec);
+    let scale = nondimensional_scale(spec, system.bending_field());
     let mut modes = Vec::new();
     // A divergent mode shows as a real pair ±σ: keep the positive one once.
     let mut seen_real = Vec::new();
@@ -806,8 +831,7 @@ pub fn modes_about(
     omega: f64,
     count: usize,
 ) -> Result<ModalResult, ModalError> {
-    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => modes_of_about::<K>(spec, axis, omega, count))
-        .ok_or(ModalError::NoVariant)?
+    modes_with(BeamSystem::new, spec, axis, omega, count)
 }
 
 /// The spin of a scene at t = 0 about z (the default of `flexbeam modes`),
@@ -862,11 +886,7 @@ pub fn campbell_about(
 /// If the model cannot be set up.
 pub fn unknowns(spec: &ModelSpec) -> Result<usize, ModalError> {
     let s = spinning_at(spec, Axis::Z, 0.0, 0.0);
-    with_variant_at!(s.fields, s.element, s.kinematics, s.measures_order(), s.order, K => {
-        BeamSystem::<K>::new(&s).map(|system| system.unknowns())
-    })
-    .ok_or(ModalError::NoVariant)?
-    .map_err(ModalError::from)
+    Ok(BeamSystem::new(&s)?.unknowns())
 }
 
 /// What the modal analysis about `axis` leaves out of the scene, one
@@ -957,12 +977,13 @@ pub fn in_plane_zero_crossings(results: &[ModalResult]) -> Vec<f64> {
     out
 }
 
-fn state_space_variant<K: BeamElement>(
+fn state_space_with(
+    build: Builder,
     spec: &ModelSpec,
     axis: Axis,
     omega: f64,
 ) -> Result<StateSpace, ModalError> {
-    let (lin, mut system) = linearize::<K>(spec, axis, omega)?;
+    let (lin, mut system) = linearize(build, spec, axis, omega)?;
     let n = lin.mass.nrows();
     let m_inv = lin
         .mass
@@ -974,9 +995,9 @@ fn state_space_variant<K: BeamElement>(
     // ∂r/∂ω̇_z: the residual is linear in ω̇, so the difference of the
     // state-independent parts at ω̇ = 1 and ω̇ = 0 (same ω) is exact.
     let accelerating = spinning_at(spec, axis, omega, 1.0);
-    let mut with = BeamSystem::<K>::new(&accelerating)?;
-    let mut steady = BeamSystem::<K>::new(&spinning_at(spec, axis, omega, 0.0))?;
-    let residual_at = |sys: &mut BeamSystem<K>| {
+    let mut with = build(&accelerating)?;
+    let mut steady = build(&spinning_at(spec, axis, omega, 0.0))?;
+    let residual_at = |sys: &mut BeamSystem| {
         let mut parts = sys.new_parts();
         sys.assemble(0.0, &mut parts, Assembly::Everything);
         let zero = vec![0.0; n];
@@ -1002,7 +1023,7 @@ fn state_space_variant<K: BeamElement>(
             b[n + i][1] = m_inv[(i, h)];
         }
     }
-    let lateral = bending_field::<K>();
+    let lateral = system.bending_field();
     let mut c_rows = vec![vec![0.0; 2 * n]; 3];
     if let Some(g) = system.mesh().tip_unknown(Field::U, 0) {
         c_rows[0][g] = 1.0;
@@ -1034,7 +1055,7 @@ fn state_space_variant<K: BeamElement>(
             row[g] = 1.0;
             c_rows.push(row);
         }
-        let sigma = 1.0 / nondimensional_scale::<K>(spec);
+        let sigma = 1.0 / nondimensional_scale(spec, system.bending_field());
         let mut angle = DVector::zeros(n);
         angle[h] = 1.0;
         let mut outputs_zeros = vec![("hub_angle", angle)];
@@ -1076,11 +1097,7 @@ fn state_space_variant<K: BeamElement>(
 /// about an axis e normal to the beam: the tip's displacement along
 /// d = e × e_x, `δy = x_tip δθ + d·δr_tip` (d·(e × p) = p·e_x for the
 /// steady tip p); `None` for a hub about the beam's own axis.
-fn tip_position<K: BeamElement>(
-    system: &BeamSystem<K>,
-    lin: &Linearized,
-    h: usize,
-) -> Option<DVector<f64>> {
+fn tip_position(system: &BeamSystem, lin: &Linearized, h: usize) -> Option<DVector<f64>> {
     let e = system.hub_axis()?;
     // d = e × e_x = (0, e_z, −e_y).
     let d = [0.0, e[2], -e[1]];
@@ -1160,6 +1177,5 @@ pub fn state_space_about(
     axis: Axis,
     omega: f64,
 ) -> Result<StateSpace, ModalError> {
-    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => state_space_variant::<K>(spec, axis, omega))
-        .ok_or(ModalError::NoVariant)?
+    state_space_with(BeamSystem::new, spec, axis, omega)
 }

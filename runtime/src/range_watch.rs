@@ -15,7 +15,7 @@
 
 use crate::model::{IntegratorKind, ModelSpec};
 use crate::system::{Assembly, BeamSystem};
-use flexbeam_generated::{BeamElement, Kinematics};
+use flexbeam_generated::Kinematics;
 
 /// What a run-time warning is about.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -141,7 +141,7 @@ pub fn excitation_frequency(spec: &ModelSpec) -> Option<f64> {
 /// inverse iteration on the banded matrices), rad/s; `None` when the
 /// stiffness is singular (a free hub) or not positive (a spin beyond a
 /// linear model's limit).
-pub fn lowest_frequency<K: BeamElement>(system: &mut BeamSystem<K>, t: f64) -> Option<f64> {
+pub fn lowest_frequency(system: &mut BeamSystem, t: f64) -> Option<f64> {
     let n = system.unknowns();
     if n == 0 {
         return None;
@@ -269,12 +269,7 @@ impl RangeWatch {
     /// bending mode of the model linearized at `t` ([`lowest_frequency`])
     /// and the excitation ([`excitation_frequency`]) against
     /// [`min_steps_per_period`].
-    pub fn check_steps_per_period<K: BeamElement>(
-        &mut self,
-        system: &mut BeamSystem<K>,
-        spec: &ModelSpec,
-        t: f64,
-    ) {
+    pub fn check_steps_per_period(&mut self, system: &mut BeamSystem, spec: &ModelSpec, t: f64) {
         let Some(needed) = min_steps_per_period(spec) else {
             return;
         };

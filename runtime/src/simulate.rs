@@ -6,10 +6,10 @@
 
 use crate::model::{IntegratorKind, ModelSpec, SolverSpec};
 use crate::range_watch::{RangeWatch, RunWarning};
-use crate::reference::ReferenceError;
 use crate::solve::{Counters, State, Step, StepError, StepFailure, Stepper};
 use crate::system::BeamSystem;
-use flexbeam_generated::{BeamElement, Kinematics, with_variant_at};
+pub use crate::system::SetupError;
+use flexbeam_generated::BeamElement;
 use std::ops::ControlFlow;
 use std::time::Instant;
 
@@ -403,58 +403,9 @@ pub struct RunResult {
     pub warnings: Vec<RunWarning>,
 }
 
-/// Why a run could not start.
-#[derive(Debug, thiserror::Error)]
-pub enum SetupError {
-    /// The reference motion cannot be built.
-    #[error(transparent)]
-    Reference(#[from] ReferenceError),
-    /// No generated variant for the model.
-    #[error(
-        "no generated variant for fields {fields}, element {element}, kinematics {kinematics}, order {order}"
-    )]
-    NoVariant {
-        /// Fields.
-        fields: flexbeam_generated::Fields,
-        /// Element.
-        element: flexbeam_generated::ElementKind,
-        /// Strain measures.
-        kinematics: Kinematics,
-        /// Order.
-        order: u8,
-    },
-}
-
-impl SetupError {
-    /// [`SetupError::NoVariant`] for the model.
-    pub fn no_variant(spec: &ModelSpec) -> Self {
-        SetupError::NoVariant {
-            fields: spec.fields,
-            element: spec.element,
-            kinematics: spec.kinematics,
-            order: spec.order,
-        }
-    }
-
-    /// The name of the model's generated variant.
-    ///
-    /// # Errors
-    /// [`SetupError::NoVariant`] when none is generated.
-    pub fn variant_of(spec: &ModelSpec) -> Result<String, Self> {
-        let variant = spec.variant().ok_or_else(|| Self::no_variant(spec))?;
-        let off = spec.couplings_off();
-        Ok(if off.is_empty() {
-            variant.to_string()
-        } else {
-            format!("{variant} without the {} terms", off.join(", "))
-        })
-    }
-}
-
-/// A simulation of the generated variant `K`: a [`Stepper`] and the records
-/// it produces.
-pub struct Simulation<K: BeamElement> {
-    stepper: Stepper<K>,
+/// A simulation: a [`Stepper`] and the records it produces.
+pub struct Simulation {
+    stepper: Stepper,
     /// Where interpolated states are built.
     dense: State,
     /// Extremes over the accepted steps and records of [`Simulation::run`].
@@ -476,15 +427,29 @@ struct ModelHints {
     elements: usize,
 }
 
-impl<K: BeamElement> Simulation<K> {
+impl Simulation {
     /// Sets up a model at t = 0 (the initial state is not yet computed).
     ///
     /// # Errors
-    /// If the reference motion cannot be built.
+    /// If no variant is generated for the model or its reference motion
+    /// cannot be built.
     pub fn new(spec: &ModelSpec) -> Result<Self, SetupError> {
-        let stepper = Stepper::<K>::new(spec)?;
+        Ok(Self::with_stepper(spec, Stepper::new(spec)?))
+    }
+
+    /// [`Simulation::new`] with the generated variant `K` whatever the model
+    /// names ([`BeamSystem::of`]).
+    ///
+    /// # Errors
+    /// If the reference motion cannot be built.
+    pub fn of<K: BeamElement>(spec: &ModelSpec) -> Result<Self, SetupError> {
+        Ok(Self::with_stepper(spec, Stepper::of::<K>(spec)?))
+    }
+
+    /// A simulation of `spec` driven by `stepper`, set up from it.
+    fn with_stepper(spec: &ModelSpec, stepper: Stepper) -> Self {
         let dense = stepper.state().clone();
-        Ok(Simulation {
+        Simulation {
             stepper,
             dense,
             extremes: Extremes::default(),
@@ -495,7 +460,7 @@ impl<K: BeamElement> Simulation<K> {
             watch: RangeWatch::new(spec),
             spec: spec.clone(),
             warnings_told: 0,
-        })
+        }
     }
 
     /// Extremes over every accepted step and every record of the runs so far.
@@ -532,12 +497,12 @@ impl<K: BeamElement> Simulation<K> {
     }
 
     /// The stepper: one step at a time, interpolation, stop time, counters.
-    pub fn stepper(&mut self) -> &mut Stepper<K> {
+    pub fn stepper(&mut self) -> &mut Stepper {
         &mut self.stepper
     }
 
     /// The assembled system.
-    pub fn system(&mut self) -> &mut BeamSystem<K> {
+    pub fn system(&mut self) -> &mut BeamSystem {
         self.stepper.system()
     }
 
@@ -791,7 +756,7 @@ fn remedy(failure: &StepFailure, solver: &SolverSpec, model: ModelHints) -> Opti
 }
 
 /// The record of a state (the system's inputs are moved to its time).
-pub(crate) fn record_of<K: BeamElement>(system: &mut BeamSystem<K>, s: &State) -> Record {
+pub(crate) fn record_of(system: &mut BeamSystem, s: &State) -> Record {
     let t = s.t;
     system.set_time(t);
     system.sync_hub(&s.q, &s.q_dot, &s.q_ddot);
@@ -882,8 +847,17 @@ pub fn simulate_with(
     hooks: RunHooks<'_>,
 ) -> Result<RunResult, SetupError> {
     let variant = SetupError::variant_of(spec)?;
-    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => run_variant::<K>(spec, &variant, observe, hooks, Start::Initial))
-        .ok_or_else(|| SetupError::no_variant(spec))?
+    let started = Instant::now();
+    let sim = Simulation::new(spec)?;
+    Ok(run(
+        started,
+        sim,
+        spec,
+        &variant,
+        observe,
+        hooks,
+        Start::Initial,
+    ))
 }
 
 /// Why a free vibration from a mode cannot start.
@@ -946,18 +920,24 @@ pub fn simulate_from_mode_until(
         return Err(FreeVibrationError::Amplitude(tip_amplitude));
     }
     let variant = SetupError::variant_of(spec)?;
-    with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => {
-        let omega = crate::modal::initial_spin(spec);
-        let available = crate::modal::unknowns(spec)?;
-        if mode == 0 || mode > available {
-            return Err(FreeVibrationError::NoMode { mode, available });
-        }
-        let modes = crate::modal::modes_of::<K>(spec, omega, mode)?;
-        let shape = modes.modes[mode - 1].shape.clone();
-        run_variant::<K>(spec, &variant, observe, RunHooks { interrupted, warned: &mut |_| {} }, Start::Shape { shape, tip_amplitude })
-            .map_err(FreeVibrationError::from)
-    })
-    .ok_or_else(|| FreeVibrationError::Setup(SetupError::no_variant(spec)))?
+    let omega = crate::modal::initial_spin(spec);
+    let available = crate::modal::unknowns(spec)?;
+    if mode == 0 || mode > available {
+        return Err(FreeVibrationError::NoMode { mode, available });
+    }
+    let modes = crate::modal::modes(spec, omega, mode)?;
+    let shape = modes.modes[mode - 1].shape.clone();
+    let hooks = RunHooks {
+        interrupted,
+        warned: &mut |_| {},
+    };
+    let from = Start::Shape {
+        shape,
+        tip_amplitude,
+    };
+    let started = Instant::now();
+    let sim = Simulation::new(spec)?;
+    Ok(run(started, sim, spec, &variant, observe, hooks, from))
 }
 
 /// Where a run starts.
@@ -968,7 +948,7 @@ enum Start {
     Shape { shape: Vec<f64>, tip_amplitude: f64 },
 }
 
-impl<K: BeamElement> Simulation<K> {
+impl Simulation {
     /// Sets the state to `shape` scaled so that its largest tip
     /// displacement component is `tip_amplitude`, at rest.
     fn start_from_shape(&mut self, shape: &[f64], tip_amplitude: f64) -> Result<(), String> {
@@ -983,19 +963,21 @@ impl<K: BeamElement> Simulation<K> {
     }
 }
 
-fn run_variant<K: BeamElement>(
+/// Runs `sim`, set up from `spec` since `started`, from `from` to the end,
+/// recording every `spec.output.every`.
+fn run(
+    started: Instant,
+    mut sim: Simulation,
     spec: &ModelSpec,
     variant: &str,
     observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
     hooks: RunHooks<'_>,
     from: Start,
-) -> Result<RunResult, SetupError> {
+) -> RunResult {
     let RunHooks {
         interrupted,
         warned,
     } = hooks;
-    let start = Instant::now();
-    let mut sim = Simulation::<K>::new(spec)?;
     let mut records = 0u64;
     let mut watch = |r: &Record| {
         records += 1;
@@ -1017,17 +999,17 @@ fn run_variant<K: BeamElement>(
         Ok(()) => sim.run_watched(spec.output.every, &mut watch, interrupted, warned),
         Err(reason) => Outcome::Failed { time: 0.0, reason },
     };
-    Ok(RunResult {
+    RunResult {
         outcome,
         variant: variant.to_owned(),
         unknowns: sim.system().unknowns(),
         counters: sim.counters(),
-        wall_time: start.elapsed().as_secs_f64(),
+        wall_time: started.elapsed().as_secs_f64(),
         extremes: sim.extremes(),
         records,
         smallest_substep: sim.stepper().smallest_substep(),
         warnings: sim.warnings().to_vec(),
-    })
+    }
 }
 
 #[cfg(test)]

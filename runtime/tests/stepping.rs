@@ -26,7 +26,7 @@ fn explicit_spin_up(t_end: f64, dt_min: f64) -> ModelSpec {
 /// Steps to the stop time; the accepted step sizes (all but one cut short
 /// by the stop time), and the failure if any.
 fn accepted_steps<K: BeamElement>(m: &ModelSpec) -> (Vec<f64>, Option<StepFailure>) {
-    let mut stepper = Stepper::<K>::new(m).unwrap();
+    let mut stepper = Stepper::of::<K>(m).unwrap();
     stepper.initialize(m.initial).unwrap();
     let mut sizes = Vec::new();
     loop {
@@ -93,7 +93,7 @@ fn adaptive_steps_never_go_below_dt_min() {
 fn a_run_stopped_by_dt_min_says_so_and_what_to_try() {
     let mut m = explicit_spin_up(0.5, 5e-4);
     m.solver.tolerance = 1e-12;
-    let mut sim = Simulation::<XyCubicAxialSecondOrderO4>::new(&m).unwrap();
+    let mut sim = Simulation::of::<XyCubicAxialSecondOrderO4>(&m).unwrap();
     sim.initialize(m.initial).unwrap();
     let outcome = sim.run(m.output.every, &mut |_| ControlFlow::Continue(()));
     let Outcome::Failed { reason, .. } = outcome else {

@@ -177,7 +177,7 @@ pub fn try_spin_up_records<K: BeamElement>(
 ) -> Option<Vec<Record>> {
     let mut spec = kane_spin_up(4, ElementKind::CubicAxial, elements, spin);
     spec.solver.dt = dt;
-    let mut sim = Simulation::<K>::new(&spec).expect("the spin-up model sets up");
+    let mut sim = Simulation::of::<K>(&spec).expect("the spin-up model sets up");
     sim.initialize(spec.initial).ok()?;
     let (outcome, rows) = run_records(&mut sim, spec.output.every);
     let bounded = rows.iter().all(|r| r.tip[1].abs() < 10.0);

@@ -9,15 +9,15 @@
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 
-use flexbeam::mesh::Mesh;
 use flexbeam::model::{
     DampingSpec, InitialState, ModelSpec, OutputSpec, ReferenceMotionSpec, SegmentSpec, SolverSpec,
 };
 use flexbeam::motion::MotionProfile;
 use flexbeam::scene;
 use flexbeam::simulate::{Outcome, Record, RunResult, Simulation, simulate};
+use flexbeam::system::BeamSystem;
 use flexbeam_generated::{
-    BeamElement, Dof, ElementInputs, ElementKind, Fields, Flow, Kinematics, Motion, Section,
+    Dof, ElementInputs, ElementKind, Fields, Flow, Kinematics, Motion, Section,
 };
 
 // ---------------------------------------------------------------------------
@@ -172,7 +172,7 @@ pub fn simulate_records(spec: &ModelSpec) -> (RunResult, Vec<Record>) {
 
 /// Runs `sim` from its state to its end time, a record every `every` s,
 /// keeping every record.
-pub fn run_records<K: BeamElement>(sim: &mut Simulation<K>, every: f64) -> (Outcome, Vec<Record>) {
+pub fn run_records(sim: &mut Simulation, every: f64) -> (Outcome, Vec<Record>) {
     let mut rows = Vec::new();
     let outcome = sim.run(every, &mut |r| {
         rows.push(*r);
@@ -297,27 +297,28 @@ pub fn random_inputs(rng: &mut Rng) -> ElementInputs {
 /// One global unknown of a mesh: which nodal unknown of the variant it is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GlobalUnknown {
-    /// The nodal unknown (`K::DOFS`): its field, derivative and name.
+    /// The nodal unknown ([`Beam::element_dofs`](flexbeam::system::Beam::element_dofs)): its field, derivative and name.
     pub dof: Dof,
     /// Place of its node at the time asked for, m.
     pub x: f64,
 }
 
-/// Every global unknown of `mesh` (built for variant `K`), by global index,
-/// with its nodal unknown and its node's place at time `t`.
+/// Every global unknown of `system`'s mesh, by global index, with its nodal
+/// unknown and its node's place at time `t`.
 ///
 /// # Panics
 /// If an unknown belongs to no element.
-pub fn global_unknowns<K: BeamElement>(mesh: &Mesh, t: f64) -> Vec<GlobalUnknown> {
+pub fn global_unknowns(system: &BeamSystem, t: f64) -> Vec<GlobalUnknown> {
+    let (mesh, dofs) = (system.mesh(), system.element_dofs());
     let mut geometry = Vec::new();
     mesh.geometry(t, &mut geometry);
-    let per_node = K::DOFS.len();
+    let per_node = dofs.len();
     let mut unknowns: Vec<Option<GlobalUnknown>> = vec![None; mesh.unknowns()];
     for e in 0..mesh.element_count() {
         for (i, d) in mesh.dofs(e).iter().enumerate() {
             if let Some(g) = d {
                 unknowns[*g].get_or_insert(GlobalUnknown {
-                    dof: K::DOFS[i % per_node],
+                    dof: dofs[i % per_node],
                     x: geometry[e].x_a + (i / per_node) as f64 * geometry[e].l,
                 });
             }

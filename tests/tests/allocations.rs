@@ -48,7 +48,7 @@ type Case = (&'static str, ModelSpec, fn(&ModelSpec) -> Count);
 /// The allocations (and reallocations) of `COUNTED` steps of `model` after
 /// `WARM_UP` steps, with the steps accepted and rejected among them.
 fn allocations_of<K: BeamElement>(model: &ModelSpec) -> Count {
-    let mut stepper = Stepper::<K>::new(model).unwrap();
+    let mut stepper = Stepper::of::<K>(model).unwrap();
     stepper.initialize(model.initial).unwrap();
     stepper.set_stop_time(f64::INFINITY);
     for _ in 0..WARM_UP {
@@ -77,7 +77,7 @@ fn allocations_of<K: BeamElement>(model: &ModelSpec) -> Count {
 /// `WARM_UP` steps, each record's row written to a CSV file, with the
 /// records made (in the place of the steps; no factorization).
 fn record_allocations_of<K: BeamElement>(model: &ModelSpec) -> Count {
-    let mut sim = Simulation::<K>::new(model).unwrap();
+    let mut sim = Simulation::of::<K>(model).unwrap();
     sim.initialize(model.initial).unwrap();
     sim.stepper().set_stop_time(f64::INFINITY);
     for _ in 0..WARM_UP {

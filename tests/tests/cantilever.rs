@@ -101,8 +101,8 @@ fn relative(a: f64, b: f64) -> f64 {
 }
 
 /// The nodal unknown of every global unknown of the model's mesh.
-fn unknown_dofs<K: BeamElement>(sim: &mut Simulation<K>) -> Vec<Dof> {
-    global_unknowns::<K>(sim.system().mesh(), 0.0)
+fn unknown_dofs(sim: &mut Simulation) -> Vec<Dof> {
+    global_unknowns(sim.system(), 0.0)
         .iter()
         .map(|u| u.dof)
         .collect()
@@ -212,7 +212,7 @@ fn static_axial_plain_element_is_exact_at_every_node() {
     let mut spec = model::<XyPlainSecondOrderO2>(elements);
     spec.tip_mass = tip_mass;
     spec.motion.gravity = [G, 0.0, 0.0];
-    let mut sim = Simulation::<XyPlainSecondOrderO2>::new(&spec).unwrap();
+    let mut sim = Simulation::of::<XyPlainSecondOrderO2>(&spec).unwrap();
     sim.initialize(InitialState::Static).unwrap();
     let dofs = unknown_dofs(&mut sim);
     let q = sim.state().q.clone();
@@ -334,7 +334,7 @@ struct Matrices {
 }
 
 fn matrices<K: BeamElement>(spec: &ModelSpec) -> Matrices {
-    let mut sim = Simulation::<K>::new(spec).unwrap();
+    let mut sim = Simulation::of::<K>(spec).unwrap();
     let dofs = unknown_dofs(&mut sim);
     let system = sim.system();
     let tip = [
@@ -555,7 +555,7 @@ fn discrete_frequencies_converge_at_the_element_rates() {
 
 /// Runs `spec` from `q0` at rest, delivering every record.
 fn free_run<K: BeamElement>(spec: &ModelSpec, q0: &[f64]) -> Vec<Record> {
-    let mut sim = Simulation::<K>::new(spec).unwrap();
+    let mut sim = Simulation::of::<K>(spec).unwrap();
     sim.set_state(q0, &vec![0.0; q0.len()]).unwrap();
     let (outcome, rows) = run_records(&mut sim, spec.output.every);
     assert_eq!(outcome, Outcome::Completed, "{:?}", K::ELEMENT);
@@ -667,7 +667,7 @@ fn static_shape<K: BeamElement>(elements: usize, g: f64) -> (Vec<f64>, f64) {
     spec.tip_mass = 1.0;
     spec.motion.gravity = lateral_gravity::<K>(g);
     spec.solver.newton_tolerance = 1e-12;
-    let mut sim = Simulation::<K>::new(&spec).unwrap();
+    let mut sim = Simulation::of::<K>(&spec).unwrap();
     sim.initialize(InitialState::Static).unwrap();
     let tip = sim.record().tip[lateral::<K>()];
     (sim.state().q.clone(), tip)
@@ -741,7 +741,7 @@ fn energy_run<K: BeamElement>(
     // An exact multiple of the step, so no step is cut short by an output time.
     spec.output.every = every * h;
     spec.solver.newton_tolerance = 1e-12;
-    let mut sim = Simulation::<K>::new(&spec).unwrap();
+    let mut sim = Simulation::of::<K>(&spec).unwrap();
     sim.set_state(q0, &vec![0.0; q0.len()]).unwrap();
     let (outcome, rows) = run_records(&mut sim, spec.output.every);
     let energy: Vec<f64> = rows
@@ -1184,7 +1184,7 @@ fn energy_conserving_first_period_converges_at_second_order() {
 
 /// The state reached by `spec` from `(q, q̇)` at its t_end.
 fn end_state<K: BeamElement>(spec: &ModelSpec, q: &[f64], q_dot: &[f64]) -> (Vec<f64>, Vec<f64>) {
-    let mut sim = Simulation::<K>::new(spec).unwrap();
+    let mut sim = Simulation::of::<K>(spec).unwrap();
     sim.set_state(q, q_dot).unwrap();
     let (outcome, _) = run_records(&mut sim, spec.solver.t_end);
     assert_eq!(outcome, Outcome::Completed);

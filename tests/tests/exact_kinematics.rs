@@ -291,7 +291,7 @@ fn runtime_statics_agree_with_the_tests_crate_statics() {
         spec.initial = InitialState::Static;
         spec.tip_load.force = [0.0, force * ei / (LENGTH * LENGTH), 0.0];
         spec.tip_load.moment = [0.0, 0.0, moment * ei / LENGTH];
-        let mut sim = Simulation::<K>::new(&spec).expect("model");
+        let mut sim = Simulation::of::<K>(&spec).expect("model");
         sim.initialize(spec.initial).ok()?;
         let tip = sim.record().tip;
         Some(Tip {

@@ -157,7 +157,7 @@ fn free_run(dt: f64) -> [f64; 2] {
     .expect("valid profile");
     let inertia = beam_inertia(&spec);
     let spec = on_hub(&spec, inertia, pulse);
-    let mut stepper = Stepper::<XyCubicAxialSmallStrainO6>::new(&spec).expect("model");
+    let mut stepper = Stepper::of::<XyCubicAxialSmallStrainO6>(&spec).expect("model");
     stepper.initialize(spec.initial).expect("initial state");
     let hub = stepper.system().hub_index().expect("a hub");
     let mut first: Option<([f64; 3], f64)> = None;
@@ -318,7 +318,7 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
         torque: None,
         control: None,
     });
-    let mut stepper = Stepper::<K>::new(&spec).expect("model");
+    let mut stepper = Stepper::of::<K>(&spec).expect("model");
     let n = stepper.system().unknowns();
     let hub = stepper.system().hub_index().expect("a hub");
     let q = vec![0.0; n];
@@ -340,7 +340,7 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
         q_dot[i] = rate;
     }
     stepper.set_state(&q, &q_dot).expect("initial state");
-    let measure = |stepper: &mut Stepper<K>| {
+    let measure = |stepper: &mut Stepper| {
         let s = stepper.state().clone();
         let (momentum, kinetic) = stepper.system().momentum(&s.q, &s.q_dot);
         (momentum[2], kinetic + stepper.system().strain_energy(&s.q))

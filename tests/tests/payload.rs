@@ -145,7 +145,7 @@ fn the_payload_kinetic_energy_is_the_mass_form() {
     let mut m = unit_beam(Fields::Xyz, 6, 4);
     m.segments[0].section.rho_ip = 0.01;
     m.tip_rotary_inertia = [0.2, 0.3, 0.5];
-    let mut system = BeamSystem::<XyzCubicAxialSmallStrainO6>::new(&m).expect("system");
+    let mut system = BeamSystem::of::<XyzCubicAxialSmallStrainO6>(&m).expect("system");
     let mut parts = system.new_parts();
     system.assemble(0.0, &mut parts, Assembly::Everything);
     let n = system.unknowns();
@@ -159,6 +159,6 @@ fn the_payload_kinetic_energy_is_the_mass_form() {
     // Without the payload the energy is lower by its ½ J ω_s² at the tip.
     let mut bare = m.clone();
     bare.tip_rotary_inertia = [0.0; 3];
-    let mut bare = BeamSystem::<XyzCubicAxialSmallStrainO6>::new(&bare).expect("system");
+    let mut bare = BeamSystem::of::<XyzCubicAxialSmallStrainO6>(&bare).expect("system");
     assert!(bare.kinetic_energy(&vec![0.0; n], &q_dot) < kinetic);
 }

@@ -50,7 +50,7 @@ fn a_linear_mode_turns_by_the_stability_function() {
     spec.solver.t_end = 10.0 * steps_per_period * h;
     spec.solver.newton_tolerance = 1e-12;
     spec.output.every = h;
-    let mut sim = Simulation::<XyCubicAxialSecondOrderO2>::new(&spec).expect("model");
+    let mut sim = Simulation::of::<XyCubicAxialSecondOrderO2>(&spec).expect("model");
     let tip = sim
         .system()
         .mesh()
@@ -178,7 +178,7 @@ fn the_spin_up_converges_at_the_stiff_order() {
 fn steps_end_at_a_breakpoint_between_grid_points() {
     let duration = 15.05;
     let ends = |spec: &ModelSpec| {
-        let mut stepper = Stepper::<XyCubicAxialSmallStrainO4>::new(spec).expect("model");
+        let mut stepper = Stepper::of::<XyCubicAxialSmallStrainO4>(spec).expect("model");
         stepper.initialize(spec.initial).expect("initial state");
         let mut ends = Vec::new();
         loop {

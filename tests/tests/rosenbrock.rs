@@ -49,7 +49,7 @@ fn a_linear_mode_turns_by_the_stability_function() {
     spec.solver.dt = h;
     spec.solver.t_end = 10.0 * steps_per_period * h;
     spec.output.every = h;
-    let mut sim = Simulation::<XyCubicAxialSecondOrderO2>::new(&spec).expect("model");
+    let mut sim = Simulation::of::<XyCubicAxialSecondOrderO2>(&spec).expect("model");
     let tip = sim
         .system()
         .mesh()
@@ -213,7 +213,7 @@ fn adaptive_steps_end_at_the_breakpoint_and_follow_the_tolerance() {
         spec
     };
     let spec = adaptive(1e-6);
-    let mut stepper = Stepper::<XyCubicAxialSmallStrainO4>::new(&spec).expect("model");
+    let mut stepper = Stepper::of::<XyCubicAxialSmallStrainO4>(&spec).expect("model");
     stepper.initialize(spec.initial).expect("initial state");
     let mut ends = Vec::new();
     loop {
@@ -279,11 +279,7 @@ fn rodas4_agrees_with_generalized_alpha_on_a_hub_and_a_deploying_arm() {
 
 /// The residual at a fixed state and time `t`, with the parts assembled
 /// at `t`.
-fn residual_at<K: flexbeam_generated::BeamElement>(
-    system: &mut BeamSystem<K>,
-    t: f64,
-    (q, v, a): (&[f64], &[f64], &[f64]),
-) -> Vec<f64> {
+fn residual_at(system: &mut BeamSystem, t: f64, (q, v, a): (&[f64], &[f64], &[f64])) -> Vec<f64> {
     let mut parts = system.new_parts();
     system.assemble(t, &mut parts, Assembly::Everything);
     system.set_time(t);
@@ -303,7 +299,7 @@ fn the_exact_time_derivative_is_the_difference_of_the_residual() {
     let mut spec = spin_up_model(IntegratorKind::Rodas4, 0.05);
     spec.tip_mass = 2.0;
     spec.motion.gravity = [0.0, -9.81, 0.0];
-    let mut system = BeamSystem::<XyCubicAxialSmallStrainO4>::new(&spec).expect("model");
+    let mut system = BeamSystem::of::<XyCubicAxialSmallStrainO4>(&spec).expect("model");
     let n = system.unknowns();
     let wave =
         |k: f64| -> Vec<f64> { (0..n).map(|i| 1e-2 * (k + 0.37 * i as f64).sin()).collect() };
@@ -322,7 +318,7 @@ fn the_exact_time_derivative_is_the_difference_of_the_residual() {
         .motion_rate(t)
         .expect("an exact rate for the spin-up");
     let mut exact = vec![0.0; n];
-    let mut scratch = MotionRateScratch::new::<XyCubicAxialSmallStrainO4>();
+    let mut scratch = MotionRateScratch::new(system.element_unknowns());
     system.add_motion_rate(&q, &v, &rate, &mut exact, &mut scratch);
     let peak = exact.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let error = exact

@@ -206,7 +206,7 @@ fn free_vibration_about_the_steady_spin_has_the_modal_frequency() {
     let period = std::f64::consts::TAU / mode.omega;
     m.solver.dt = period / 400.0;
     m.solver.t_end = 12.0 * period;
-    let mut sim = Simulation::<XzCubicAxialSecondOrderO4>::new(&m).unwrap();
+    let mut sim = Simulation::of::<XzCubicAxialSecondOrderO4>(&m).unwrap();
     sim.initialize(InitialState::Static).unwrap();
     let steady = sim.state().q.clone();
     let q: Vec<f64> = steady

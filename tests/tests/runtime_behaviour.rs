@@ -86,7 +86,7 @@ fn mass_proportional_damping_decays_the_energy_as_exp_minus_a_t() {
     let mut loaded = cantilever_model(Fields::Xy, ElementKind::CubicAxial, 2, 4, 10.0);
     loaded.tip_mass = 1.0;
     loaded.motion.gravity = [0.0, -9.81, 0.0];
-    let mut sim = Simulation::<XyCubicAxialSecondOrderO2>::new(&loaded).unwrap();
+    let mut sim = Simulation::of::<XyCubicAxialSecondOrderO2>(&loaded).unwrap();
     sim.initialize(InitialState::Static).unwrap();
     let shape = sim.state().q.clone();
     let a = 0.02;
@@ -95,7 +95,7 @@ fn mass_proportional_damping_decays_the_energy_as_exp_minus_a_t() {
     free.solver.rho_inf = 1.0;
     free.solver.dt = 1e-3;
     free.solver.t_end = 50.0;
-    let mut sim = Simulation::<XyCubicAxialSecondOrderO2>::new(&free).unwrap();
+    let mut sim = Simulation::of::<XyCubicAxialSecondOrderO2>(&free).unwrap();
     sim.set_state(&shape, &vec![0.0; shape.len()]).unwrap();
     let (_, rows) = run_records(&mut sim, 0.01);
     let energy: Vec<(f64, f64)> = rows

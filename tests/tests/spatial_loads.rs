@@ -69,12 +69,12 @@ fn spatial_load_tangents_equal_differences() {
     let mut unloaded = spec.clone();
     unloaded.tip_load.moment = [0.0; 3];
     unloaded.loads.clear();
-    let mut loaded = BeamSystem::<XyzCubicAxialSmallStrainO4>::new(&spec).expect("system");
-    let mut bare = BeamSystem::<XyzCubicAxialSmallStrainO4>::new(&unloaded).expect("system");
+    let mut loaded = BeamSystem::of::<XyzCubicAxialSmallStrainO4>(&spec).expect("system");
+    let mut bare = BeamSystem::of::<XyzCubicAxialSmallStrainO4>(&unloaded).expect("system");
     let n = loaded.unknowns();
     let mut rng = Rng(7);
     let q = rng.vec(n, 0.2);
-    let residual = |loaded: &mut BeamSystem<_>, bare: &mut BeamSystem<_>, q: &[f64]| {
+    let residual = |loaded: &mut BeamSystem, bare: &mut BeamSystem, q: &[f64]| {
         let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
         loaded.add_nonlinear(q, &mut a, None);
         bare.add_nonlinear(q, &mut b, None);

@@ -277,7 +277,7 @@ fn maneuver_records<K: BeamElement>(
     elements: usize,
 ) -> Vec<Record> {
     let spec = maneuver_model(kinematics, order, elements);
-    let mut sim = Simulation::<K>::new(&spec).expect("the maneuver model sets up");
+    let mut sim = Simulation::of::<K>(&spec).expect("the maneuver model sets up");
     sim.initialize(spec.initial).expect("initial state");
     let (outcome, rows) = run_records(&mut sim, spec.output.every);
     assert_eq!(

@@ -20,7 +20,7 @@ fn spin_up(order: u8, t_end: f64) -> ModelSpec {
 }
 
 fn records<K: BeamElement>(m: &ModelSpec) -> (Outcome, Vec<Record>) {
-    let mut sim = Simulation::<K>::new(m).unwrap();
+    let mut sim = Simulation::of::<K>(m).unwrap();
     sim.initialize(m.initial).unwrap();
     let mut rows = Vec::new();
     let outcome = sim.run(m.output.every, &mut |r| {
@@ -38,7 +38,7 @@ fn stepping_to_stop_times_reproduces_the_run() {
     let m = spin_up(4, 1.0);
     let (outcome, rows) = records::<XyCubicAxialSecondOrderO4>(&m);
     assert_eq!(outcome, Outcome::Completed);
-    let mut stepper = Stepper::<XyCubicAxialSecondOrderO4>::new(&m).unwrap();
+    let mut stepper = Stepper::of::<XyCubicAxialSecondOrderO4>(&m).unwrap();
     stepper.initialize(m.initial).unwrap();
     // Output times 0.01 s apart are 5 steps of 2e-3 s.
     for (k, row) in rows.iter().enumerate().skip(1).step_by(10) {
@@ -77,7 +77,7 @@ fn interpolation_within_the_last_step_matches_the_run_records() {
     // Output times fall between steps of 3e-3 s.
     m.solver.dt = 3e-3;
     let (_, rows) = records::<XyCubicAxialSecondOrderO4>(&m);
-    let mut stepper = Stepper::<XyCubicAxialSecondOrderO4>::new(&m).unwrap();
+    let mut stepper = Stepper::of::<XyCubicAxialSecondOrderO4>(&m).unwrap();
     stepper.initialize(m.initial).unwrap();
     let mut dense = State::rest(stepper.state().q.len(), 0.0);
     let mut checked = 0;
@@ -103,7 +103,7 @@ fn interpolation_within_the_last_step_matches_the_run_records() {
 #[test]
 fn the_observer_stops_a_run() {
     let m = spin_up(4, 1.0);
-    let mut sim = Simulation::<XyCubicAxialSecondOrderO4>::new(&m).unwrap();
+    let mut sim = Simulation::of::<XyCubicAxialSecondOrderO4>(&m).unwrap();
     sim.initialize(m.initial).unwrap();
     let mut seen = 0;
     let outcome = sim.run(m.output.every, &mut |r| {
@@ -129,7 +129,7 @@ fn the_observer_stops_a_run() {
 #[test]
 fn a_failing_step_keeps_the_last_accepted_state() {
     let m = spin_up(3, 30.0);
-    let mut stepper = Stepper::<XyCubicAxialSecondOrderO3>::new(&m).unwrap();
+    let mut stepper = Stepper::of::<XyCubicAxialSecondOrderO3>(&m).unwrap();
     stepper.initialize(m.initial).unwrap();
     let failure = loop {
         match stepper.step() {
@@ -159,7 +159,7 @@ fn a_failing_step_keeps_the_last_accepted_state() {
 /// The tip deflection of every accepted step of `m` (fixed steps), with
 /// the factorizations counted up to each step.
 fn tip_history<K: BeamElement>(m: &ModelSpec) -> Vec<(f64, f64, u64)> {
-    let mut stepper = Stepper::<K>::new(m).unwrap();
+    let mut stepper = Stepper::of::<K>(m).unwrap();
     stepper.initialize(m.initial).unwrap();
     let mut out = Vec::new();
     while let Step::Accepted { to, .. } = stepper.step().unwrap() {
@@ -252,7 +252,7 @@ fn radau_at_its_iteration_limit_names_the_correction_reached() {
     m.solver.max_iterations = 1;
     m.solver.dt = 0.05;
     m.solver.t_end = 0.1;
-    let mut stepper = Stepper::<XyCubicAxialSecondOrderO4>::new(&m).unwrap();
+    let mut stepper = Stepper::of::<XyCubicAxialSecondOrderO4>(&m).unwrap();
     stepper.initialize(m.initial).unwrap();
     let failure = stepper.step().unwrap_err();
     let text = failure.to_string();
@@ -290,7 +290,7 @@ fn a_failed_fixed_step_is_retried_in_substeps_and_the_step_returns() {
     m.solver.dt = 0.08;
     m.solver.t_end = 0.8;
     m.output.every = 0.02;
-    let mut sim = Simulation::<XyCubicAxialSecondOrderO4>::new(&m).unwrap();
+    let mut sim = Simulation::of::<XyCubicAxialSecondOrderO4>(&m).unwrap();
     sim.initialize(m.initial).unwrap();
     let mut rows = Vec::new();
     let outcome = sim.run(m.output.every, &mut |r| {
@@ -315,7 +315,7 @@ fn a_failed_fixed_step_is_retried_in_substeps_and_the_step_returns() {
     let mut fine = m.clone();
     fine.solver.dt = 0.02;
     fine.solver.max_iterations = 25;
-    let mut sim = Simulation::<XyCubicAxialSecondOrderO4>::new(&fine).unwrap();
+    let mut sim = Simulation::of::<XyCubicAxialSecondOrderO4>(&fine).unwrap();
     sim.initialize(fine.initial).unwrap();
     let mut reference = Vec::new();
     assert_eq!(

@@ -305,7 +305,7 @@ fn a_beam_sliding_with_its_mesh_equals_the_beam_in_a_translating_frame() {
         }
         .build(Path::new("."))
         .unwrap();
-        let mut sim = Simulation::<K>::new(&spec).unwrap();
+        let mut sim = Simulation::of::<K>(&spec).unwrap();
         sim.system().slide_root(Some(place.clone()));
         sim.initialize(spec.initial).unwrap();
         let (outcome, mut sliding) = run_records(&mut sim, spec.output.every);
@@ -444,12 +444,12 @@ fn tip_response_converges_with_elements_while_the_arm_deploys() {
 /// A run driven step by step with the runtime's stepper (fixed steps of h,
 /// no stop time, Newton to 1e-12), keeping the states (the energy kernels
 /// need q̈).
-struct Stepper<K: BeamElement> {
-    inner: flexbeam::solve::Stepper<K>,
+struct Stepper {
+    inner: flexbeam::solve::Stepper,
 }
 
-impl<K: BeamElement> Stepper<K> {
-    fn new(spec: &ModelSpec, h: f64, q: &[f64], q_dot: &[f64]) -> Self {
+impl Stepper {
+    fn new<K: BeamElement>(spec: &ModelSpec, h: f64, q: &[f64], q_dot: &[f64]) -> Self {
         let mut spec = spec.clone();
         spec.solver.integrator = IntegratorKind::GeneralizedAlpha;
         spec.solver.adaptive = false;
@@ -457,7 +457,7 @@ impl<K: BeamElement> Stepper<K> {
         spec.solver.dt_max = h;
         spec.solver.newton_tolerance = 1e-12;
         spec.solver.max_iterations = 50;
-        let mut inner = flexbeam::solve::Stepper::<K>::new(&spec).unwrap();
+        let mut inner = flexbeam::solve::Stepper::of::<K>(&spec).unwrap();
         inner.set_state(q, q_dot).unwrap();
         inner.set_stop_time(f64::INFINITY);
         Stepper { inner }
@@ -470,7 +470,7 @@ impl<K: BeamElement> Stepper<K> {
         }
     }
 
-    fn system(&mut self) -> &mut BeamSystem<K> {
+    fn system(&mut self) -> &mut BeamSystem {
         self.inner.system()
     }
 
@@ -490,7 +490,7 @@ impl<K: BeamElement> Stepper<K> {
     /// The global unknowns of the lateral field and its slope, with the
     /// place of their node at time t.
     fn lateral_dofs(&mut self, t: f64) -> Vec<(usize, &'static str, f64)> {
-        global_unknowns::<K>(self.system().mesh(), t)
+        global_unknowns(self.system(), t)
             .into_iter()
             .enumerate()
             .filter(|(_, u)| u.dof.field == Field::V)
@@ -501,7 +501,7 @@ impl<K: BeamElement> Stepper<K> {
 
 /// The lateral field `s(x) = a · (3x²L − x³)/(2L³)` (unit tip value at a, a
 /// cubic, exact in the Hermite elements) and its slope on the mesh at t = 0.
-fn cubic_shape<K: BeamElement>(stepper: &mut Stepper<K>, a: f64) -> Vec<f64> {
+fn cubic_shape(stepper: &mut Stepper, a: f64) -> Vec<f64> {
     let length = stepper.system().total_length();
     let mut q = vec![0.0; stepper.system().unknowns()];
     for (g, name, x) in stepper.lateral_dofs(0.0) {
@@ -531,10 +531,10 @@ struct BalanceRun {
 /// pairs of steps, so that the quadrature's error, O(h⁴), stays below the
 /// integrator's).
 fn energy_balance_run<K: BeamElement>(spec: &ModelSpec, speed: f64, h: f64) -> BalanceRun {
-    let n = BeamSystem::<K>::new(spec).unwrap().unknowns();
-    let mut probe = Stepper::<K>::new(spec, h, &vec![0.0; n], &vec![0.0; n]);
+    let n = BeamSystem::of::<K>(spec).unwrap().unknowns();
+    let mut probe = Stepper::new::<K>(spec, h, &vec![0.0; n], &vec![0.0; n]);
     let q_dot = cubic_shape(&mut probe, speed);
-    let mut s = Stepper::<K>::new(spec, h, &vec![0.0; n], &q_dot);
+    let mut s = Stepper::new::<K>(spec, h, &vec![0.0; n], &q_dot);
     let steps = 2 * (spec.solver.t_end / (2.0 * h)).round() as usize;
     let first = s.balance();
     let parts = |b: &EnergyBalance| [b.drive_power(), b.kinetic_inflow, b.strain_inflow];
@@ -679,14 +679,11 @@ fn spatial_balance_run<K: BeamElement>(
             segment.section.rho_iz,
         ) = (0.0, 0.0, 0.0);
     }
-    let mut translational = BeamSystem::<K>::new(&without).unwrap();
+    let mut translational = BeamSystem::of::<K>(&without).unwrap();
     let n = translational.unknowns();
     let length = translational.total_length();
     let mut q_dot = vec![0.0; n];
-    for (g, u) in global_unknowns::<K>(translational.mesh(), 0.0)
-        .into_iter()
-        .enumerate()
-    {
+    for (g, u) in global_unknowns(&translational, 0.0).into_iter().enumerate() {
         let x = u.x;
         let l3 = 2.0 * length.powi(3);
         let (value, slope) = (
@@ -703,9 +700,9 @@ fn spatial_balance_run<K: BeamElement>(
             _ => 0.0,
         };
     }
-    let mut s = Stepper::<K>::new(spec, h, &vec![0.0; n], &q_dot);
+    let mut s = Stepper::new::<K>(spec, h, &vec![0.0; n], &q_dot);
     let steps = 2 * (spec.solver.t_end / (2.0 * h)).round() as usize;
-    let mut balances = |s: &mut Stepper<K>| {
+    let mut balances = |s: &mut Stepper| {
         let b = s.balance();
         let st = s.state();
         let t = translational.energy_balance(st.t, &st.q, &st.q_dot, &st.q_ddot);
@@ -799,7 +796,7 @@ fn energy_balance_of_a_deploying_spatial_arm_includes_the_rotary_inertia() {
 
 /// Lateral vibration energy of the state (axial unknowns zeroed; order 2,
 /// where bending and stretching are uncoupled), without the sliding's ½mV².
-fn lateral_energy<K: BeamElement>(s: &mut Stepper<K>) -> f64 {
+fn lateral_energy(s: &mut Stepper) -> f64 {
     let t = s.state().t;
     let keep = s.lateral_dofs(t);
     let only = |x: &[f64]| {
@@ -859,7 +856,7 @@ fn sliding_tube(from: f64, to: f64, elements: usize) -> ModelSpec {
 
 /// The first bending mode of the assembled system at t = 0 by inverse
 /// iteration, scaled to a tip deflection `tip`.
-fn first_mode<K: BeamElement>(s: &mut Stepper<K>, tip: f64) -> Vec<f64> {
+fn first_mode(s: &mut Stepper, tip: f64) -> Vec<f64> {
     let mut stiffness = s.parts().stiffness.clone();
     stiffness.factor().unwrap();
     let tip_dof = s.system().mesh().tip_unknown(Field::V, 0).unwrap();
@@ -892,10 +889,10 @@ struct Sliding {
 fn slide(from: f64, to: f64, elements: usize, h: f64) -> Sliding {
     type K = XyCubicAxialSecondOrderO2;
     let spec = sliding_tube(from, to, elements);
-    let n = BeamSystem::<K>::new(&spec).unwrap().unknowns();
-    let mut probe = Stepper::<K>::new(&spec, h, &vec![0.0; n], &vec![0.0; n]);
+    let n = BeamSystem::of::<K>(&spec).unwrap().unknowns();
+    let mut probe = Stepper::new::<K>(&spec, h, &vec![0.0; n], &vec![0.0; n]);
     let q = first_mode(&mut probe, 0.05);
-    let mut s = Stepper::<K>::new(&spec, h, &q, &vec![0.0; n]);
+    let mut s = Stepper::new::<K>(&spec, h, &q, &vec![0.0; n]);
     let tip_dof = s.system().mesh().tip_unknown(Field::V, 0).unwrap();
     let start = lateral_energy(&mut s) * from * from;
     let mut out = Sliding {

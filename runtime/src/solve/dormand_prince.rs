@@ -6,7 +6,6 @@
 use super::banded::BandedMatrix;
 use super::{Counters, State, StepError};
 use crate::system::{Assembly, BeamSystem, LinearParts};
-use flexbeam_generated::BeamElement;
 
 /// Dormand-Prince 5(4) with its workspaces, on `y = (q, q̇)`,
 /// `ẏ = (q̇, M⁻¹(f − C q̇ − K q − r_nl(q)))`.
@@ -65,7 +64,7 @@ const DP_E: [f64; 7] = [
 
 impl DormandPrince {
     /// Workspaces for `system`.
-    pub fn new<K: BeamElement>(system: &BeamSystem<K>) -> Self {
+    pub fn new(system: &BeamSystem) -> Self {
         let n = system.unknowns();
         DormandPrince {
             mass: system.new_matrix(),
@@ -78,9 +77,9 @@ impl DormandPrince {
         }
     }
 
-    fn rhs<K: BeamElement>(
+    fn rhs(
         &mut self,
-        system: &mut BeamSystem<K>,
+        system: &mut BeamSystem,
         parts: &mut LinearParts,
         t: f64,
         stage: usize,
@@ -109,9 +108,9 @@ impl DormandPrince {
 
     /// Attempts a step of `h` from `state`; returns the weighted error norm
     /// (accept when ≤ 1) and leaves the candidate in `next`.
-    pub fn step<K: BeamElement>(
+    pub fn step(
         &mut self,
-        system: &mut BeamSystem<K>,
+        system: &mut BeamSystem,
         parts: &mut LinearParts,
         state: &State,
         h: f64,

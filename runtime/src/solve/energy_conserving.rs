@@ -42,7 +42,6 @@ use super::newton::{Newton, NewtonProblem, NewtonSettings, Restart, Reuse, weigh
 use super::{Counters, State, StepError};
 use crate::model::JacobianPolicy;
 use crate::system::{Assembly, BeamSystem, LinearParts, TangentCoefficients};
-use flexbeam_generated::BeamElement;
 
 /// The three-point Gauss-Legendre rule on [0, 1]: nodes and weights, exact
 /// for polynomials of degree ≤ 5.
@@ -120,8 +119,8 @@ impl Work {
 
 /// Newton's iterate of one step: the end-of-step state, moved by
 /// corrections of q₁.
-struct StepIterate<'a, K: BeamElement> {
-    system: &'a mut BeamSystem<K>,
+struct StepIterate<'a> {
+    system: &'a mut BeamSystem,
     parts: &'a LinearParts,
     state: &'a State,
     next: &'a mut State,
@@ -132,7 +131,7 @@ struct StepIterate<'a, K: BeamElement> {
     factored_for: &'a mut Option<f64>,
 }
 
-impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
+impl NewtonProblem for StepIterate<'_> {
     fn residual(&mut self, r: &mut [f64]) {
         let work = &mut *self.work;
         work.midpoint(self.state, self.next, self.h);
@@ -148,7 +147,7 @@ impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
             m.mul_vec(x, &mut work.product);
             r.iter_mut().zip(&work.product).for_each(|(r, p)| *r += p);
         }
-        if K::NONLINEAR {
+        if self.system.nonlinear_strain() {
             for (s, w) in GAUSS_3 {
                 work.along(self.state, self.next, s);
                 work.nonlinear.fill(0.0);
@@ -183,7 +182,7 @@ impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
         matrix.add_scaled(0.5, &parts.stiffness);
         matrix.add_scaled(0.5, &parts.reference_stiffness);
         let work = &mut *self.work;
-        if K::NONLINEAR {
+        if self.system.nonlinear_strain() {
             for (s, w) in GAUSS_3 {
                 work.along(self.state, self.next, s);
                 // The tangent's part; its residual contribution is discarded.
@@ -238,7 +237,7 @@ impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
     }
 }
 
-impl<K: BeamElement> Restart for StepIterate<'_, K> {
+impl Restart for StepIterate<'_> {
     fn restart(&mut self) {
         predict(self.state, self.h, self.next);
     }
@@ -258,11 +257,7 @@ impl EnergyConserving {
     /// Workspaces for `system`; corrections of full Newton that make the
     /// residual larger are backtracked (halved, up to 6 times). `policy`
     /// says when a nonlinear model forms its iteration matrix.
-    pub fn new<K: BeamElement>(
-        system: &BeamSystem<K>,
-        newton: NewtonSettings,
-        policy: JacobianPolicy,
-    ) -> Self {
+    pub fn new(system: &BeamSystem, newton: NewtonSettings, policy: JacobianPolicy) -> Self {
         EnergyConserving {
             newton: Newton::new(system.new_matrix(), newton, 6),
             policy,
@@ -289,9 +284,9 @@ impl EnergyConserving {
     /// # Errors
     /// When Newton fails (see [`Newton::solve`]), or the mass matrix of the
     /// end-of-step acceleration cannot be factored.
-    pub fn step<K: BeamElement>(
+    pub fn step(
         &mut self,
-        system: &mut BeamSystem<K>,
+        system: &mut BeamSystem,
         parts: &mut LinearParts,
         state: &State,
         h: f64,
@@ -328,9 +323,9 @@ impl EnergyConserving {
 
     /// The acceleration of the equations of motion at the end of the step,
     /// `M q̈₁ = −r(q₁, v₁, 0)`, into `next.q_ddot` (and `next.a`).
-    fn end_acceleration<K: BeamElement>(
+    fn end_acceleration(
         &mut self,
-        system: &mut BeamSystem<K>,
+        system: &mut BeamSystem,
         parts: &mut LinearParts,
         next: &mut State,
         counters: &mut Counters,

@@ -19,7 +19,6 @@ use super::newton::{Newton, NewtonProblem, NewtonSettings, Restart, Reuse, weigh
 use super::{Counters, State, StepError};
 use crate::model::JacobianPolicy;
 use crate::system::{Assembly, BeamSystem, LinearParts, TangentCoefficients};
-use flexbeam_generated::BeamElement;
 
 /// Generalized-α coefficients for a spectral radius ρ∞ at infinite frequency.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -68,8 +67,8 @@ pub struct GeneralizedAlpha {
 
 /// Newton's iterate of one step: the end-of-step state, moved by
 /// corrections of q̈_{n+1}.
-struct StepIterate<'a, K: BeamElement> {
-    system: &'a mut BeamSystem<K>,
+struct StepIterate<'a> {
+    system: &'a mut BeamSystem,
     parts: &'a mut LinearParts,
     /// The step's start, for [`Restart::restart`].
     state: &'a State,
@@ -87,7 +86,7 @@ struct StepIterate<'a, K: BeamElement> {
     factored_for: &'a mut Option<f64>,
 }
 
-impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
+impl NewtonProblem for StepIterate<'_> {
     fn residual(&mut self, r: &mut [f64]) {
         self.system.residual(
             self.parts,
@@ -110,7 +109,7 @@ impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
         matrix.add_scaled(c_v, &parts.gyroscopic);
         matrix.add_scaled(c_q, &parts.stiffness);
         matrix.add_scaled(c_q, &parts.reference_stiffness);
-        if K::NONLINEAR {
+        if self.system.nonlinear_strain() {
             // The tangent's state part; its residual contribution is discarded.
             scratch.fill(0.0);
             self.system
@@ -166,7 +165,7 @@ impl<K: BeamElement> NewtonProblem for StepIterate<'_, K> {
     }
 }
 
-impl<K: BeamElement> Restart for StepIterate<'_, K> {
+impl Restart for StepIterate<'_> {
     fn restart(&mut self) {
         predict(self.coefficients, self.state, self.h, self.next);
     }
@@ -198,8 +197,8 @@ impl GeneralizedAlpha {
     /// Workspaces for `system`; corrections of full Newton that make the
     /// residual larger are backtracked (halved, up to 6 times). `policy`
     /// says when a nonlinear model forms its iteration matrix.
-    pub fn new<K: BeamElement>(
-        system: &BeamSystem<K>,
+    pub fn new(
+        system: &BeamSystem,
         rho_inf: f64,
         newton: NewtonSettings,
         policy: JacobianPolicy,
@@ -232,9 +231,9 @@ impl GeneralizedAlpha {
     ///
     /// # Errors
     /// When Newton fails (see [`Newton::solve`]).
-    pub fn step<K: BeamElement>(
+    pub fn step(
         &mut self,
-        system: &mut BeamSystem<K>,
+        system: &mut BeamSystem,
         parts: &mut LinearParts,
         state: &State,
         h: f64,

@@ -61,7 +61,6 @@ use super::banded::BandedMatrix;
 use super::complex_banded::ComplexBandedMatrix;
 use super::{Counters, STALL_ITERATIONS, State, StepError};
 use crate::system::{Assembly, BeamSystem, LinearParts};
-use flexbeam_generated::BeamElement;
 use nalgebra::{Complex, Matrix3, Vector3};
 
 /// The Radau IIA tableau and its transformation.
@@ -254,11 +253,7 @@ impl Radau5 {
     /// estimated remaining correction is within `newton_tolerance` (relative;
     /// absolute `newton_tolerance·scale`), κ = 1. At most `max_iterations`
     /// Newton iterations per step.
-    pub fn new<K: BeamElement>(
-        system: &BeamSystem<K>,
-        tolerances: RadauTolerances,
-        max_iterations: usize,
-    ) -> Self {
+    pub fn new(system: &BeamSystem, tolerances: RadauTolerances, max_iterations: usize) -> Self {
         let n = system.unknowns();
         let v = || vec![0.0; n];
         let RadauTolerances {
@@ -322,7 +317,7 @@ impl Radau5 {
 
     /// The frozen tangents at `state`, the system at the time of the last
     /// stage (its parts `self.stages[2]`).
-    fn jacobian<K: BeamElement>(&mut self, system: &mut BeamSystem<K>, state: &State) {
+    fn jacobian(&mut self, system: &mut BeamSystem, state: &State) {
         let parts = &self.stages[2];
         self.m_t.zero();
         self.m_t.add_scaled(1.0, &parts.mass);
@@ -332,7 +327,7 @@ impl Radau5 {
         self.k_t.zero();
         self.k_t.add_scaled(1.0, &parts.stiffness);
         self.k_t.add_scaled(1.0, &parts.reference_stiffness);
-        if K::NONLINEAR {
+        if system.nonlinear_strain() {
             self.scratch.fill(0.0);
             system.add_nonlinear(&state.q, &mut self.scratch, Some((&mut self.k_t, 1.0)));
         }
@@ -392,9 +387,9 @@ impl Radau5 {
     /// When Newton diverges, is predicted not to converge in the iterations
     /// allowed, a stage matrix is singular or the state stops being finite.
     #[allow(clippy::too_many_arguments)]
-    pub fn step<K: BeamElement>(
+    pub fn step(
         &mut self,
-        system: &mut BeamSystem<K>,
+        system: &mut BeamSystem,
         state: &State,
         h: f64,
         next: &mut State,
@@ -475,9 +470,9 @@ impl Radau5 {
     }
 
     /// Simplified Newton on the stage accelerations (module documentation).
-    fn newton<K: BeamElement>(
+    fn newton(
         &mut self,
-        system: &mut BeamSystem<K>,
+        system: &mut BeamSystem,
         state: &State,
         h: f64,
         counters: &mut Counters,

@@ -84,7 +84,6 @@
 use super::banded::BandedMatrix;
 use super::{Counters, State, StepError};
 use crate::system::{Assembly, BeamSystem, LinearParts, MotionRateScratch};
-use flexbeam_generated::BeamElement;
 use nalgebra::{Complex, DMatrix, DVector};
 
 /// Number of stages of RODAS4.
@@ -268,7 +267,7 @@ pub struct Rodas4 {
 impl Rodas4 {
     /// Workspaces for `system`; adaptive steps weigh the local error by
     /// `atol + rtol·|q|`.
-    pub fn new<K: BeamElement>(system: &BeamSystem<K>, rtol: f64, atol: f64) -> Self {
+    pub fn new(system: &BeamSystem, rtol: f64, atol: f64) -> Self {
         let n = system.unknowns();
         let v = || vec![0.0; n];
         Rodas4 {
@@ -295,7 +294,7 @@ impl Rodas4 {
             rho: v(),
             s: v(),
             scratch: v(),
-            rate_scratch: MotionRateScratch::new::<K>(),
+            rate_scratch: MotionRateScratch::new(system.element_unknowns()),
             dense: std::array::from_fn(|_| v()),
             dense_valid: false,
             rtol,
@@ -310,7 +309,7 @@ impl Rodas4 {
     }
 
     /// Assembles the parts at `t`.
-    fn assemble<K: BeamElement>(&mut self, system: &mut BeamSystem<K>, t: f64) {
+    fn assemble(&mut self, system: &mut BeamSystem, t: f64) {
         let what = if self.parts_ready {
             Assembly::TimeVarying
         } else {
@@ -321,8 +320,8 @@ impl Rodas4 {
     }
 
     /// The residual at `(q, v, a)` and the parts' time into `out`.
-    fn residual<K: BeamElement>(
-        system: &mut BeamSystem<K>,
+    fn residual(
+        system: &mut BeamSystem,
         parts: &LinearParts,
         (q, v, a): (&[f64], &[f64], &[f64]),
         out: &mut [f64],
@@ -332,14 +331,14 @@ impl Rodas4 {
     }
 
     /// The exact tangents at `state` with the parts at its time.
-    fn jacobian<K: BeamElement>(&mut self, system: &mut BeamSystem<K>, state: &State) {
+    fn jacobian(&mut self, system: &mut BeamSystem, state: &State) {
         let parts = &self.parts;
         self.m_t.copy_from(&parts.mass);
         self.c_t.copy_from(&parts.damping);
         self.c_t.add_scaled(1.0, &parts.gyroscopic);
         self.k_t.copy_from(&parts.stiffness);
         self.k_t.add_scaled(1.0, &parts.reference_stiffness);
-        if K::NONLINEAR {
+        if system.nonlinear_strain() {
             self.scratch.fill(0.0);
             system.add_nonlinear(&state.q, &mut self.scratch, Some((&mut self.k_t, 1.0)));
         }
@@ -370,12 +369,7 @@ impl Rodas4 {
 
     /// `r_t` at `state` (module documentation): exact where the system
     /// gives it, else by the one-sided difference; `self.r` holds `r(t₀)`.
-    fn time_derivative<K: BeamElement>(
-        &mut self,
-        system: &mut BeamSystem<K>,
-        state: &State,
-        h: f64,
-    ) {
+    fn time_derivative(&mut self, system: &mut BeamSystem, state: &State, h: f64) {
         if self.time_invariant {
             self.r_t.fill(0.0);
             return;
@@ -413,9 +407,9 @@ impl Rodas4 {
     ///
     /// # Errors
     /// When the stage matrix is singular or the state stops being finite.
-    pub fn step<K: BeamElement>(
+    pub fn step(
         &mut self,
-        system: &mut BeamSystem<K>,
+        system: &mut BeamSystem,
         state: &State,
         h: f64,
         next: &mut State,

@@ -6,7 +6,6 @@ use super::banded::BandedMatrix;
 use super::newton::{Newton, NewtonProblem, NewtonSettings, weighted_norm};
 use super::{Counters, State, StepError};
 use crate::system::{Assembly, BeamSystem, LinearParts, TangentCoefficients};
-use flexbeam_generated::BeamElement;
 
 /// Consistent initial accelerations: `M q̈ = f − C q̇ − K q − r_nl(q)`, and
 /// `a = q̈`. The mass matrix is factored by LDLᵀ (it is symmetric positive
@@ -14,8 +13,8 @@ use flexbeam_generated::BeamElement;
 ///
 /// # Errors
 /// If the mass matrix is not positive definite or the result not finite.
-pub fn initial_acceleration<K: BeamElement>(
-    system: &mut BeamSystem<K>,
+pub fn initial_acceleration(
+    system: &mut BeamSystem,
     parts: &mut LinearParts,
     state: &mut State,
     counters: &mut Counters,
@@ -55,8 +54,8 @@ pub fn initial_acceleration<K: BeamElement>(
 
 /// Newton's iterate of the static equilibrium: the unknowns q at rest, or
 /// in a steady state: the mesh at rest, a hub turning at its rate.
-struct StaticIterate<'a, K: BeamElement> {
-    system: &'a mut BeamSystem<K>,
+struct StaticIterate<'a> {
+    system: &'a mut BeamSystem,
     parts: &'a mut LinearParts,
     q: &'a mut [f64],
     /// The rates: zero but a hub's.
@@ -67,7 +66,7 @@ struct StaticIterate<'a, K: BeamElement> {
     hold: Option<usize>,
 }
 
-impl<K: BeamElement> NewtonProblem for StaticIterate<'_, K> {
+impl NewtonProblem for StaticIterate<'_> {
     fn residual(&mut self, r: &mut [f64]) {
         self.system
             .residual(self.parts, self.q, self.rate, self.zero, r);
@@ -136,8 +135,8 @@ impl<K: BeamElement> NewtonProblem for StaticIterate<'_, K> {
 ///
 /// # Errors
 /// When Newton fails at every load increment down to 1e-6 of the load.
-pub fn static_equilibrium<K: BeamElement>(
-    system: &mut BeamSystem<K>,
+pub fn static_equilibrium(
+    system: &mut BeamSystem,
     parts: &mut LinearParts,
     state: &mut State,
     newton: NewtonSettings,
@@ -183,8 +182,8 @@ pub struct PathFailure {
 /// # Errors
 /// When Newton fails at every increment down to 1e-6 of the load: the last
 /// equilibrium reached is in the state.
-pub fn static_path<K: BeamElement>(
-    system: &mut BeamSystem<K>,
+pub fn static_path(
+    system: &mut BeamSystem,
     parts: &mut LinearParts,
     state: &mut State,
     newton: NewtonSettings,
@@ -207,8 +206,8 @@ pub fn static_path<K: BeamElement>(
 ///
 /// # Errors
 /// As [`static_path`].
-pub fn steady_state<K: BeamElement>(
-    system: &mut BeamSystem<K>,
+pub fn steady_state(
+    system: &mut BeamSystem,
     parts: &mut LinearParts,
     state: &mut State,
     newton: NewtonSettings,
@@ -231,8 +230,8 @@ pub fn steady_state<K: BeamElement>(
 /// [`static_path`] with the hub's rate from the state and, with
 /// `hold_hub`, its angle held.
 #[allow(clippy::too_many_arguments)]
-fn load_path<K: BeamElement>(
-    system: &mut BeamSystem<K>,
+fn load_path(
+    system: &mut BeamSystem,
     parts: &mut LinearParts,
     state: &mut State,
     newton: NewtonSettings,
@@ -256,7 +255,7 @@ fn load_path<K: BeamElement>(
     let hold = hub.filter(|_| hold_hub);
     let mut solve_at = |lambda: f64,
                         q: &mut Vec<f64>,
-                        system: &mut BeamSystem<K>,
+                        system: &mut BeamSystem,
                         parts: &mut LinearParts,
                         counters: &mut Counters| {
         parts

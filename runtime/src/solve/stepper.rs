@@ -29,8 +29,7 @@ use super::rosenbrock::Rodas4;
 use super::statics::{initial_acceleration, static_equilibrium};
 use super::{Counters, State, StepError};
 use crate::model::{InitialState, IntegratorKind, ModelSpec, SolverSpec};
-use crate::reference::ReferenceError;
-use crate::system::{BeamSystem, LinearParts};
+use crate::system::{BeamSystem, LinearParts, SetupError};
 use flexbeam_generated::BeamElement;
 
 /// What one call of [`Stepper::step`] did.
@@ -153,8 +152,8 @@ enum Method {
 }
 
 /// A beam, its integrator and its state, advanced one step at a time.
-pub struct Stepper<K: BeamElement> {
-    system: BeamSystem<K>,
+pub struct Stepper {
+    system: BeamSystem,
     parts: LinearParts,
     solver: SolverSpec,
     newton: NewtonSettings,
@@ -185,16 +184,30 @@ pub struct Stepper<K: BeamElement> {
     breakpoints: Vec<f64>,
 }
 
-impl<K: BeamElement> Stepper<K> {
+impl Stepper {
     /// Sets up a model at t = 0 (the initial state is not yet computed: call
     /// [`initialize`](Self::initialize) or [`set_state`](Self::set_state)).
     /// The stop time is the model's t_end. The energy-conserving integrator
     /// steps with a fixed dt (`solver.adaptive` is taken as false).
     ///
     /// # Errors
+    /// If no variant is generated for the model or its reference motion
+    /// cannot be built.
+    pub fn new(spec: &ModelSpec) -> Result<Self, SetupError> {
+        Ok(Self::with_system(spec, BeamSystem::new(spec)?))
+    }
+
+    /// [`Stepper::new`] with the generated variant `K` whatever the model
+    /// names ([`BeamSystem::of`]).
+    ///
+    /// # Errors
     /// If the reference motion cannot be built.
-    pub fn new(spec: &ModelSpec) -> Result<Self, ReferenceError> {
-        let mut system = BeamSystem::<K>::new(spec)?;
+    pub fn of<K: BeamElement>(spec: &ModelSpec) -> Result<Self, SetupError> {
+        Ok(Self::with_system(spec, BeamSystem::of::<K>(spec)?))
+    }
+
+    /// [`Stepper::new`] on a system built from `spec` already.
+    pub fn with_system(spec: &ModelSpec, mut system: BeamSystem) -> Self {
         let parts = system.new_parts();
         system.set_time(0.0);
         let scale = system.total_length().max(1e-3);
@@ -257,7 +270,7 @@ impl<K: BeamElement> Stepper<K> {
             state.q[i] = hub.angle;
             state.q_dot[i] = hub.rate;
         }
-        Ok(Stepper {
+        Stepper {
             system,
             parts,
             solver,
@@ -275,17 +288,17 @@ impl<K: BeamElement> Stepper<K> {
             substates: Vec::new(),
             smallest_substep: f64::INFINITY,
             breakpoints,
-        })
+        }
     }
 
     /// The assembled system.
-    pub fn system(&mut self) -> &mut BeamSystem<K> {
+    pub fn system(&mut self) -> &mut BeamSystem {
         &mut self.system
     }
 
     /// The assembled system, its linear parts at their last time, and the
     /// current state, borrowed together.
-    pub fn system_and_parts(&mut self) -> (&mut BeamSystem<K>, &mut LinearParts, &State) {
+    pub fn system_and_parts(&mut self) -> (&mut BeamSystem, &mut LinearParts, &State) {
         (&mut self.system, &mut self.parts, &self.state)
     }
 

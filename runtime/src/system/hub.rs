@@ -16,7 +16,7 @@
 //! joint origin of the inertia and gravity forces of every element, the tip
 //! mass and the payload, `M_loads` the moment of the dead loads.
 
-use super::BeamSystem;
+use super::VariantSystem;
 use crate::model::HubSpec;
 use crate::solve::banded::BandedMatrix;
 use flexbeam_generated::{BeamElement, ElementInputs, Flow, Motion};
@@ -194,24 +194,19 @@ impl TangentCoefficients {
     }
 }
 
-impl<K: BeamElement> BeamSystem<K> {
-    /// Whether the system has a hub (its angle the last unknown).
+impl<K: BeamElement> VariantSystem<K> {
     pub fn has_hub(&self) -> bool {
         self.hub.is_some()
     }
 
-    /// The hub's unknown, if there is a hub.
     pub fn hub_index(&self) -> Option<usize> {
         self.hub.as_ref().map(|h| h.index)
     }
 
-    /// The hub's axis as a unit vector of the joint frame, with a hub.
     pub fn hub_axis(&self) -> Option<[f64; 3]> {
         self.hub.as_ref().map(Hub::axis)
     }
 
-    /// Sets the element inputs' joint motion to the hub state of `q, q̇, q̈`
-    /// (nothing without a hub).
     pub fn sync_hub(&mut self, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) {
         let Some(hub) = &mut self.hub else {
             return;
@@ -225,8 +220,6 @@ impl<K: BeamElement> BeamSystem<K> {
         }
     }
 
-    /// A vector in joint components at `q`, in the base's components (the
-    /// same without a hub).
     pub fn joint_to_base(&self, q: &[f64], v: [f64; 3]) -> [f64; 3] {
         match &self.hub {
             Some(h) => h.to_base(q[h.index], v),
@@ -234,7 +227,6 @@ impl<K: BeamElement> BeamSystem<K> {
         }
     }
 
-    /// The torque on the hub at the current time and hub state, N m.
     pub fn hub_torque(&self, q: &[f64], q_dot: &[f64]) -> Option<f64> {
         self.hub.as_ref().map(|h| {
             let i = h.index;
@@ -251,10 +243,6 @@ impl<K: BeamElement> BeamSystem<K> {
         }
     }
 
-    /// Adds the hub's tangents apart, `∂/∂q̈` into `mass`, `∂/∂q̇` into
-    /// `rate` and `∂/∂q` into `stiffness` (its residual goes to `scratch`,
-    /// discarded): the pieces of a linearization or of a frozen Jacobian.
-    /// Nothing without a hub.
     pub fn add_hub_tangents(
         &mut self,
         (q, q_dot, q_ddot): (&[f64], &[f64], &[f64]),
@@ -279,12 +267,6 @@ impl<K: BeamElement> BeamSystem<K> {
         }
     }
 
-    /// Adds the hub's state-dependent terms into `r` and, if given, their
-    /// tangent scaled by `c` into the matrix: the beam rows' reference-motion
-    /// and flow terms at the hub's joint motion with their hub column, and
-    /// the hub row's moment of the inertia, gravity and dead loads.
-    /// Nothing without a hub. The element inputs must be at the state's
-    /// time.
     pub fn add_hub(
         &mut self,
         q: &[f64],
@@ -471,14 +453,7 @@ impl<K: BeamElement> BeamSystem<K> {
     }
 }
 
-impl<K: BeamElement> BeamSystem<K> {
-    /// The torque the joint spends on the beam, joint components, N m: the
-    /// moment about the joint origin of the inertia and gravity forces of
-    /// the elements, the tip mass and the payload (the generated
-    /// `joint_moment` kernels) less that of the dead loads — what a
-    /// prescribed motion requires of its drive, from the equations of
-    /// motion. With a hub, its component about the hub's axis is
-    /// `τ − J_h θ̈ − c θ̇`. The element inputs must be at the state's time.
+impl<K: BeamElement> VariantSystem<K> {
     pub fn joint_torque(&mut self, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> [f64; 3] {
         self.sync_hub(q, q_dot, q_ddot);
         let mut total = [0.0; 3];
@@ -613,13 +588,6 @@ impl<K: BeamElement> BeamSystem<K> {
         Some(np)
     }
 
-    /// The beam's angular momentum about the joint origin and its kinetic
-    /// energy, both relative to the base frame, at `q, q̇` and the hub
-    /// state (with a hub, the hub's `J_h θ̇ e` and `½J_h θ̇²` included):
-    /// `L = I ω + L_r`, `T = T_r + ω·L_r + ½ωᵀIω` with the inertia tensor
-    /// `I = ∂H/∂ω̇` and the relative momentum `L_r = (∂H/∂q̈) q̇` from the
-    /// generated joint moments, `T_r` the relative kinetic energy. Exact for a
-    /// fixed length (the transport terms of a sliding beam are not in L_r).
     pub fn momentum(&mut self, q: &[f64], q_dot: &[f64]) -> ([f64; 3], f64) {
         let zero_acceleration = vec![0.0; q.len()];
         self.sync_hub(q, q_dot, &zero_acceleration);
@@ -834,7 +802,7 @@ mod tests {
     }
 
     fn value_matches_the_full_path<K: BeamElement>(spec: &ModelSpec, t: f64) {
-        let mut system = BeamSystem::<K>::new(spec).unwrap();
+        let mut system = VariantSystem::<K>::new(spec).unwrap();
         system.set_time(t);
         let n = system.unknowns();
         let (q, q_dot, q_ddot) = (state(n, 0.3, 0.05), state(n, 1.1, 0.8), state(n, 2.9, 3.0));

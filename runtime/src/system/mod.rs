@@ -14,15 +14,19 @@ use crate::mesh::{ElementGeometry, Mesh};
 use crate::model::{DampingSpec, LoadPlace, LoadSpec, ModelSpec};
 use crate::reference::{JointMotion, ReferenceError};
 use crate::solve::banded::BandedMatrix;
-use flexbeam_generated::{ALL_COUPLINGS, BeamElement, ElementInputs, Field, PointInputs, Section};
+use flexbeam_generated::{
+    ALL_COUPLINGS, BeamElement, Dof, ElementInputs, Field, PointInputs, Section,
+};
 use std::marker::PhantomData;
 
+mod beam;
 pub mod frame;
 mod hub;
 mod lanes;
 mod loads;
 mod time_rate;
 
+pub use beam::{Beam, BeamSystem, Builder, SetupError};
 pub use hub::TangentCoefficients;
 pub use time_rate::MotionRateScratch;
 
@@ -86,7 +90,7 @@ impl EnergyBalance {
     }
 }
 
-/// What [`BeamSystem::assemble`] assembles.
+/// What [`Beam::assemble`] assembles.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Assembly {
     /// Every part, the mass, linear stiffness and damping included.
@@ -175,7 +179,7 @@ fn strain_energy<K: BeamElement>(disabled: u8, e: &ElementInputs, q: &[f64]) -> 
 pub struct RootForces {
     /// Axial force, tension positive, N.
     pub axial: f64,
-    /// Bending moment `EI s''` of [`bending_field`] (the plane's lateral
+    /// Bending moment `EI s''` of [`Beam::bending_field`] (the plane's lateral
     /// field; v for the spatial fields), N m.
     pub bending: f64,
     /// The moment vector in joint components, N m: the torque about x (the
@@ -186,15 +190,11 @@ pub struct RootForces {
     pub moment: [f64; 3],
 }
 
-/// The lateral field whose bending the root moment and the state-space
-/// output measure: the one lateral field of a planar variant.
-pub fn bending_field<K: BeamElement>() -> Field {
-    K::LATERAL[0]
-}
-
-/// A beam assembled from the generated variant `K`.
-#[derive(Clone, Debug)]
-pub struct BeamSystem<K: BeamElement> {
+/// A beam assembled from the generated variant `K`: the element loops,
+/// the one part of the runtime generic over the kernels. Everything above
+/// sees it as a [`Beam`] (its inherent methods implement the trait; their
+/// documentation is the trait's).
+pub(crate) struct VariantSystem<K: BeamElement> {
     mesh: Mesh,
     motion: JointMotion,
     damping: DampingSpec,
@@ -227,7 +227,7 @@ pub struct BeamSystem<K: BeamElement> {
     /// Where the fields of the local unknowns are, for the loads.
     layout: Layout,
     /// Fraction of the state-dependent loads applied by
-    /// [`BeamSystem::add_nonlinear`] (load stepping; 1 otherwise).
+    /// [`Beam::add_nonlinear`] (load stepping; 1 otherwise).
     load_factor: f64,
     // Element scratch, allocated once.
     q_e: Vec<f64>,
@@ -242,10 +242,21 @@ pub struct BeamSystem<K: BeamElement> {
     /// The torque-driven hub, its angle the last unknown.
     hub: Option<hub::Hub>,
     hub_scratch: hub::HubScratch,
-    _variant: PhantomData<K>,
+    // `fn() -> K`: the system is `Send` whatever the kernel type.
+    _variant: PhantomData<fn() -> K>,
 }
 
-impl<K: BeamElement> BeamSystem<K> {
+impl<K: BeamElement> std::fmt::Debug for VariantSystem<K> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("VariantSystem")
+            .field("variant", &std::any::type_name::<K>())
+            .field("mesh", &self.mesh)
+            .field("time", &self.time)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<K: BeamElement> VariantSystem<K> {
     /// Builds the system of a validated model.
     ///
     /// # Errors
@@ -289,7 +300,7 @@ impl<K: BeamElement> BeamSystem<K> {
                 factor: 1.0,
             })
             .collect();
-        let mut s = BeamSystem {
+        let mut s = VariantSystem {
             mesh,
             motion,
             damping: spec.damping,
@@ -323,28 +334,38 @@ impl<K: BeamElement> BeamSystem<K> {
         Ok(s)
     }
 
-    /// The mesh.
+    pub fn element_dofs(&self) -> &'static [Dof] {
+        K::DOFS
+    }
+
+    pub fn element_unknowns(&self) -> usize {
+        K::NDOF
+    }
+
+    pub fn nonlinear_strain(&self) -> bool {
+        K::NONLINEAR
+    }
+
+    pub fn bending_field(&self) -> Field {
+        K::LATERAL[0]
+    }
+
     pub fn mesh(&self) -> &Mesh {
         &self.mesh
     }
 
-    /// The reference motion.
     pub fn motion(&self) -> &JointMotion {
         &self.motion
     }
 
-    /// Number of global unknowns: the mesh's, and the hub angle last.
     pub fn unknowns(&self) -> usize {
         self.mesh.unknowns() + usize::from(self.hub.is_some())
     }
 
-    /// Whether the matrices M, K_lin, D are constant in time.
     pub fn fixed_length(&self) -> bool {
         self.mesh.fixed_length()
     }
 
-    /// Whether every matrix of the linear parts is constant in time (fixed
-    /// length and constant spin); the load may still vary.
     pub fn matrices_constant(&self) -> bool {
         // A linear model's follower load is a load stiffness.
         let load_stiffness_constant = self
@@ -357,19 +378,15 @@ impl<K: BeamElement> BeamSystem<K> {
             && self.hub.is_none()
     }
 
-    /// Whether the equations are nonlinear in the state: a nonlinear strain
-    /// model, or a hub (its rate enters the inertia forces quadratically).
     pub fn nonlinear(&self) -> bool {
         K::NONLINEAR || self.hub.is_some()
     }
 
-    /// A banded matrix shaped for this system.
     pub fn new_matrix(&self) -> BandedMatrix {
         let b = self.mesh.bandwidth();
         BandedMatrix::with_border(self.unknowns(), b, b, usize::from(self.hub.is_some()))
     }
 
-    /// Zeroed linear parts shaped for this system.
     pub fn new_parts(&self) -> LinearParts {
         LinearParts {
             mass: self.new_matrix(),
@@ -382,7 +399,6 @@ impl<K: BeamElement> BeamSystem<K> {
         }
     }
 
-    /// Moves the element inputs to time `t`.
     pub fn set_time(&mut self, t: f64) {
         if t == self.time {
             return;
@@ -459,7 +475,6 @@ impl<K: BeamElement> BeamSystem<K> {
         self.loads.iter().all(|l| l.spec.is_constant())
     }
 
-    /// Current time of the element inputs.
     pub fn time(&self) -> f64 {
         self.time
     }
@@ -481,8 +496,6 @@ impl<K: BeamElement> BeamSystem<K> {
         self.tip_rotary.iter().any(|j| *j != 0.0)
     }
 
-    /// Whether nothing of the residual depends on time at a fixed state:
-    /// fixed length, constant reference motion and loads, no hub.
     pub fn is_time_invariant(&self) -> bool {
         self.fixed_length()
             && self.motion.is_constant()
@@ -490,8 +503,6 @@ impl<K: BeamElement> BeamSystem<K> {
             && self.hub.is_none()
     }
 
-    /// Assembles the linear parts at time `t`: everything, or only what
-    /// varies in time (see [`Assembly`]).
     pub fn assemble(&mut self, t: f64, parts: &mut LinearParts, what: Assembly) {
         let all = what == Assembly::Everything;
         // Nothing changes in time: what was assembled holds.
@@ -596,9 +607,6 @@ impl<K: BeamElement> BeamSystem<K> {
         parts.time = t;
     }
 
-    /// Scales the state-dependent part of the tip load (the moment of a
-    /// nonlinear model) by `factor`, for load stepping; the state-independent
-    /// loads are in [`LinearParts::load`], which the caller scales.
     pub fn set_load_factor(&mut self, factor: f64) {
         self.load_factor = factor;
     }
@@ -664,8 +672,6 @@ impl<K: BeamElement> BeamSystem<K> {
         }
     }
 
-    /// Adds the strain residual beyond linear `r_nl(q)` into `r` and, if
-    /// given, `factor·∂r_nl/∂q` into the matrix. Nothing for a linear model.
     pub fn add_nonlinear(
         &mut self,
         q: &[f64],
@@ -744,8 +750,6 @@ impl<K: BeamElement> BeamSystem<K> {
         }
     }
 
-    /// The residual `r = M q̈ + C q̇ + K q + r_nl(q) − f` with the parts at
-    /// their time (the element inputs must be at the same time).
     pub fn residual(
         &mut self,
         parts: &LinearParts,
@@ -770,7 +774,6 @@ impl<K: BeamElement> BeamSystem<K> {
         self.add_hub(q, q_dot, q_ddot, r, None);
     }
 
-    /// Strain energy of the whole beam at `q`.
     pub fn strain_energy(&mut self, q: &[f64]) -> f64 {
         let mut v = 0.0;
         for e in 0..self.inputs.len() {
@@ -780,9 +783,6 @@ impl<K: BeamElement> BeamSystem<K> {
         v
     }
 
-    /// The internal forces at the root (see [`RootForces`]): minus the
-    /// clamp's reactions, which are the first element's whole residual at
-    /// its clamped unknowns.
     pub fn root_forces(&mut self, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> RootForces {
         let n = K::NDOF;
         for (i, d) in self.mesh.dofs(0).iter().enumerate() {
@@ -847,16 +847,14 @@ impl<K: BeamElement> BeamSystem<K> {
         }
     }
 
-    /// Index within an element of the slope of [`bending_field`], the
+    /// Index within an element of the slope of [`Beam::bending_field`], the
     /// unknown whose residual at the root is the bending moment.
     fn bending_slope(&self) -> usize {
         self.mesh
-            .local_unknown(bending_field::<K>(), 1)
+            .local_unknown(self.bending_field(), 1)
             .expect("a lateral field has a slope unknown")
     }
 
-    /// Tip displacement in joint components (u, v, w); 0 for a component
-    /// the variant does not displace.
     pub fn tip_displacement(&self, q: &[f64]) -> [f64; 3] {
         let mut out = [0.0; 3];
         for d in K::DOFS.iter().filter(|d| d.derivative == 0) {
@@ -867,9 +865,6 @@ impl<K: BeamElement> BeamSystem<K> {
         out
     }
 
-    /// The deformed axis at the current time: each node's place
-    /// `(x + u, v, w)` in joint components, root first (0 for a component
-    /// the variant does not displace).
     pub fn deformed_axis(&self, q: &[f64]) -> Vec<[f64; 3]> {
         let per_node = K::DOFS.len();
         let mut nodes: Vec<[f64; 3]> = self.geometry.iter().map(|g| [g.x_a, 0.0, 0.0]).collect();
@@ -892,17 +887,10 @@ impl<K: BeamElement> BeamSystem<K> {
         nodes
     }
 
-    /// Twist φ of the tip section, rad (0 for fields without twist).
     pub fn tip_twist(&self, q: &[f64]) -> f64 {
         self.mesh.tip_unknown(Field::Phi, 0).map_or(0.0, |g| q[g])
     }
 
-    /// Rotation of the tip section about the joint axes, rad: for planar
-    /// fields `sign · atan2(s', 1 + u')` about the plane's normal (the slope
-    /// s' for a linear model), from the last element's generated shape
-    /// functions at ξ = 1; for spatial fields the rotation vector of the
-    /// section frame (the smallest rotation taking x to the tangent, then
-    /// the twist; `(φ, −w', v')` for a linear model).
     pub fn tip_rotation(&mut self, q: &[f64]) -> [f64; 3] {
         let e = self.geometry.len() - 1;
         // The element scratch holds the shape functions and their slopes.
@@ -940,14 +928,10 @@ impl<K: BeamElement> BeamSystem<K> {
         out
     }
 
-    /// Total exposed length at the current time.
     pub fn total_length(&self) -> f64 {
         self.geometry.last().map_or(0.0, |g| g.x_a + g.l)
     }
 
-    /// Makes the beam's root slide along the joint's x axis to `place(t)`
-    /// (see [`Mesh::slide_root`]); the element inputs are recomputed at once,
-    /// at the current time.
     pub fn slide_root(&mut self, place: Option<crate::motion::MotionProfile>) {
         self.mesh.slide_root(place);
         let t = self.time;
@@ -955,8 +939,6 @@ impl<K: BeamElement> BeamSystem<K> {
         self.set_time(if t.is_finite() { t } else { 0.0 });
     }
 
-    /// The energy and the power flowing into the beam at the state
-    /// `(q, q̇, q̈)` at time `t` (see [`EnergyBalance`]).
     pub fn energy_balance(
         &mut self,
         t: f64,
@@ -1008,18 +990,11 @@ impl<K: BeamElement> BeamSystem<K> {
         sum
     }
 
-    /// The kinetic energy of the beam at `(q, q̇)` at the current time of
-    /// the element inputs ([`BeamSystem::set_time`]): the generated
-    /// `kinetic_energy` of every element (½∫ρA|ṗ|² dx relative to the joint
-    /// frame, the sliding speeds and transport terms included) plus the tip
-    /// mass's; the `kinetic` of [`BeamSystem::energy_balance`]. For an
-    /// element that neither slides nor changes length it is `½ q̇ᵀ M q̇`,
-    /// and is computed so, from the generated element mass.
     pub fn kinetic_energy(&mut self, q: &[f64], q_dot: &[f64]) -> f64 {
         self.kinetic_energy_of(q, q_dot, true)
     }
 
-    /// [`BeamSystem::kinetic_energy`], from the element masses where
+    /// [`Beam::kinetic_energy`], from the element masses where
     /// `mass_form` and the element's flow inputs are zero, from the general
     /// kernel everywhere otherwise.
     ///
@@ -1114,10 +1089,7 @@ fn at_point(dofs: &[Option<usize>], x: &[f64]) -> PointValues {
     }
 }
 
-impl<K: BeamElement> BeamSystem<K> {
-    /// The gradient with respect to the global unknowns of the elastic
-    /// bending moment at the root, `−∂r_strain/∂q` of the first element's
-    /// clamped slope row at `q` (the linear output of a state-space model).
+impl<K: BeamElement> VariantSystem<K> {
     pub fn root_moment_gradient(&mut self, q: &[f64]) -> Vec<(usize, f64)> {
         let n = K::NDOF;
         self.gather(0, q);
@@ -1149,7 +1121,7 @@ mod tests {
     }
 
     fn check<K: BeamElement>(spec: &ModelSpec, sliding: bool) {
-        let mut system = BeamSystem::<K>::new(spec).unwrap();
+        let mut system = VariantSystem::<K>::new(spec).unwrap();
         let n = system.unknowns();
         let (q, q_dot, zero) = (state(n, 1.0), state(n, 2.0), vec![0.0; n]);
         let t = 5.0;
@@ -1179,12 +1151,12 @@ mod tests {
         }
     }
 
-    /// [`BeamSystem::add_nonlinear`] over groups of elements through the
+    /// [`Beam::add_nonlinear`] over groups of elements through the
     /// lane kernels against one element per call of the prepared kernel,
     /// the same assembly written out here: equal bit for bit, the residual
     /// and the iteration matrix, with a last element outside every group.
     fn nonlinear_by_lanes_equals_one_element_per_call<K: BeamElement>(spec: &ModelSpec) {
-        let mut system = BeamSystem::<K>::new(spec).unwrap();
+        let mut system = VariantSystem::<K>::new(spec).unwrap();
         assert!(lanes::StrainLanes::used::<K>(system.disabled));
         let n = system.unknowns();
         let q = state(n, 0.3).iter().map(|x| 100.0 * x).collect::<Vec<_>>();
@@ -1251,7 +1223,7 @@ mod tests {
     }
 
     fn mass_form_matches_the_general_kernel<K: BeamElement>(spec: &ModelSpec, t: f64) {
-        let mut system = BeamSystem::<K>::new(spec).unwrap();
+        let mut system = VariantSystem::<K>::new(spec).unwrap();
         system.set_time(t);
         assert!(system.fixed_length());
         let omega = system.inputs[0].motion.omega;

@@ -5,10 +5,10 @@
 //! hub's column uses) and the motion's exact rate
 //! ([`crate::reference::JointMotion::rate_at`]).
 
-use super::BeamSystem;
+use super::VariantSystem;
 use flexbeam_generated::{BeamElement, Motion};
 
-/// The workspace of [`BeamSystem::add_motion_rate`], allocated once.
+/// The workspace of [`Beam::add_motion_rate`], allocated once.
 #[derive(Clone, Debug)]
 pub struct MotionRateScratch {
     q_dot: Vec<f64>,
@@ -17,9 +17,10 @@ pub struct MotionRateScratch {
 }
 
 impl MotionRateScratch {
-    /// A workspace for the variant `K`.
-    pub fn new<K: BeamElement>() -> Self {
-        let n = K::NDOF.max(6);
+    /// A workspace for elements of `element_unknowns` unknowns
+    /// ([`Beam::element_unknowns`](super::Beam::element_unknowns)).
+    pub fn new(element_unknowns: usize) -> Self {
+        let n = element_unknowns.max(6);
         MotionRateScratch {
             q_dot: vec![0.0; n],
             point_q: vec![0.0; n],
@@ -38,11 +39,7 @@ fn inputs(m: &Motion) -> [f64; 12] {
     out
 }
 
-impl<K: BeamElement> BeamSystem<K> {
-    /// The exact rate of the joint motion at `t` when time enters the
-    /// residual at a fixed state through the joint motion alone (a fixed
-    /// length, constant loads, no hub) and the profiles give that rate;
-    /// `None` otherwise.
+impl<K: BeamElement> VariantSystem<K> {
     pub fn motion_rate(&self, t: f64) -> Option<Motion> {
         if !(self.fixed_length() && self.loads_constant() && self.hub.is_none()) {
             return None;
@@ -50,10 +47,6 @@ impl<K: BeamElement> BeamSystem<K> {
         self.motion.rate_at(t)
     }
 
-    /// Adds `∂r/∂m · ṁ` at `(q, q̇)` into `out`, `ṁ = rate` (from
-    /// [`BeamSystem::motion_rate`]): the time derivative of the residual at
-    /// the fixed state, for the elements, the tip mass and the payload. The
-    /// element inputs must be at the state's time.
     pub fn add_motion_rate(
         &mut self,
         q: &[f64],
