@@ -6,7 +6,7 @@
 
 use crate::model::{IntegratorKind, ModelSpec, SolverSpec};
 use crate::range_watch::{RangeWatch, RunWarning};
-use crate::solve::{Counters, State, Step, StepError, StepFailure, Stepper};
+use crate::solve::{Counters, InputError, State, Step, StepError, StepFailure, Stepper};
 use crate::system::BeamSystem;
 pub use crate::system::SetupError;
 use flexbeam_generated::BeamElement;
@@ -506,6 +506,12 @@ impl Simulation {
         self.stepper.system()
     }
 
+    /// The assembled system, read only, and the current state, borrowed
+    /// together ([`Stepper::system_and_state`]).
+    pub fn system_and_state(&self) -> (&BeamSystem, &State) {
+        self.stepper.system_and_state()
+    }
+
     /// The current state.
     pub fn state(&self) -> &State {
         self.stepper.state()
@@ -518,6 +524,33 @@ impl Simulation {
     /// If the mass matrix is singular or the state not finite.
     pub fn set_state(&mut self, q: &[f64], q_dot: &[f64]) -> Result<(), StepError> {
         self.stepper.set_state(q, q_dot)
+    }
+
+    /// Makes one attempt to advance the state towards the stop time
+    /// ([`Stepper::step`]).
+    ///
+    /// # Errors
+    /// A [`StepFailure`] when the step fails and cannot be retried.
+    pub fn step(&mut self) -> Result<Step, StepFailure> {
+        self.stepper.step()
+    }
+
+    /// Sets the torque the program applies to the hub from now on
+    /// ([`Stepper::set_hub_torque`]).
+    ///
+    /// # Errors
+    /// As [`Stepper::set_hub_torque`].
+    pub fn set_hub_torque(&mut self, torque: f64) -> Result<(), InputError> {
+        self.stepper.set_hub_torque(torque)
+    }
+
+    /// Sets the scale of a `[[load]]` table from now on
+    /// ([`Stepper::set_load_scale`]).
+    ///
+    /// # Errors
+    /// As [`Stepper::set_load_scale`].
+    pub fn set_load_scale(&mut self, table: usize, scale: Option<f64>) -> Result<(), InputError> {
+        self.stepper.set_load_scale(table, scale)
     }
 
     /// Computes the initial state the model asks for.

@@ -4,6 +4,7 @@
 //! fixed length, at every stage when the length varies.
 
 use super::banded::BandedMatrix;
+use super::integrator::{Attempt, Integrator};
 use super::{Counters, State, StepError};
 use crate::system::{Assembly, BeamSystem, LinearParts};
 
@@ -108,7 +109,7 @@ impl DormandPrince {
 
     /// Attempts a step of `h` from `state`; returns the weighted error norm
     /// (accept when ≤ 1) and leaves the candidate in `next`.
-    pub fn step(
+    fn step(
         &mut self,
         system: &mut BeamSystem,
         parts: &mut LinearParts,
@@ -158,6 +159,35 @@ impl DormandPrince {
             return Err(StepError::NonFinite);
         }
         Ok(err)
+    }
+}
+
+impl Integrator for DormandPrince {
+    fn attempt(&mut self, step: Attempt<'_>, h: f64) -> Result<f64, StepError> {
+        let Attempt {
+            system,
+            parts,
+            state,
+            next,
+            counters,
+            rtol,
+            atol,
+            ..
+        } = step;
+        self.step(system, parts, state, h, rtol, atol, next, counters)
+    }
+
+    fn error_order(&self) -> f64 {
+        5.0
+    }
+
+    /// Explicit: stable only at the steps its error control finds.
+    fn always_adaptive(&self) -> bool {
+        true
+    }
+
+    fn needs_breakpoints(&self) -> bool {
+        true
     }
 }
 

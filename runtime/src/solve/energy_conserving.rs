@@ -38,7 +38,9 @@
 //! fixed: the scheme has no error estimate.
 
 use super::banded::BandedMatrix;
+use super::integrator::{Attempt, Integrator};
 use super::newton::{Newton, NewtonProblem, NewtonSettings, Restart, Reuse, weighted_norm};
+use super::tangents::factor_mass;
 use super::{Counters, State, StepError};
 use crate::model::JacobianPolicy;
 use crate::system::{Assembly, BeamSystem, LinearParts, TangentCoefficients};
@@ -270,13 +272,6 @@ impl EnergyConserving {
         }
     }
 
-    /// Forgets the held matrices (the state was set from outside): the
-    /// next step forms new ones.
-    pub fn restart(&mut self) {
-        self.reuse = Reuse::default();
-        self.mass_factored = false;
-    }
-
     /// Advances `state` by `h` into `next` (which is overwritten): the
     /// parts are assembled at the midpoint `t + h/2` for the step and at its
     /// end for the end-of-step acceleration, where they are left.
@@ -284,7 +279,7 @@ impl EnergyConserving {
     /// # Errors
     /// When Newton fails (see [`Newton::solve`]), or the mass matrix of the
     /// end-of-step acceleration cannot be factored.
-    pub fn step(
+    fn step(
         &mut self,
         system: &mut BeamSystem,
         parts: &mut LinearParts,
@@ -335,23 +330,15 @@ impl EnergyConserving {
         system.residual(parts, &next.q, &next.q_dot, &work.zero, &mut next.q_ddot);
         let mass_constant = system.fixed_length() && !system.has_hub();
         if !(self.mass_factored && mass_constant) {
-            self.mass.copy_from(&parts.mass);
-            // A hub's mass coupling depends on the state: ∂r/∂q̈ there.
-            let mass_only = TangentCoefficients {
-                displacement: 0.0,
-                rate: 0.0,
-                acceleration: 1.0,
-            };
-            work.product.fill(0.0);
-            system.add_hub(
-                &next.q,
-                &next.q_dot,
+            self.mass_factored = false;
+            factor_mass(
+                system,
+                parts,
+                (&next.q, &next.q_dot),
                 &work.zero,
                 &mut work.product,
-                Some((&mut self.mass, mass_only)),
-            );
-            self.mass_factored = false;
-            self.mass.factor_ldlt()?;
+                &mut self.mass,
+            )?;
             counters.factorizations += 1;
             self.mass_factored = true;
         }
@@ -363,6 +350,41 @@ impl EnergyConserving {
         } else {
             Err(StepError::NonFinite)
         }
+    }
+}
+
+impl Integrator for EnergyConserving {
+    fn attempt(&mut self, step: Attempt<'_>, h: f64) -> Result<f64, StepError> {
+        let Attempt {
+            system,
+            parts,
+            state,
+            next,
+            counters,
+            ..
+        } = step;
+        self.step(system, parts, state, h, next, counters)?;
+        Ok(0.0)
+    }
+
+    fn error_order(&self) -> f64 {
+        3.0
+    }
+
+    /// None: its steps are fixed.
+    fn estimates_error(&self) -> bool {
+        false
+    }
+
+    fn needs_breakpoints(&self) -> bool {
+        false
+    }
+
+    /// Forgets the held matrices (the state was set from outside): the
+    /// next step forms new ones.
+    fn restart(&mut self) {
+        self.reuse = Reuse::default();
+        self.mass_factored = false;
     }
 }
 

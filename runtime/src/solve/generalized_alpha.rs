@@ -15,6 +15,7 @@
 //! adaptive steps is `h²(β − 1/6)(q̈_{n+1} − q̈_n)` (Zienkiewicz & Xie 1991).
 
 use super::banded::BandedMatrix;
+use super::integrator::{Attempt, Integrator};
 use super::newton::{Newton, NewtonProblem, NewtonSettings, Restart, Reuse, weighted_norm};
 use super::{Counters, State, StepError};
 use crate::model::JacobianPolicy;
@@ -213,12 +214,6 @@ impl GeneralizedAlpha {
         }
     }
 
-    /// Forgets the held iteration matrix (the state was set from outside):
-    /// the next step forms a new one.
-    pub fn restart(&mut self) {
-        self.reuse = Reuse::default();
-    }
-
     /// The last contraction rate measured by the simplified Newton (0
     /// when none since the last factorization).
     pub fn contraction(&self) -> f64 {
@@ -231,7 +226,7 @@ impl GeneralizedAlpha {
     ///
     /// # Errors
     /// When Newton fails (see [`Newton::solve`]).
-    pub fn step(
+    fn step(
         &mut self,
         system: &mut BeamSystem,
         parts: &mut LinearParts,
@@ -279,7 +274,7 @@ impl GeneralizedAlpha {
 
     /// The local error estimate of the step `state → next` (weighted norm,
     /// accept when ≤ 1).
-    pub fn error_estimate(&self, state: &State, next: &State, h: f64, rtol: f64, atol: f64) -> f64 {
+    fn error_estimate(&self, state: &State, next: &State, h: f64, rtol: f64, atol: f64) -> f64 {
         let c = h * h * (self.coefficients.beta - 1.0 / 6.0);
         let n = state.q.len();
         if n == 0 {
@@ -293,6 +288,41 @@ impl GeneralizedAlpha {
             })
             .sum();
         (s / n as f64).sqrt()
+    }
+}
+
+impl Integrator for GeneralizedAlpha {
+    fn attempt(&mut self, step: Attempt<'_>, h: f64) -> Result<f64, StepError> {
+        let Attempt {
+            system,
+            parts,
+            state,
+            next,
+            counters,
+            estimate,
+            rtol,
+            atol,
+        } = step;
+        self.step(system, parts, state, h, next, counters)?;
+        Ok(if estimate {
+            self.error_estimate(state, next, h, rtol, atol)
+        } else {
+            0.0
+        })
+    }
+
+    fn error_order(&self) -> f64 {
+        3.0
+    }
+
+    fn needs_breakpoints(&self) -> bool {
+        false
+    }
+
+    /// Forgets the held iteration matrix (the state was set from outside):
+    /// the next step forms a new one.
+    fn restart(&mut self) {
+        self.reuse = Reuse::default();
     }
 }
 

@@ -5,9 +5,14 @@
 //! - [`banded`]: banded LU and LDLᵀ, cost linear in the number of elements;
 //! - [`newton`]: Newton iterations on the exact generated tangents, shared by
 //!   the implicit steps and the static equilibrium;
+//! - [`integrator`]: the [`Integrator`] trait every time integrator
+//!   implements, and the registry that makes the one a model names;
 //! - [`generalized_alpha`], [`dormand_prince`], [`radau`],
-//!   [`energy_conserving`], [`rosenbrock`]: one step of each integrator
+//!   [`energy_conserving`], [`rosenbrock`]: one integrator each
 //!   ([`complex_banded`]: the complex stage matrix of Radau IIA);
+//! - [`tangents`]: the exact tangents at a state and the factored mass
+//!   with a hub's coupling, shared by the integrators and the initial
+//!   accelerations;
 //! - [`statics`]: consistent initial accelerations and static equilibrium
 //!   with load stepping;
 //! - [`stepper`]: step-size control, uniform fixed steps, dense output,
@@ -22,21 +27,24 @@ pub mod complex_banded;
 pub mod dormand_prince;
 pub mod energy_conserving;
 pub mod generalized_alpha;
+pub mod integrator;
 pub mod newton;
 pub mod radau;
 pub mod rosenbrock;
 pub mod statics;
 pub mod stepper;
+pub mod tangents;
 
 pub use banded::{BandedMatrix, FactorError};
 pub use dormand_prince::DormandPrince;
 pub use energy_conserving::EnergyConserving;
 pub use generalized_alpha::{AlphaCoefficients, GeneralizedAlpha};
+pub use integrator::{Attempt, Integrator, integrator_for};
 pub use newton::{Newton, NewtonProblem, NewtonSettings, weighted_norm};
 pub use radau::{Radau5, RadauTolerances};
 pub use rosenbrock::Rodas4;
 pub use statics::{initial_acceleration, static_equilibrium, steady_state};
-pub use stepper::{MAX_SUBSTEPS, Step, StepFailure, Stepper, SubstepFailure};
+pub use stepper::{InputError, MAX_SUBSTEPS, Step, StepFailure, Stepper, SubstepFailure};
 
 /// Why a step (or a static solve) failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

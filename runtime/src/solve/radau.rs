@@ -59,6 +59,8 @@
 
 use super::banded::BandedMatrix;
 use super::complex_banded::ComplexBandedMatrix;
+use super::integrator::{Attempt, Integrator};
+use super::tangents::exact_tangents;
 use super::{Counters, STALL_ITERATIONS, State, StepError};
 use crate::system::{Assembly, BeamSystem, LinearParts};
 use nalgebra::{Complex, Matrix3, Vector3};
@@ -308,31 +310,13 @@ impl Radau5 {
         }
     }
 
-    /// Forgets the last step (a new initial state): no predictor, no dense
-    /// output beyond the state, a new Jacobian.
-    pub fn restart(&mut self) {
-        self.accepted.valid = false;
-        self.jacobian_stale = true;
-    }
-
     /// The frozen tangents at `state`, the system at the time of the last
     /// stage (its parts `self.stages[2]`).
     fn jacobian(&mut self, system: &mut BeamSystem, state: &State) {
-        let parts = &self.stages[2];
-        self.m_t.zero();
-        self.m_t.add_scaled(1.0, &parts.mass);
-        self.c_t.zero();
-        self.c_t.add_scaled(1.0, &parts.damping);
-        self.c_t.add_scaled(1.0, &parts.gyroscopic);
-        self.k_t.zero();
-        self.k_t.add_scaled(1.0, &parts.stiffness);
-        self.k_t.add_scaled(1.0, &parts.reference_stiffness);
-        if system.nonlinear_strain() {
-            self.scratch.fill(0.0);
-            system.add_nonlinear(&state.q, &mut self.scratch, Some((&mut self.k_t, 1.0)));
-        }
-        system.add_hub_tangents(
-            (&state.q, &state.q_dot, &state.q_ddot),
+        exact_tangents(
+            system,
+            &self.stages[2],
+            state,
             &mut self.scratch,
             [&mut self.m_t, &mut self.c_t, &mut self.k_t],
         );
@@ -387,7 +371,7 @@ impl Radau5 {
     /// When Newton diverges, is predicted not to converge in the iterations
     /// allowed, a stage matrix is singular or the state stops being finite.
     #[allow(clippy::too_many_arguments)]
-    pub fn step(
+    fn step(
         &mut self,
         system: &mut BeamSystem,
         state: &State,
@@ -633,7 +617,7 @@ impl Radau5 {
     /// successor would be 1 to 1.2 times as large keeps its size (and its
     /// factorization). Also settles whether the next step needs a new
     /// Jacobian.
-    pub fn next_step(&mut self, h: f64, error: f64, accepted: bool) -> f64 {
+    fn next_step(&mut self, h: f64, error: f64, accepted: bool) -> f64 {
         let nit = self.max_iterations as f64;
         let fac = 0.9f64.min(0.9 * (1.0 + 2.0 * nit) / (self.iterations as f64 + 2.0 * nit));
         let quot = (1.0 / MAX_GROWTH).max(5f64.min(error.powf(0.25) / fac));
@@ -656,7 +640,7 @@ impl Radau5 {
 
     /// Keeps the last attempt as the accepted step (for the dense output
     /// and the predictor).
-    pub fn accept(&mut self, h: f64) {
+    fn accept(&mut self, h: f64) {
         // RADAU5: a slow contraction asks for a new Jacobian next step.
         self.jacobian_stale = self.theta > KEEP_JACOBIAN;
         for (kept, acc) in self.accepted.acc.iter_mut().zip(&self.acc) {
@@ -668,7 +652,7 @@ impl Radau5 {
 
     /// The collocation polynomial of the accepted step `start → start + h`
     /// at `t`, into `out` (`None` when there is no accepted step).
-    pub fn interpolate(&self, start: &State, t: f64, out: &mut State) -> Option<()> {
+    fn dense_output(&self, start: &State, t: f64, out: &mut State) -> Option<()> {
         if !self.accepted.valid {
             return None;
         }
@@ -686,6 +670,62 @@ impl Radau5 {
             out.q[l] = start.q[l] + theta * h * start.q_dot[l] + h * h * at(2);
         }
         Some(())
+    }
+}
+
+impl Integrator for Radau5 {
+    fn attempt(&mut self, step: Attempt<'_>, h: f64) -> Result<f64, StepError> {
+        let Attempt {
+            system,
+            state,
+            next,
+            counters,
+            estimate,
+            ..
+        } = step;
+        self.step(system, state, h, next, counters, estimate)
+    }
+
+    fn error_order(&self) -> f64 {
+        4.0
+    }
+
+    fn needs_breakpoints(&self) -> bool {
+        true
+    }
+
+    fn accepted(&mut self, h: f64, substepped: bool) {
+        if substepped {
+            // Its polynomial is the last substep's: no predictor from it for
+            // a whole step.
+            self.restart();
+        } else {
+            self.accept(h);
+        }
+    }
+
+    /// Forgets the last step (a new initial state): no predictor, no dense
+    /// output beyond the state, a new Jacobian.
+    fn restart(&mut self) {
+        self.accepted.valid = false;
+        self.jacobian_stale = true;
+    }
+
+    fn substeps_failed(&mut self) {
+        self.restart();
+    }
+
+    fn propose(&mut self, h: f64, error: f64, accepted: bool) -> Option<f64> {
+        Some(self.next_step(h, error, accepted))
+    }
+
+    /// Newton failures halve the step (RADAU5).
+    fn failure_cut(&self) -> f64 {
+        0.5
+    }
+
+    fn interpolate(&self, start: &State, _end: &State, t: f64, out: &mut State) -> Option<()> {
+        self.dense_output(start, t, out)
     }
 }
 

@@ -82,6 +82,8 @@
 //! combinations of the first five `u_i`, for q, q̇ and q̈ alike.
 
 use super::banded::BandedMatrix;
+use super::integrator::{Attempt, Integrator};
+use super::tangents::exact_tangents;
 use super::{Counters, State, StepError};
 use crate::system::{Assembly, BeamSystem, LinearParts, MotionRateScratch};
 use nalgebra::{Complex, DMatrix, DVector};
@@ -302,12 +304,6 @@ impl Rodas4 {
         }
     }
 
-    /// Forgets the last step (a new initial state): no dense output beyond
-    /// the state.
-    pub fn restart(&mut self) {
-        self.dense_valid = false;
-    }
-
     /// Assembles the parts at `t`.
     fn assemble(&mut self, system: &mut BeamSystem, t: f64) {
         let what = if self.parts_ready {
@@ -332,18 +328,10 @@ impl Rodas4 {
 
     /// The exact tangents at `state` with the parts at its time.
     fn jacobian(&mut self, system: &mut BeamSystem, state: &State) {
-        let parts = &self.parts;
-        self.m_t.copy_from(&parts.mass);
-        self.c_t.copy_from(&parts.damping);
-        self.c_t.add_scaled(1.0, &parts.gyroscopic);
-        self.k_t.copy_from(&parts.stiffness);
-        self.k_t.add_scaled(1.0, &parts.reference_stiffness);
-        if system.nonlinear_strain() {
-            self.scratch.fill(0.0);
-            system.add_nonlinear(&state.q, &mut self.scratch, Some((&mut self.k_t, 1.0)));
-        }
-        system.add_hub_tangents(
-            (&state.q, &state.q_dot, &state.q_ddot),
+        exact_tangents(
+            system,
+            &self.parts,
+            state,
             &mut self.scratch,
             [&mut self.m_t, &mut self.c_t, &mut self.k_t],
         );
@@ -407,7 +395,7 @@ impl Rodas4 {
     ///
     /// # Errors
     /// When the stage matrix is singular or the state stops being finite.
-    pub fn step(
+    fn step(
         &mut self,
         system: &mut BeamSystem,
         state: &State,
@@ -508,7 +496,7 @@ impl Rodas4 {
     }
 
     /// Keeps the last attempt's dense output (the accepted step).
-    pub fn accept(&mut self) {
+    fn accept(&mut self) {
         let (d2, d3) = (self.tab.d2, self.tab.d3);
         let [dq2, dq3, dv2, dv3, da2, da3] = &mut self.dense;
         for l in 0..dq2.len() {
@@ -525,7 +513,7 @@ impl Rodas4 {
 
     /// The dense output of the accepted step `start → end` at `t`, into
     /// `out` (`None` when there is none).
-    pub fn interpolate(&self, start: &State, end: &State, t: f64, out: &mut State) -> Option<()> {
+    fn dense_output(&self, start: &State, end: &State, t: f64, out: &mut State) -> Option<()> {
         if !self.dense_valid {
             return None;
         }
@@ -541,6 +529,46 @@ impl Rodas4 {
             out.a[l] = out.q_ddot[l];
         }
         Some(())
+    }
+}
+
+impl Integrator for Rodas4 {
+    fn attempt(&mut self, step: Attempt<'_>, h: f64) -> Result<f64, StepError> {
+        let Attempt {
+            system,
+            state,
+            next,
+            counters,
+            estimate,
+            ..
+        } = step;
+        self.step(system, state, h, next, counters, estimate)
+    }
+
+    fn error_order(&self) -> f64 {
+        4.0
+    }
+
+    fn needs_breakpoints(&self) -> bool {
+        true
+    }
+
+    fn accepted(&mut self, _h: f64, substepped: bool) {
+        if substepped {
+            self.restart();
+        } else {
+            self.accept();
+        }
+    }
+
+    /// Forgets the last step (a new initial state): no dense output beyond
+    /// the state.
+    fn restart(&mut self) {
+        self.dense_valid = false;
+    }
+
+    fn interpolate(&self, start: &State, end: &State, t: f64, out: &mut State) -> Option<()> {
+        self.dense_output(start, end, t, out)
     }
 }
 

@@ -4,6 +4,7 @@
 
 use super::banded::BandedMatrix;
 use super::newton::{Newton, NewtonProblem, NewtonSettings, weighted_norm};
+use super::tangents::factor_mass;
 use super::{Counters, State, StepError};
 use crate::system::{Assembly, BeamSystem, LinearParts, TangentCoefficients};
 
@@ -24,22 +25,16 @@ pub fn initial_acceleration(
     let zero = vec![0.0; n];
     let mut r = vec![0.0; n];
     system.residual(parts, &state.q, &state.q_dot, &zero, &mut r);
-    let mut m = parts.mass.clone();
-    // A hub's mass coupling depends on the state: ∂r/∂q̈ there.
+    let mut m = system.new_matrix();
     let mut scratch = vec![0.0; n];
-    let mass_only = TangentCoefficients {
-        displacement: 0.0,
-        rate: 0.0,
-        acceleration: 1.0,
-    };
-    system.add_hub(
-        &state.q,
-        &state.q_dot,
+    factor_mass(
+        system,
+        parts,
+        (&state.q, &state.q_dot),
         &zero,
         &mut scratch,
-        Some((&mut m, mass_only)),
-    );
-    m.factor_ldlt()?;
+        &mut m,
+    )?;
     counters.factorizations += 1;
     r.iter_mut().for_each(|x| *x = -*x);
     m.solve(&mut r);

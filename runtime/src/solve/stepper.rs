@@ -18,17 +18,13 @@
 //!
 //! A run that records results composes these (`simulate::Simulation::run`);
 //! tests and benchmarks step directly. New integrators plug in behind
-//! [`Stepper::step`].
+//! [`Integrator`](super::Integrator).
 
-use super::dormand_prince::DormandPrince;
-use super::energy_conserving::EnergyConserving;
-use super::generalized_alpha::GeneralizedAlpha;
+use super::integrator::{Attempt, Integrator, integrator_for};
 use super::newton::NewtonSettings;
-use super::radau::{ADAPTIVE_ITERATIONS, Radau5, RadauTolerances};
-use super::rosenbrock::Rodas4;
 use super::statics::{initial_acceleration, static_equilibrium};
 use super::{Counters, State, StepError};
-use crate::model::{InitialState, IntegratorKind, ModelSpec, SolverSpec};
+use crate::model::{InitialState, ModelSpec, SolverSpec};
 use crate::system::{BeamSystem, LinearParts, SetupError};
 use flexbeam_generated::BeamElement;
 
@@ -95,6 +91,37 @@ pub enum StepFailure {
     },
 }
 
+/// Why an input could not be changed between steps.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum InputError {
+    /// The model has no hub to apply a torque to.
+    #[error("the model has no hub ([hub]) to apply a torque to")]
+    NoHub,
+    /// The model has no such `[[load]]` table.
+    #[error(
+        "the model has no [[load]] table {table} (they are numbered from 0 in the scene's order; it has {available})"
+    )]
+    NoLoad {
+        /// The table asked for.
+        table: usize,
+        /// How many the model has.
+        available: usize,
+    },
+    /// The value is not a finite number.
+    #[error("{what} = {value}: expected a finite number")]
+    NotFinite {
+        /// What was set.
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
+    /// The accelerations consistent with the new input could not be
+    /// computed (a singular mass or a state no longer finite): the run
+    /// cannot go on from this state.
+    #[error("the accelerations after the input changed: {0}")]
+    Step(#[from] StepError),
+}
+
 /// Where the finest division of a failed fixed step failed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SubstepFailure {
@@ -141,23 +168,13 @@ impl StepFailure {
     }
 }
 
-/// The integrator a stepper drives.
-#[derive(Clone, Debug)]
-enum Method {
-    Implicit(GeneralizedAlpha),
-    Explicit(DormandPrince),
-    Radau(Box<Radau5>),
-    Energy(Box<EnergyConserving>),
-    Rosenbrock(Box<Rodas4>),
-}
-
 /// A beam, its integrator and its state, advanced one step at a time.
 pub struct Stepper {
     system: BeamSystem,
     parts: LinearParts,
     solver: SolverSpec,
     newton: NewtonSettings,
-    method: Method,
+    integrator: Box<dyn Integrator>,
     /// The current state (the end of the last accepted step).
     state: State,
     /// The start of the last accepted step.
@@ -182,13 +199,16 @@ pub struct Stepper {
     /// methods of order above two, whose order needs a residual smooth
     /// within a step: Radau IIA, RODAS4, Dormand-Prince), increasing.
     breakpoints: Vec<f64>,
+    /// How many `[[load]]` tables the model has.
+    tables: usize,
 }
 
 impl Stepper {
     /// Sets up a model at t = 0 (the initial state is not yet computed: call
     /// [`initialize`](Self::initialize) or [`set_state`](Self::set_state)).
-    /// The stop time is the model's t_end. The energy-conserving integrator
-    /// steps with a fixed dt (`solver.adaptive` is taken as false).
+    /// The stop time is the model's t_end. An integrator without an error
+    /// estimate (the energy-conserving one) steps with a fixed dt
+    /// (`solver.adaptive` is taken as false).
     ///
     /// # Errors
     /// If no variant is generated for the model or its reference motion
@@ -211,58 +231,21 @@ impl Stepper {
         let parts = system.new_parts();
         system.set_time(0.0);
         let scale = system.total_length().max(1e-3);
-        let mut solver = spec.solver;
-        if solver.integrator == IntegratorKind::EnergyConserving {
-            // No error estimate: fixed steps (a scene refuses adaptive = true).
-            solver.adaptive = false;
-        }
         let newton = NewtonSettings {
             tolerance: spec.solver.newton_tolerance,
             scale,
             max_iterations: spec.solver.max_iterations,
         };
-        let method = match spec.solver.integrator {
-            IntegratorKind::GeneralizedAlpha => Method::Implicit(GeneralizedAlpha::new(
-                &system,
-                spec.solver.rho_inf,
-                newton,
-                spec.solver.jacobian,
-            )),
-            IntegratorKind::RungeKutta45 => Method::Explicit(DormandPrince::new(&system)),
-            IntegratorKind::Radau5 => Method::Radau(Box::new(Radau5::new(
-                &system,
-                RadauTolerances {
-                    tolerance: spec.solver.tolerance,
-                    newton_tolerance: spec.solver.newton_tolerance,
-                    scale,
-                    adaptive: spec.solver.adaptive,
-                },
-                if spec.solver.adaptive {
-                    ADAPTIVE_ITERATIONS
-                } else {
-                    spec.solver.max_iterations
-                },
-            ))),
-            IntegratorKind::EnergyConserving => {
-                let midpoint = EnergyConserving::new(&system, newton, spec.solver.jacobian);
-                Method::Energy(Box::new(midpoint))
-            }
-            IntegratorKind::Rodas4 => Method::Rosenbrock(Box::new(Rodas4::new(
-                &system,
-                spec.solver.tolerance,
-                spec.solver.tolerance * scale,
-            ))),
-        };
-        // A jump in a profile's derivative inside a step costs a method of
-        // order above two its order there (one step's local error then
-        // weighs like the whole run's); a second-order method loses nothing
-        // to it that its global error does not already have, and keeps its
-        // uniform grid.
-        let breakpoints = match spec.solver.integrator {
-            IntegratorKind::Rodas4 | IntegratorKind::Radau5 | IntegratorKind::RungeKutta45 => {
-                profile_breakpoints(spec)
-            }
-            IntegratorKind::GeneralizedAlpha | IntegratorKind::EnergyConserving => Vec::new(),
+        let integrator = integrator_for(&spec.solver, &system, newton, scale);
+        let mut solver = spec.solver;
+        if !integrator.estimates_error() {
+            // Fixed steps (a scene refuses adaptive = true).
+            solver.adaptive = false;
+        }
+        let breakpoints = if integrator.needs_breakpoints() {
+            profile_breakpoints(spec)
+        } else {
+            Vec::new()
         };
         let n = system.unknowns();
         let mut state = State::rest(n, 0.0);
@@ -275,7 +258,7 @@ impl Stepper {
             parts,
             solver,
             newton,
-            method,
+            integrator,
             previous: state.clone(),
             state,
             candidate: State::rest(n, 0.0),
@@ -288,6 +271,7 @@ impl Stepper {
             substates: Vec::new(),
             smallest_substep: f64::INFINITY,
             breakpoints,
+            tables: spec.loads.len(),
         }
     }
 
@@ -300,6 +284,14 @@ impl Stepper {
     /// current state, borrowed together.
     pub fn system_and_parts(&mut self) -> (&mut BeamSystem, &mut LinearParts, &State) {
         (&mut self.system, &mut self.parts, &self.state)
+    }
+
+    /// The assembled system, read only, and the current state, borrowed
+    /// together (what a controller reads between steps: the tip through
+    /// [`Beam::tip_displacement`](crate::system::Beam::tip_displacement),
+    /// the deformed axis, the hub's unknown).
+    pub fn system_and_state(&self) -> (&BeamSystem, &State) {
+        (&self.system, &self.state)
     }
 
     /// The current state.
@@ -330,8 +322,11 @@ impl Stepper {
     /// so a time on the grid `t₀ + n·h` reads `3.4844`, not
     /// `3.4844000000000004`.
     pub fn time_at_resolution(&self, t: f64) -> f64 {
-        let adaptive = self.solver.adaptive || matches!(self.method, Method::Explicit(_));
-        let step = if adaptive { self.solver.dt_min } else { self.h };
+        let step = if self.adaptive() {
+            self.solver.dt_min
+        } else {
+            self.h
+        };
         round_to_resolution(t, step)
     }
 
@@ -371,14 +366,13 @@ impl Stepper {
         self.state.t >= self.stop_time - self.time_epsilon()
     }
 
+    /// Whether steps are adaptive: by the settings, or by the integrator.
+    fn adaptive(&self) -> bool {
+        self.solver.adaptive || self.integrator.always_adaptive()
+    }
+
     fn restart_from_state(&mut self) {
-        match &mut self.method {
-            Method::Radau(radau) => radau.restart(),
-            Method::Rosenbrock(rodas) => rodas.restart(),
-            Method::Implicit(alpha) => alpha.restart(),
-            Method::Energy(midpoint) => midpoint.restart(),
-            Method::Explicit(_) => {}
-        }
+        self.integrator.restart();
         self.previous.clone_from(&self.state);
         self.grid_start = self.state.t;
         self.grid_steps = 0;
@@ -401,6 +395,71 @@ impl Stepper {
         );
         self.restart_from_state();
         result
+    }
+
+    /// Sets the torque the program applies to the hub from the current time
+    /// on, N m, added to the scene's torque profile and feedback law (0 at
+    /// the start): a zero-order hold, changed between steps, as a digital
+    /// controller drives the hub. The accelerations jump with the torque:
+    /// those of the current state are made consistent at once and the
+    /// integrator restarts from it (as after [`Stepper::set_state`]).
+    /// Nothing is done when the torque is the one already set.
+    ///
+    /// # Errors
+    /// Without a hub, for a torque that is not finite, or if the consistent
+    /// accelerations cannot be computed.
+    pub fn set_hub_torque(&mut self, torque: f64) -> Result<(), InputError> {
+        if !torque.is_finite() {
+            return Err(InputError::NotFinite {
+                what: "hub torque",
+                value: torque,
+            });
+        }
+        match self.system.hub_input() {
+            None => return Err(InputError::NoHub),
+            Some(held) if held == torque => return Ok(()),
+            Some(_) => {}
+        }
+        self.system.set_hub_input(torque);
+        self.input_changed()
+    }
+
+    /// Sets the scale of the scene's `[[load]]` table `table` (0 the first,
+    /// in the scene's order) from the current time on, in place of its
+    /// `scale` profile (`None`: the profile again), as
+    /// [`Stepper::set_hub_torque`] does for the hub: a zero-order hold with
+    /// the accelerations made consistent at once.
+    ///
+    /// # Errors
+    /// Without such a table, for a scale that is not finite, or if the
+    /// consistent accelerations cannot be computed.
+    pub fn set_load_scale(&mut self, table: usize, scale: Option<f64>) -> Result<(), InputError> {
+        if let Some(value) = scale.filter(|s| !s.is_finite()) {
+            return Err(InputError::NotFinite {
+                what: "load scale",
+                value,
+            });
+        }
+        if !self.system.set_load_scale(table, scale) {
+            return Err(InputError::NoLoad {
+                table,
+                available: self.tables,
+            });
+        }
+        self.input_changed()
+    }
+
+    /// The accelerations made consistent with an input just changed, and
+    /// the integrator restarted from the state.
+    fn input_changed(&mut self) -> Result<(), InputError> {
+        let result = initial_acceleration(
+            &mut self.system,
+            &mut self.parts,
+            &mut self.state,
+            &mut self.counters,
+        );
+        self.restart_from_state();
+        Ok(result?)
     }
 
     /// Computes the initial state the model asks for.
@@ -442,80 +501,30 @@ impl Stepper {
         } else if t == self.state.t || self.previous.t == self.state.t {
             out.clone_from(&self.state);
             out.t = t;
-        } else if let Method::Radau(radau) = &self.method {
-            if radau.interpolate(&self.previous, t, out).is_none() {
-                State::interpolate(&self.previous, &self.state, t, out);
-            }
-        } else if let Method::Rosenbrock(rodas) = &self.method {
-            if rodas
-                .interpolate(&self.previous, &self.state, t, out)
-                .is_none()
-            {
-                State::interpolate(&self.previous, &self.state, t, out);
-            }
-        } else {
+        } else if self
+            .integrator
+            .interpolate(&self.previous, &self.state, t, out)
+            .is_none()
+        {
             State::interpolate(&self.previous, &self.state, t, out);
         }
     }
 
     /// Tries one step of `h` into the candidate. Returns the error estimate
-    /// (0 for fixed generalized-α steps and energy-conserving ones).
+    /// (0 where not estimated).
     fn attempt(&mut self, h: f64) -> Result<f64, StepError> {
-        let tol = self.solver.tolerance;
-        match &mut self.method {
-            Method::Explicit(dp) => dp.step(
-                &mut self.system,
-                &mut self.parts,
-                &self.state,
-                h,
-                tol,
-                tol * self.scale,
-                &mut self.candidate,
-                &mut self.counters,
-            ),
-            Method::Radau(radau) => radau.step(
-                &mut self.system,
-                &self.state,
-                h,
-                &mut self.candidate,
-                &mut self.counters,
-                self.solver.adaptive,
-            ),
-            Method::Rosenbrock(rodas) => rodas.step(
-                &mut self.system,
-                &self.state,
-                h,
-                &mut self.candidate,
-                &mut self.counters,
-                self.solver.adaptive,
-            ),
-            Method::Implicit(alpha) => {
-                alpha.step(
-                    &mut self.system,
-                    &mut self.parts,
-                    &self.state,
-                    h,
-                    &mut self.candidate,
-                    &mut self.counters,
-                )?;
-                Ok(if self.solver.adaptive {
-                    alpha.error_estimate(&self.state, &self.candidate, h, tol, tol * self.scale)
-                } else {
-                    0.0
-                })
-            }
-            Method::Energy(midpoint) => {
-                midpoint.step(
-                    &mut self.system,
-                    &mut self.parts,
-                    &self.state,
-                    h,
-                    &mut self.candidate,
-                    &mut self.counters,
-                )?;
-                Ok(0.0)
-            }
-        }
+        let rtol = self.solver.tolerance;
+        let step = Attempt {
+            system: &mut self.system,
+            parts: &mut self.parts,
+            state: &self.state,
+            next: &mut self.candidate,
+            counters: &mut self.counters,
+            estimate: self.solver.adaptive,
+            rtol,
+            atol: rtol * self.scale,
+        };
+        self.integrator.attempt(step, h)
     }
 
     /// Makes one attempt to advance the state towards the stop time.
@@ -525,12 +534,8 @@ impl Stepper {
     /// step whose Newton iterations fail, or an adaptive step below dt_min);
     /// the state stays at the last accepted step.
     pub fn step(&mut self) -> Result<Step, StepFailure> {
-        let adaptive = self.solver.adaptive || matches!(self.method, Method::Explicit(_));
-        let order = match self.method {
-            Method::Explicit(_) => 5.0,
-            Method::Radau(_) | Method::Rosenbrock(_) => 4.0,
-            Method::Implicit(_) | Method::Energy(_) => 3.0,
-        };
+        let adaptive = self.adaptive();
+        let order = self.integrator.error_order();
         let eps = self.time_epsilon();
         // The next breakpoint (if any, before the stop time) ends a step
         // like the stop time does.
@@ -579,22 +584,7 @@ impl Stepper {
                 std::mem::swap(&mut self.previous, &mut self.state);
                 std::mem::swap(&mut self.state, &mut self.candidate);
                 self.counters.steps += 1;
-                if let Method::Radau(radau) = &mut self.method {
-                    if substepped {
-                        // Its polynomial is the last substep's: no predictor
-                        // from it for a whole step.
-                        radau.restart();
-                    } else {
-                        radau.accept(h_try);
-                    }
-                }
-                if let Method::Rosenbrock(rodas) = &mut self.method {
-                    if substepped {
-                        rodas.restart();
-                    } else {
-                        rodas.accept();
-                    }
-                }
+                self.integrator.accepted(h_try, substepped);
                 if !substepped {
                     self.substates.clear();
                 }
@@ -612,8 +602,12 @@ impl Stepper {
                 } else if !adaptive {
                     self.state.t = self.grid_start + self.grid_steps as f64 * h;
                 }
-                if let (true, Method::Radau(radau)) = (adaptive, &mut self.method) {
-                    let proposal = radau.next_step(h_try, err, true);
+                let proposal = if adaptive {
+                    self.integrator.propose(h_try, err, true)
+                } else {
+                    None
+                };
+                if let Some(proposal) = proposal {
                     // A step cut short by the stop time does not shrink the next one.
                     self.h = if h_try < h { h.max(proposal) } else { proposal }
                         .min(self.solver.dt_max)
@@ -639,9 +633,9 @@ impl Stepper {
             }
             Ok(err) => {
                 self.counters.rejected_steps += 1;
-                self.h = match &mut self.method {
-                    Method::Radau(radau) => radau.next_step(h_try, err, false).min(0.9 * h_try),
-                    _ => h_try * (0.9 * err.powf(-1.0 / order)).clamp(0.1, 0.9),
+                self.h = match self.integrator.propose(h_try, err, false) {
+                    Some(proposal) => proposal.min(0.9 * h_try),
+                    None => h_try * (0.9 * err.powf(-1.0 / order)).clamp(0.1, 0.9),
                 };
                 if self.h < self.solver.dt_min {
                     return Err(StepFailure::BelowMinimumStep {
@@ -657,12 +651,7 @@ impl Stepper {
                 })
             }
             Err(cause) => {
-                // Radau's Newton failures halve the step (RADAU5).
-                let cut = if matches!(self.method, Method::Radau(_)) {
-                    0.5
-                } else {
-                    0.25
-                };
+                let cut = self.integrator.failure_cut();
                 if adaptive && h_try * cut >= self.solver.dt_min {
                     self.counters.rejected_steps += 1;
                     self.h = h_try * cut;
@@ -703,12 +692,7 @@ impl Stepper {
                         self.candidate.t = start.t + f64::from(i + 1) * hs;
                         std::mem::swap(&mut self.state, &mut self.candidate);
                         self.substates.push(self.state.clone());
-                        if let Method::Radau(radau) = &mut self.method {
-                            radau.accept(hs);
-                        }
-                        if let Method::Rosenbrock(rodas) = &mut self.method {
-                            rodas.accept();
-                        }
+                        self.integrator.accepted(hs, false);
                     }
                     Err(cause) => {
                         failed = Some(SubstepFailure {
@@ -731,9 +715,7 @@ impl Stepper {
                 }
                 Some(f) => {
                     self.state.clone_from(&start);
-                    if let Method::Radau(radau) = &mut self.method {
-                        radau.restart();
-                    }
+                    self.integrator.substeps_failed();
                     finest = (n, Some(f));
                 }
             }

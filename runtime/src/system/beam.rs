@@ -107,14 +107,29 @@ beam_interface! {
     /// A vector in joint components at `q`, in the base's components (the
     /// same without a hub).
     fn joint_to_base(&self, q: &[f64], v: [f64; 3]) -> [f64; 3];
-    /// The torque on the hub at the current time and hub state, N m.
+    /// The torque on the hub at the current time and hub state, N m: the
+    /// scene's profile and feedback law and the input set from outside.
     fn hub_torque(&self, q: &[f64], q_dot: &[f64]) -> Option<f64>;
     /// The exact rate of the joint motion at `t` when time enters the
     /// residual at a fixed state through the joint motion alone (a fixed
     /// length, constant loads, no hub) and the profiles give that rate;
     /// `None` otherwise.
     fn motion_rate(&self, t: f64) -> Option<Motion>;
+    /// The torque set on the hub from outside ([`Beam::set_hub_input`]),
+    /// N m; `None` without a hub.
+    fn hub_input(&self) -> Option<f64>;
     mut:
+    /// Sets the torque applied to the hub from outside, N m, added to the
+    /// scene's torque profile and feedback law from the current time on
+    /// (0 at the start); false without a hub. The state's accelerations
+    /// are then no longer consistent: [`crate::solve::Stepper::set_hub_torque`]
+    /// makes them so.
+    fn set_hub_input(&mut self, torque: f64) -> bool;
+    /// Sets the scale of the scene's `[[load]]` table `table` (0 the
+    /// first) from outside, in place of its `scale` profile, from the
+    /// current time on (`None`: the profile again); false without such a
+    /// table. See [`crate::solve::Stepper::set_load_scale`].
+    fn set_load_scale(&mut self, table: usize, scale: Option<f64>) -> bool;
     /// Moves the element inputs to time `t`.
     fn set_time(&mut self, t: f64);
     /// Assembles the linear parts at time `t`: everything, or only what

@@ -66,6 +66,9 @@ pub(super) struct Hub {
     pub(super) joint: Motion,
     /// `∂m/∂θ`, `∂m/∂θ̇`, `∂m/∂θ̈` of the motion inputs m.
     pub(super) rates: [[f64; 12]; 3],
+    /// A torque set from outside between steps, N m, added to the spec's
+    /// profile and feedback (0 unless set).
+    pub(super) input: f64,
 }
 
 impl Hub {
@@ -77,6 +80,7 @@ impl Hub {
             state: [f64::NAN; 3],
             joint: Motion::default(),
             rates: [[0.0; 12]; 3],
+            input: 0.0,
         };
         let start = [hub.spec.angle, hub.spec.rate, 0.0];
         hub.update(start);
@@ -230,8 +234,22 @@ impl<K: BeamElement> VariantSystem<K> {
     pub fn hub_torque(&self, q: &[f64], q_dot: &[f64]) -> Option<f64> {
         self.hub.as_ref().map(|h| {
             let i = h.index;
-            h.spec.torque(self.time, q[i], q_dot[i])
+            h.spec.torque(self.time, q[i], q_dot[i]) + h.input
         })
+    }
+
+    pub fn set_hub_input(&mut self, torque: f64) -> bool {
+        match &mut self.hub {
+            Some(hub) => {
+                hub.input = torque;
+                true
+            }
+            None => false,
+        }
+    }
+
+    pub fn hub_input(&self) -> Option<f64> {
+        self.hub.as_ref().map(|h| h.input)
     }
 
     /// Gathers an element's q, q̇, q̈ into the element scratch.

@@ -30,6 +30,10 @@ pub(super) struct PlacedLoad {
     pub(super) n_x: Vec<f64>,
     /// The scale at the current time.
     pub(super) factor: f64,
+    /// Its place among the scene's `[[load]]` tables (`None`: the tip load).
+    pub(super) table: Option<usize>,
+    /// A scale set from outside between steps, in place of the profile's.
+    pub(super) input: Option<f64>,
 }
 
 /// Where the fields of a variant's local unknowns are: for a planar
@@ -76,6 +80,12 @@ impl Layout {
 }
 
 impl PlacedLoad {
+    /// Whether its scale is the same at all times: a constant profile and
+    /// no scale set from outside (which may change between any two steps).
+    pub(super) fn is_constant(&self) -> bool {
+        self.input.is_none() && self.spec.is_constant()
+    }
+
     /// `a = 1 + u'`, `b = s'` at the place, from the element's unknowns.
     fn tangent(&self, layout: &Layout, q_e: &[f64]) -> (f64, f64) {
         let (mut a, mut b) = (1.0, 0.0);
@@ -319,6 +329,8 @@ mod tests {
             n: (0..n).map(pseudo).collect(),
             n_x: (0..n).map(|k| pseudo(k + 50)).collect(),
             factor: 1.0,
+            table: None,
+            input: None,
         };
         let q: Vec<f64> = (0..n).map(|k| 0.2 * pseudo(k + 100)).collect();
         for (moment, force, follower) in [

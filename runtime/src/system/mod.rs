@@ -288,16 +288,24 @@ impl<K: BeamElement> VariantSystem<K> {
             K::FIELDS
         );
         let tip = LoadSpec::tip(&spec.tip_load);
-        let loads = std::iter::once(tip)
-            .filter(|l| l.force.iter().chain(&l.moment).any(|c| *c != 0.0))
-            .chain(spec.loads.iter().cloned())
-            .map(|spec| PlacedLoad {
+        let loads = std::iter::once((None, tip))
+            .filter(|(_, l)| l.force.iter().chain(&l.moment).any(|c| *c != 0.0))
+            .chain(
+                spec.loads
+                    .iter()
+                    .cloned()
+                    .enumerate()
+                    .map(|(i, l)| (Some(i), l)),
+            )
+            .map(|(table, spec)| PlacedLoad {
                 spec,
                 element: 0,
                 xi: 1.0,
                 n: vec![0.0; n],
                 n_x: vec![0.0; n],
                 factor: 1.0,
+                table,
+                input: None,
             })
             .collect();
         let mut s = VariantSystem {
@@ -371,7 +379,7 @@ impl<K: BeamElement> VariantSystem<K> {
         let load_stiffness_constant = self
             .loads
             .iter()
-            .all(|l| !l.spec.follower || l.spec.is_constant());
+            .all(|l| !l.spec.follower || l.is_constant());
         self.fixed_length()
             && self.motion.spin_is_constant()
             && load_stiffness_constant
@@ -466,13 +474,25 @@ impl<K: BeamElement> VariantSystem<K> {
             load.element = e;
             load.xi = xi;
             K::shape_functions(xi, self.geometry[e].l, &mut load.n, &mut load.n_x);
-            load.factor = load.spec.factor(t);
+            load.factor = load.input.unwrap_or_else(|| load.spec.factor(t));
         }
     }
 
     /// Whether every load is the same at all times.
     fn loads_constant(&self) -> bool {
-        self.loads.iter().all(|l| l.spec.is_constant())
+        self.loads.iter().all(PlacedLoad::is_constant)
+    }
+
+    pub fn set_load_scale(&mut self, table: usize, scale: Option<f64>) -> bool {
+        let Some(load) = self.loads.iter_mut().find(|l| l.table == Some(table)) else {
+            return false;
+        };
+        load.input = scale;
+        let t = self.time;
+        if t.is_finite() {
+            self.place_loads(t);
+        }
+        true
     }
 
     pub fn time(&self) -> f64 {
@@ -580,6 +600,7 @@ impl<K: BeamElement> VariantSystem<K> {
         if let Some(hub) = &self.hub {
             let i = hub.index;
             let (torque, kp, kd) = hub.spec.torque_parts(t);
+            let torque = torque + hub.input;
             if refresh_constant {
                 parts.mass.add(i, i, hub.spec.inertia);
                 parts.damping.add(i, i, hub.spec.damping + kd);
