@@ -14,7 +14,7 @@
 //! - [`examples`]: the docs' scene examples completed into whole scenes;
 //! - [`support`]: the models, scenes, run helpers and measures the test
 //!   files share;
-//! - [`stress`]: the stress scenes of `cargo xtask stress` and the check
+//! - [`stress`]: the stress scenes of `cargo studies stress` and the check
 //!   that nothing of their output is lost.
 //!
 //! It is no part of the product: the runtime's library and program never

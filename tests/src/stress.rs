@@ -1,6 +1,6 @@
 //! The stress scenes: runs at the edges of what flexbeam models, each of
 //! which must either complete or stop with a located reason, with nothing
-//! lost. `cargo xtask stress` (xtask/src/stress.rs, docs/stress.md) runs
+//! lost. `cargo studies stress` (studies/src/stress.rs, docs/stress.md) runs
 //! them in full and prints their table; `tests/tests/stress.rs` runs
 //! [`Length::Reduced`] versions of them in seconds.
 
@@ -78,7 +78,7 @@ every = 0.01
 pub enum Length {
     /// As docs/stress.md reports them.
     Full,
-    /// `cargo xtask stress --quick`: the two long scenes shortened
+    /// `cargo studies stress --quick`: the two long scenes shortened
     /// (1024 elements to 0.2 s, 10⁵ steps instead of 10⁶).
     Quick,
     /// Seconds in all, for the default test suite: every scene cut to a

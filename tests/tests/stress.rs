@@ -1,4 +1,4 @@
-//! The stress scenes of `cargo xtask stress` (docs/stress.md) in their
+//! The stress scenes of `cargo studies stress` (docs/stress.md) in their
 //! reduced versions ([`Length::Reduced`], seconds in all): each either
 //! completes or stops with a located reason (the time, the step and what
 //! to try), and its files are whole: every CSV row with as many numbers as
@@ -21,7 +21,7 @@ fn the_reduced_stress_scenes_complete_or_stop_with_a_located_reason() {
         let report = ran
             .report
             .unwrap_or_else(|e| panic!("{}: refused: {e}", case.name));
-        // What `cargo xtask stress` would show, for --nocapture.
+        // What `cargo studies stress` would show, for --nocapture.
         eprintln!(
             "{}: {:?} after {} steps, {:.2} s",
             case.name, report.result.outcome, report.result.counters.steps, ran.wall_time

@@ -1,30 +1,18 @@
-//! Developer chores of flexbeam, one module per job:
+//! Developer chores of flexbeam:
 //!
 //! - `cargo xtask regenerate` writes the generated crate from the generator;
 //!   `cargo xtask regenerate --check` writes nothing and fails, naming the
 //!   stale files, if the committed output differs from what the generator
-//!   produces now ([`regenerate`]);
-//! - `cargo xtask work-precision [--quick] [--out DIR]` runs the
-//!   work-precision study (the Kane spin-up, a telescopic deployment, a
-//!   free vibration of the third mode) and writes CSVs, a JSON report and
-//!   plots to DIR (default `target/work-precision`) ([`work_precision`]);
-//! - `cargo xtask scaling [--quick] [--calibrate]` measures the cost per element from 4 to
-//!   1024 elements, against simulated time and against segments
-//!   ([`scaling`]);
-//! - `cargo xtask stress [--quick] [--out DIR]` runs the stress scenes and
-//!   writes their table to DIR (default `target/stress`) ([`stress`]).
+//!   produces now ([`regenerate`]).
 //!
-//! The studies take SIGINT and SIGTERM as `flexbeam run` does
-//! ([`signals`]): the run in progress stops at a step boundary with its
-//! files written, the rest is skipped, and the exit status is 130 or 143.
+//! xtask depends on the generator only, so it builds (and can repair
+//! generated/) when the crates it writes, or the runtime linking them, do
+//! not. The studies and benchmark reports are `cargo studies` (the
+//! `flexbeam-studies` crate).
 //!
 //! This file only reads the command line and reports failures.
 
 mod regenerate;
-mod scaling;
-mod signals;
-mod stress;
-mod work_precision;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -46,41 +34,6 @@ enum Command {
         #[arg(long)]
         check: bool,
     },
-    /// The work-precision study of the Kane spin-up.
-    WorkPrecision {
-        /// The smaller study (a coarser reference, fewer steps, a shorter budget).
-        #[arg(long)]
-        quick: bool,
-        /// Output folder (default: target/work-precision).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Only these problems: spin-up, telescopic, free-vibration
-        /// (repeatable; default all).
-        #[arg(long)]
-        problem: Vec<String>,
-    },
-    /// The scaling study: cost per element from 4 to 1024 elements, against
-    /// simulated time and against segments.
-    Scaling {
-        /// Fewer meshes, one run each instead of the fastest of three.
-        #[arg(long)]
-        quick: bool,
-        /// Write the measured cost per step and element of each integrator
-        /// to runtime/src/report/costs.toml, which `flexbeam check
-        /// --accuracy` reads.
-        #[arg(long)]
-        calibrate: bool,
-    },
-    /// The stress scenes: each completes or stops with a located reason,
-    /// with nothing lost.
-    Stress {
-        /// The shorter versions of the long scenes.
-        #[arg(long)]
-        quick: bool,
-        /// Output folder (default: target/stress).
-        #[arg(long)]
-        out: Option<PathBuf>,
-    },
 }
 
 fn workspace_root() -> PathBuf {
@@ -101,29 +54,7 @@ fn main() -> ExitCode {
                 regenerate::Mode::Write
             },
         ),
-        Command::WorkPrecision {
-            quick,
-            out,
-            problem,
-        } => {
-            let out = out.unwrap_or_else(|| root.join("target").join("work-precision"));
-            signals::install().and_then(|()| work_precision::study(&root, quick, &out, &problem))
-        }
-        Command::Stress { quick, out } => {
-            let out = out.unwrap_or_else(|| root.join("target").join("stress"));
-            stress::report(&root, quick, &out)
-        }
-        Command::Scaling { quick, calibrate } => {
-            signals::install().and_then(|()| scaling::scaling(&root, quick, calibrate))
-        }
     };
-    if let Some(code) = signals::status() {
-        if let Err(e) = &result {
-            eprintln!("{e}");
-        }
-        eprintln!("interrupted: the files of what ran are written");
-        return ExitCode::from(code);
-    }
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

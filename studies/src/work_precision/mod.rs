@@ -14,7 +14,7 @@
 //!
 //! Every run goes through [`flexbeam::simulate::simulate`], which is not
 //! generic: it is compiled in the (optimized) runtime crate, so the study
-//! runs at full speed although xtask itself is built unoptimized.
+//! runs at full speed although the studies crate is built unoptimized.
 //!
 //! [`mod@cases`] lists the runs, [`mod@run`] runs them and the reference,
 //! [`mod@report`] writes and prints the results, [`mod@plot`] draws them.

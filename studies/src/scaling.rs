@@ -117,9 +117,9 @@ fn costs_toml(quick: bool, generalized_alpha: f64, radau5: f64) -> String {
          # --accuracy`: the median over 16 to 256 elements of the Kane spin-up\n\
          # (small-strain, order 6, cubic-axial; generalized-α at dt = 2e-3 s, Radau IIA\n\
          # at h = 0.05 s), one step's cost being the difference of two runs over their\n\
-         # difference in steps. Written by `cargo xtask scaling --calibrate`; edit it\n\
+         # difference in steps. Written by `cargo studies scaling --calibrate`; edit it\n\
          # only through that command.\n\
-         measured = \"cargo xtask scaling{} --calibrate\"\n\
+         measured = \"cargo studies scaling{} --calibrate\"\n\
          generalized_alpha = {generalized_alpha:.2e}\n\
          radau5 = {radau5:.2e}\n",
         if quick { " --quick" } else { "" }
@@ -271,7 +271,7 @@ mod tests {
         let text = costs_toml(true, 1.234e-6, 2.5e-5);
         let c = flexbeam::report::accuracy::Costs::parse(&text).unwrap();
         assert_eq!((c.generalized_alpha, c.radau5), (1.23e-6, 2.5e-5));
-        assert_eq!(c.measured, "cargo xtask scaling --quick --calibrate");
+        assert_eq!(c.measured, "cargo studies scaling --quick --calibrate");
         assert_eq!(median(&mut [3.0, 1.0, 2.0]), 2.0);
         assert_eq!(median(&mut [4.0, 1.0, 2.0, 3.0]), 2.5);
     }

@@ -7,13 +7,13 @@ use std::process::{Child, ChildStderr, ChildStdout, Command, Stdio};
 use std::sync::mpsc;
 use std::time::Duration;
 
-fn xtask(args: &[&str]) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_xtask"))
+fn studies(args: &[&str]) -> Child {
+    Command::new(env!("CARGO_BIN_EXE_flexbeam-studies"))
         .args(args)
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .expect("xtask starts")
+        .expect("the studies start")
 }
 
 /// The lines of a stream, as they come.
@@ -54,11 +54,11 @@ fn streams(child: &mut Child) -> (ChildStdout, ChildStderr) {
     (child.stdout.take().unwrap(), child.stderr.take().unwrap())
 }
 
-/// `cargo xtask scaling`: after its first row, SIGINT stops the study; the
+/// `cargo studies scaling`: after its first row, SIGINT stops the study; the
 /// rows printed stay and it says it was interrupted.
 #[test]
 fn an_interrupted_scaling_study_keeps_its_rows_and_exits_130() {
-    let mut child = xtask(&["scaling", "--quick"]);
+    let mut child = studies(&["scaling", "--quick"]);
     let (out, err) = streams(&mut child);
     let (out, err) = (lines(out), lines(err));
     let first = wait_for(&out, |l| l.trim_start().starts_with("4 "));
@@ -74,15 +74,15 @@ fn an_interrupted_scaling_study_keeps_its_rows_and_exits_130() {
     );
 }
 
-/// `cargo xtask work-precision --problem free-vibration`: after the first
+/// `cargo studies work-precision --problem free-vibration`: after the first
 /// case, SIGINT stops the case running at a step boundary and skips the
 /// rest; the CSV of the cases is written and says so.
 #[test]
 fn an_interrupted_free_vibration_study_writes_what_ran() {
-    let dir = std::env::temp_dir().join(format!("xtask-signals-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("studies-signals-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let out_arg = dir.display().to_string();
-    let mut child = xtask(&[
+    let mut child = studies(&[
         "work-precision",
         "--quick",
         "--problem",
