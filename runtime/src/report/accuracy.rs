@@ -19,7 +19,7 @@
 //! t_end): the mode that carries the response of a manoeuvre, and the
 //! one whose period the step must resolve.
 //!
-//! **The constants** come from `cargo xtask work-precision`
+//! **The constants** come from `cargo studies work-precision`
 //! (docs/benchmarks.md, "Work-precision: further problems and the advice"):
 //! C_m and q from the cubic-axial element's mesh convergence on the Kane
 //! spin-up (relative errors at 4, 8, 16 elements, β₁L = 1.875), C_I from
@@ -27,7 +27,7 @@
 //! time error dominates (so the model errs on the safe side), p the
 //! integrator's order there (2 for generalized-α, the stiff order 4 for
 //! Radau IIA). The cost per step and element is the scaling study's, which
-//! `cargo xtask scaling --calibrate` writes to `costs.toml` beside this
+//! `cargo studies scaling --calibrate` writes to `costs.toml` beside this
 //! file ([`COSTS`], read when the advice is made). The advice is a starting
 //! point: the model knows one frequency, not the loads or the strain
 //! measures.
@@ -40,7 +40,7 @@ use serde_json::json;
 use std::sync::OnceLock;
 
 /// The measured cost per step and element of each integrator, s, as
-/// `cargo xtask scaling --calibrate` wrote it (TOML: `generalized_alpha`,
+/// `cargo studies scaling --calibrate` wrote it (TOML: `generalized_alpha`,
 /// `radau5`, and `measured`, how).
 pub const COSTS: &str = include_str!("costs.toml");
 
@@ -357,7 +357,7 @@ pub fn advise(model: &ModelSpec, accuracy: f64) -> Result<Advice, AccuracyError>
         elements.push(n);
     }
     reasoning.push(format!(
-        "mesh error model: C_m = {MESH_CONSTANT}, q = {MESH_ORDER} (cubic-axial on the Kane spin-up, cargo xtask work-precision), half the error, {budget:.1e}, for the mesh"
+        "mesh error model: C_m = {MESH_CONSTANT}, q = {MESH_ORDER} (cubic-axial on the Kane spin-up, cargo studies work-precision), half the error, {budget:.1e}, for the mesh"
     ));
     if model.element == ElementKind::Plain {
         reasoning.push(PLAIN_NOTE.to_owned());
