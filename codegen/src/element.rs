@@ -1,6 +1,6 @@
 //! Element integrals: the strain energy and the virtual work of inertia and
 //! gravity of one element, integrated exactly over ξ, turned into the
-//! residual parts of the element contract (generated/src/interface.rs).
+//! residual parts of the element contract (kernel/src/interface.rs).
 //!
 //! Everything here is mechanics on exact polynomials; nothing prints code.
 

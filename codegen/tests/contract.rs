@@ -1,10 +1,12 @@
-//! The generated contract says what the generator knows: the generated
-//! enums carry the generator's names, and every variant's unknowns, lateral
-//! fields and point-mass unknowns are the generator's.
+//! The contract says what the generator knows: the enums of the
+//! hand-written flexbeam-kernel (re-exported by flexbeam-generated) carry
+//! the generator's names, fields, orders and axes, and every variant's
+//! unknowns, lateral fields and point-mass unknowns are the generator's.
 
 use flexbeam_codegen::catalogue::{variant_name, variants};
 use flexbeam_codegen::element::{self as generator, point_mass_fields};
 use flexbeam_codegen::kinematics::{self as measures, ModelOrder};
+use flexbeam_codegen::symbols::{EIY, EIZ};
 use flexbeam_generated as generated;
 use flexbeam_generated::{BeamElement, with_variant, with_variant_at};
 
@@ -28,6 +30,8 @@ fn generated_enums_have_the_generators_names() {
         assert_eq!(o.lateral(), lateral.as_slice());
         let all: Vec<generated::Field> = g.fields().into_iter().map(field).collect();
         assert_eq!(o.fields(), all.as_slice());
+        assert_eq!(o.is_spatial(), g.is_spatial(), "{g:?}");
+        assert_eq!(o.coupling_groups(), generator::coupling_groups(*g), "{g:?}");
     }
     assert_eq!(
         generated::ElementKind::ALL.len(),
@@ -41,9 +45,19 @@ fn generated_enums_have_the_generators_names() {
         assert_eq!(o.to_string(), g.name());
         assert_eq!(g.name().parse::<generated::ElementKind>(), Ok(*o));
     }
+    assert_eq!(generated::Field::ALL.len(), generator::Field::ALL.len());
     for g in generator::Field::ALL {
         let o = field(g);
         assert_eq!((o.name(), o.component()), (g.name(), g.component()));
+        // The axis of the stiffness the generator's strain energy gives the
+        // field (EI_z = E∫y² dA bends about z).
+        let axis = match g.bending_stiffness() {
+            Some(EIY) => Some(generated::Axis::Y),
+            Some(EIZ) => Some(generated::Axis::Z),
+            Some(other) => panic!("{other} is no bending stiffness"),
+            None => None,
+        };
+        assert_eq!(o.bending_axis(), axis, "{g:?}");
     }
     assert_eq!(
         generated::Kinematics::ALL.len(),
@@ -59,7 +73,26 @@ fn generated_enums_have_the_generators_names() {
         let orders: Vec<u8> = g.model_orders().iter().map(|m| m.number()).collect();
         assert_eq!(o.orders(), orders.as_slice());
         assert_eq!(o.whole_energy_order(), g.whole_energy().number());
+        assert_eq!(
+            i32::from(o.default_rotation_order()),
+            g.kinematic_order(),
+            "{g:?}"
+        );
     }
+    assert_eq!(
+        [
+            generated::AXIAL_BENDING,
+            generated::BENDING_BENDING,
+            generated::BENDING_TORSION,
+            generated::ALL_COUPLINGS
+        ],
+        [
+            generator::AXIAL_BENDING,
+            generator::BENDING_BENDING,
+            generator::BENDING_TORSION,
+            generator::ALL_COUPLINGS
+        ]
+    );
     // The default family is the generator's first (FORMULATION.md section 2a).
     assert_eq!(
         generated::Kinematics::default(),

@@ -3,10 +3,10 @@
 //!
 //! Never edit these files: change the generator and regenerate. The readable
 //! equations of every kernel are under `generated/equations/`.
-#[rustfmt::skip]
-pub mod interface;
-#[rustfmt::skip]
-pub mod lanes;
+//!
+//! The element contract the kernels implement (flexbeam-kernel, written by
+//! hand) is re-exported whole: `flexbeam_generated::BeamElement` is
+//! `flexbeam_kernel::BeamElement`.
 #[rustfmt::skip]
 pub mod catalogue;
 #[rustfmt::skip]
@@ -72,8 +72,7 @@ pub mod xyz_plain;
 #[rustfmt::skip]
 pub mod xyz_cubic_axial;
 pub use catalogue::{CATALOGUE, Variant};
-pub use interface::*;
-pub use lanes::Lanes;
+pub use flexbeam_kernel::*;
 pub use xy_cubic_axial::XyCubicAxialSecondOrderO2;
 pub use xy_cubic_axial::XyCubicAxialSecondOrderO3;
 pub use xy_cubic_axial::XyCubicAxialSecondOrderO4;

@@ -10,7 +10,7 @@
     clippy::excessive_precision,
     unused_variables
 )]
-use crate::interface::PointInputs;
+use flexbeam_kernel::PointInputs;
 /// Adds the mass matrix of a point mass on the unknowns [u, v].
 pub fn xy_mass(p: &PointInputs, m: &mut [f64]) {
     assert_eq!(m.len(), 4, "m must hold 4 entries");

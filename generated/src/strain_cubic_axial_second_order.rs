@@ -6,7 +6,7 @@
     clippy::excessive_precision,
     unused_variables
 )]
-use crate::interface::ElementInputs;
+use flexbeam_kernel::ElementInputs;
 /// Strain energy V(a) of the element in its strain coordinates a, second-order measures, model order 3.
 pub fn energy_o3(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {
     assert_eq!(a.len(), 6, "a must hold 6 entries");
@@ -595,10 +595,10 @@ pub fn nonlinear_residual_prepared_o3(c: &[f64], q: &[f64], r: &mut [f64]) {
 }
 /// `nonlinear_prepared_o3` over L elements at once, the strain residual beyond linear and its tangent, second-order measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o3` of lane j's inputs bit for bit.
 pub fn nonlinear_prepared_o3_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
-    k: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
+    k: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 20, "c must hold 20 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -610,7 +610,7 @@ pub fn nonlinear_prepared_o3_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = q[5];
     let a_q5 = q[7];
-    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p1 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
     let a2 = a_q2;
     let a3 = a_q3;
     let a5 = a_q5;
@@ -812,9 +812,9 @@ pub fn nonlinear_prepared_o3_lanes<const L: usize>(
 }
 /// `nonlinear_residual_prepared_o3` over L elements at once, the strain residual beyond linear without its tangent, second-order measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o3` of lane j's inputs bit for bit.
 pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 20, "c must hold 20 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -825,7 +825,7 @@ pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = q[5];
     let a_q5 = q[7];
-    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
+    let mut g = [flexbeam_kernel::Lanes::<L>::ZERO; 6];
     let a2 = a_q2;
     let a3 = a_q3;
     let a2_a3 = a2 * a3;
@@ -2126,10 +2126,10 @@ pub fn nonlinear_residual_prepared_o4(c: &[f64], q: &[f64], r: &mut [f64]) {
 }
 /// `nonlinear_prepared_o4` over L elements at once, the strain residual beyond linear and its tangent, second-order measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o4` of lane j's inputs bit for bit.
 pub fn nonlinear_prepared_o4_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
-    k: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
+    k: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 71, "c must hold 71 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -2141,8 +2141,8 @@ pub fn nonlinear_prepared_o4_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = q[5];
     let a_q5 = q[7];
-    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
-    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p1 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
+    let mut p2 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
     let a2 = a_q2;
     let a3 = a_q3;
     let a5 = a_q5;
@@ -2492,9 +2492,9 @@ pub fn nonlinear_prepared_o4_lanes<const L: usize>(
 }
 /// `nonlinear_residual_prepared_o4` over L elements at once, the strain residual beyond linear without its tangent, second-order measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o4` of lane j's inputs bit for bit.
 pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 71, "c must hold 71 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -2505,7 +2505,7 @@ pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = q[5];
     let a_q5 = q[7];
-    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
+    let mut g = [flexbeam_kernel::Lanes::<L>::ZERO; 6];
     let a0 = a_q0;
     let a2 = a_q2;
     let a3 = a_q3;

@@ -6,7 +6,7 @@
     clippy::excessive_precision,
     unused_variables
 )]
-use crate::interface::ElementInputs;
+use flexbeam_kernel::ElementInputs;
 /// Strain energy V(a) of the element in its strain coordinates a, small-strain measures, model order 3.
 pub fn energy_o3(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {
     assert_eq!(a.len(), 6, "a must hold 6 entries");
@@ -726,10 +726,10 @@ pub fn nonlinear_residual_prepared_o3(c: &[f64], q: &[f64], r: &mut [f64]) {
 }
 /// `nonlinear_prepared_o3` over L elements at once, the strain residual beyond linear and its tangent, small-strain measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o3` of lane j's inputs bit for bit.
 pub fn nonlinear_prepared_o3_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
-    k: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
+    k: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 29, "c must hold 29 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -741,7 +741,7 @@ pub fn nonlinear_prepared_o3_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = q[5];
     let a_q5 = q[7];
-    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p1 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
     let a0 = a_q0;
     let a1 = a_q1;
     let a4 = a_q4;
@@ -1004,9 +1004,9 @@ pub fn nonlinear_prepared_o3_lanes<const L: usize>(
 }
 /// `nonlinear_residual_prepared_o3` over L elements at once, the strain residual beyond linear without its tangent, small-strain measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o3` of lane j's inputs bit for bit.
 pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 29, "c must hold 29 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -1017,7 +1017,7 @@ pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = q[5];
     let a_q5 = q[7];
-    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
+    let mut g = [flexbeam_kernel::Lanes::<L>::ZERO; 6];
     let a0 = a_q0;
     let a1 = a_q1;
     let a0_a1 = a0 * a1;
@@ -2758,10 +2758,10 @@ pub fn nonlinear_residual_prepared_o4(c: &[f64], q: &[f64], r: &mut [f64]) {
 }
 /// `nonlinear_prepared_o4` over L elements at once, the strain residual beyond linear and its tangent, small-strain measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o4` of lane j's inputs bit for bit.
 pub fn nonlinear_prepared_o4_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
-    k: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
+    k: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 122, "c must hold 122 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -2773,8 +2773,8 @@ pub fn nonlinear_prepared_o4_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = q[5];
     let a_q5 = q[7];
-    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
-    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p1 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
+    let mut p2 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
     let a0 = a_q0;
     let a1 = a_q1;
     let a4 = a_q4;
@@ -3142,9 +3142,9 @@ pub fn nonlinear_prepared_o4_lanes<const L: usize>(
 }
 /// `nonlinear_residual_prepared_o4` over L elements at once, the strain residual beyond linear without its tangent, small-strain measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o4` of lane j's inputs bit for bit.
 pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 122, "c must hold 122 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -3155,7 +3155,7 @@ pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = q[5];
     let a_q5 = q[7];
-    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
+    let mut g = [flexbeam_kernel::Lanes::<L>::ZERO; 6];
     let a0 = a_q0;
     let a1 = a_q1;
     let a0_a1 = a0 * a1;
@@ -9013,10 +9013,10 @@ pub fn nonlinear_residual_prepared_o6(c: &[f64], q: &[f64], r: &mut [f64]) {
 }
 /// `nonlinear_prepared_o6` over L elements at once, the strain residual beyond linear and its tangent, small-strain measures, model order 6: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o6` of lane j's inputs bit for bit.
 pub fn nonlinear_prepared_o6_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
-    k: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
+    k: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 394, "c must hold 394 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -9028,10 +9028,10 @@ pub fn nonlinear_prepared_o6_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = c[0] * q[2] - 4.0 * q[3] - c[0] * q[6] - 2.0 * q[7];
     let a_q5 = -c[0] * q[2] + 3.0 * q[3] + c[0] * q[6] + 3.0 * q[7];
-    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 36];
-    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 36];
-    let mut p3 = [crate::lanes::Lanes::<L>::ZERO; 36];
-    let mut p4 = [crate::lanes::Lanes::<L>::ZERO; 36];
+    let mut p1 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
+    let mut p2 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
+    let mut p3 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
+    let mut p4 = [flexbeam_kernel::Lanes::<L>::ZERO; 36];
     let a0 = a_q0;
     let a1 = a_q1;
     let a2 = a_q2;
@@ -10076,9 +10076,9 @@ pub fn nonlinear_prepared_o6_lanes<const L: usize>(
 }
 /// `nonlinear_residual_prepared_o6` over L elements at once, the strain residual beyond linear without its tangent, small-strain measures, model order 6: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o6` of lane j's inputs bit for bit.
 pub fn nonlinear_residual_prepared_o6_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 394, "c must hold 394 entries");
     assert_eq!(q.len(), 8, "q must hold 8 entries");
@@ -10089,7 +10089,7 @@ pub fn nonlinear_residual_prepared_o6_lanes<const L: usize>(
     let a_q3 = q[3];
     let a_q4 = c[0] * q[2] - 4.0 * q[3] - c[0] * q[6] - 2.0 * q[7];
     let a_q5 = -c[0] * q[2] + 3.0 * q[3] + c[0] * q[6] + 3.0 * q[7];
-    let mut g = [crate::lanes::Lanes::<L>::ZERO; 6];
+    let mut g = [flexbeam_kernel::Lanes::<L>::ZERO; 6];
     let a0 = a_q0;
     let a1 = a_q1;
     let a0_a1 = a0 * a1;

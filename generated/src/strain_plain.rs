@@ -6,7 +6,7 @@
     clippy::excessive_precision,
     unused_variables
 )]
-use crate::interface::ElementInputs;
+use flexbeam_kernel::ElementInputs;
 /// Adds the linear strain stiffness K (the quadratic strain energy's Hessian).
 pub fn stiffness(e: &ElementInputs, ei: f64, k: &mut [f64]) {
     assert_eq!(k.len(), 36, "k must hold 36 entries");

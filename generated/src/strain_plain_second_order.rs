@@ -6,7 +6,7 @@
     clippy::excessive_precision,
     unused_variables
 )]
-use crate::interface::ElementInputs;
+use flexbeam_kernel::ElementInputs;
 /// Strain energy V(a) of the element in its strain coordinates a, second-order measures, model order 3.
 pub fn energy_o3(e: &ElementInputs, ei: f64, a: &[f64]) -> f64 {
     assert_eq!(a.len(), 4, "a must hold 4 entries");
@@ -345,10 +345,10 @@ pub fn nonlinear_residual_prepared_o3(c: &[f64], q: &[f64], r: &mut [f64]) {
 }
 /// `nonlinear_prepared_o3` over L elements at once, the strain residual beyond linear and its tangent, second-order measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o3` of lane j's inputs bit for bit.
 pub fn nonlinear_prepared_o3_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
-    k: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
+    k: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 9, "c must hold 9 entries");
     assert_eq!(q.len(), 6, "q must hold 6 entries");
@@ -358,7 +358,7 @@ pub fn nonlinear_prepared_o3_lanes<const L: usize>(
     let a_q1 = c[0] * q[1] - c[0] * q[4];
     let a_q2 = q[2];
     let a_q3 = q[5];
-    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let mut p1 = [flexbeam_kernel::Lanes::<L>::ZERO; 16];
     let a1 = a_q1;
     let a2 = a_q2;
     let a3 = a_q3;
@@ -483,9 +483,9 @@ pub fn nonlinear_prepared_o3_lanes<const L: usize>(
 }
 /// `nonlinear_residual_prepared_o3` over L elements at once, the strain residual beyond linear without its tangent, second-order measures, model order 3: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o3` of lane j's inputs bit for bit.
 pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 9, "c must hold 9 entries");
     assert_eq!(q.len(), 6, "q must hold 6 entries");
@@ -494,7 +494,7 @@ pub fn nonlinear_residual_prepared_o3_lanes<const L: usize>(
     let a_q1 = c[0] * q[1] - c[0] * q[4];
     let a_q2 = q[2];
     let a_q3 = q[5];
-    let mut g = [crate::lanes::Lanes::<L>::ZERO; 4];
+    let mut g = [flexbeam_kernel::Lanes::<L>::ZERO; 4];
     let a1 = a_q1;
     let a2 = a_q2;
     let a1_a2 = a1 * a2;
@@ -1088,10 +1088,10 @@ pub fn nonlinear_residual_prepared_o4(c: &[f64], q: &[f64], r: &mut [f64]) {
 }
 /// `nonlinear_prepared_o4` over L elements at once, the strain residual beyond linear and its tangent, second-order measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_prepared_o4` of lane j's inputs bit for bit.
 pub fn nonlinear_prepared_o4_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
-    k: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
+    k: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 30, "c must hold 30 entries");
     assert_eq!(q.len(), 6, "q must hold 6 entries");
@@ -1101,8 +1101,8 @@ pub fn nonlinear_prepared_o4_lanes<const L: usize>(
     let a_q1 = c[0] * q[1] - c[0] * q[4];
     let a_q2 = q[2];
     let a_q3 = q[5];
-    let mut p1 = [crate::lanes::Lanes::<L>::ZERO; 16];
-    let mut p2 = [crate::lanes::Lanes::<L>::ZERO; 16];
+    let mut p1 = [flexbeam_kernel::Lanes::<L>::ZERO; 16];
+    let mut p2 = [flexbeam_kernel::Lanes::<L>::ZERO; 16];
     let a1 = a_q1;
     let a2 = a_q2;
     let a3 = a_q3;
@@ -1275,9 +1275,9 @@ pub fn nonlinear_prepared_o4_lanes<const L: usize>(
 }
 /// `nonlinear_residual_prepared_o4` over L elements at once, the strain residual beyond linear without its tangent, second-order measures, model order 4: every slice holds one `Lanes<L>` per entry of the scalar kernel's (lane j is element j), and lane j of the outputs is `nonlinear_residual_prepared_o4` of lane j's inputs bit for bit.
 pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
-    c: &[crate::lanes::Lanes<L>],
-    q: &[crate::lanes::Lanes<L>],
-    r: &mut [crate::lanes::Lanes<L>],
+    c: &[flexbeam_kernel::Lanes<L>],
+    q: &[flexbeam_kernel::Lanes<L>],
+    r: &mut [flexbeam_kernel::Lanes<L>],
 ) {
     assert_eq!(c.len(), 30, "c must hold 30 entries");
     assert_eq!(q.len(), 6, "q must hold 6 entries");
@@ -1286,7 +1286,7 @@ pub fn nonlinear_residual_prepared_o4_lanes<const L: usize>(
     let a_q1 = c[0] * q[1] - c[0] * q[4];
     let a_q2 = q[2];
     let a_q3 = q[5];
-    let mut g = [crate::lanes::Lanes::<L>::ZERO; 4];
+    let mut g = [flexbeam_kernel::Lanes::<L>::ZERO; 4];
     let a0 = a_q0;
     let a1 = a_q1;
     let a2 = a_q2;

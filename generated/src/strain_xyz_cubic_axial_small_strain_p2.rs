@@ -6,7 +6,7 @@
     clippy::excessive_precision,
     unused_variables
 )]
-use crate::interface::ElementInputs;
+use flexbeam_kernel::ElementInputs;
 /// Strain energy V(a) of the element in its strain coordinates a, small-strain measures, model order 3.
 pub fn energy_o3(e: &ElementInputs, a: &[f64]) -> f64 {
     assert_eq!(a.len(), 13, "a must hold 13 entries");

@@ -7,11 +7,10 @@
     clippy::excessive_precision,
     unused_variables
 )]
-use crate::interface::{
+use flexbeam_kernel::{
     BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics,
-    PointInputs, PointMassEnergy, StrainModel, add_linear_residual,
+    Lanes, PointInputs, PointMassEnergy, StrainModel, add_linear_residual,
 };
-use crate::lanes::Lanes;
 use std::marker::PhantomData;
 /// Adds the mass matrix M = ∂r/∂q̈ (row-major).
 pub fn mass(e: &ElementInputs, m: &mut [f64]) {

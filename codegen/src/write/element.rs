@@ -397,7 +397,7 @@ pub(crate) fn element_module(
     let tokens = quote! {
         #![doc = #module_doc]
         #![allow(clippy::too_many_lines, clippy::too_many_arguments, clippy::unreadable_literal, clippy::excessive_precision, unused_variables)]
-        use crate::interface::{BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics, PointInputs, PointMassEnergy, StrainModel, add_linear_residual}; use crate::lanes::Lanes;
+        use flexbeam_kernel::{BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics, Lanes, PointInputs, PointMassEnergy, StrainModel, add_linear_residual};
         use std::marker::PhantomData;
         #(#items)*
     };

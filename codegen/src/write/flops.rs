@@ -115,7 +115,7 @@ pub(crate) fn count_tokens(tokens: &str, name: &str) -> usize {
 /// for the crate's other files.
 fn kernel_module(path: &str) -> Option<&str> {
     let name = path.strip_prefix("generated/src/")?.strip_suffix(".rs")?;
-    (!matches!(name, "lib" | "catalogue" | "interface" | "lanes")).then_some(name)
+    (!matches!(name, "lib" | "catalogue")).then_some(name)
 }
 
 /// Operation counts per (module, function): own and with the callees.

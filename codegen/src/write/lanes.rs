@@ -74,8 +74,8 @@ fn find_fn(item: &TokenStream, name: &str) -> Option<(TokenStream, Group)> {
 /// `Lanes<L>` and, in a body, a zero that starts a buffer (`[0.0; n]`) or
 /// stands for an empty sum (`= 0.0;`) becomes `Lanes::ZERO`.
 fn in_lanes(tokens: TokenStream, body: bool) -> TokenStream {
-    let lanes = quote!(crate::lanes::Lanes<L>);
-    let zero = quote!(crate::lanes::Lanes::<L>::ZERO);
+    let lanes = quote!(flexbeam_kernel::Lanes<L>);
+    let zero = quote!(flexbeam_kernel::Lanes::<L>::ZERO);
     let tokens: Vec<TokenTree> = tokens.into_iter().collect();
     let is_zero =
         |t: Option<&TokenTree>| matches!(t, Some(TokenTree::Literal(l)) if l.to_string() == "0.0");

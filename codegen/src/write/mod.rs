@@ -110,14 +110,6 @@ pub fn generate() -> Result<Vec<GeneratedFile>, GenerateError> {
         contents: catalogue,
     });
     files.push(GeneratedFile {
-        path: "generated/src/interface.rs".into(),
-        contents: format!("{NOTICE}\n{}", include_str!("../../templates/interface.rs")),
-    });
-    files.push(GeneratedFile {
-        path: "generated/src/lanes.rs".into(),
-        contents: format!("{NOTICE}\n{}", include_str!("../../templates/lanes.rs")),
-    });
-    files.push(GeneratedFile {
         path: "generated/src/point_mass.rs".into(),
         contents: point_mass::point_mass_module()?,
     });

@@ -128,7 +128,7 @@ pub(crate) fn point_mass_module() -> Result<String, GenerateError> {
         #![doc = " absolute acceleration as the beam's particles; and a payload's rotary"]
         #![doc = " inertia on the tip section's rotation (`<plane>_payload_*`)."]
         #![allow(clippy::too_many_lines, clippy::too_many_arguments, clippy::unreadable_literal, clippy::excessive_precision, unused_variables)]
-        use crate::interface::PointInputs;
+        use flexbeam_kernel::PointInputs;
         #(#items)*
     };
     format_file(NOTICE, tokens).map_err(|e| GenerateError::Syntax(e.to_string()))

@@ -513,7 +513,7 @@ pub(crate) fn family_module(
     format_module(
         &doc,
         quote!(
-            use crate::interface::ElementInputs;
+            use flexbeam_kernel::ElementInputs;
         ),
         items,
     )
@@ -709,7 +709,7 @@ pub(crate) fn strain_module(s: &ElementStrain) -> Result<String, GenerateError> 
     format_module(
         &doc,
         quote!(
-            use crate::interface::ElementInputs;
+            use flexbeam_kernel::ElementInputs;
         ),
         items,
     )
