@@ -5,11 +5,20 @@
 //! fails here and shows up as a reviewable diff (`cargo insta review`);
 //! with `CI=true` insta writes nothing and the test fails.
 
+use flexbeam_codegen::GeneratedFile;
 use flexbeam_codegen::write::equations::{SNAPSHOT_SOURCE, snapshot_rendering};
+use std::sync::OnceLock;
+
+/// The generator's files, generated once for the tests of this file (a
+/// generation takes most of a minute).
+fn generated() -> &'static [GeneratedFile] {
+    static FILES: OnceLock<Vec<GeneratedFile>> = OnceLock::new();
+    FILES.get_or_init(|| flexbeam_codegen::generate().expect("generation succeeds"))
+}
 
 #[test]
 fn generated_equations_are_reviewed() {
-    let files = flexbeam_codegen::generate().expect("generation succeeds");
+    let files = generated();
     let mut settings = insta::Settings::clone_current();
     // Relative to this file: the committed equation files are the snapshots.
     settings.set_snapshot_path("../../generated/equations");
@@ -40,8 +49,7 @@ fn generated_equations_are_reviewed() {
 #[test]
 fn equation_files_are_in_the_snapshot_format_of_this_test() {
     assert_eq!(SNAPSHOT_SOURCE, file!());
-    let files = flexbeam_codegen::generate().expect("generation succeeds");
-    for f in files
+    for f in generated()
         .iter()
         .filter(|f| f.path.starts_with("generated/equations/"))
     {
@@ -54,8 +62,7 @@ fn equation_files_are_in_the_snapshot_format_of_this_test() {
 #[test]
 fn generation_is_deterministic() {
     let a = flexbeam_codegen::generate().expect("generation succeeds");
-    let b = flexbeam_codegen::generate().expect("generation succeeds");
-    assert_eq!(a, b);
+    assert_eq!(a, generated());
     for f in &a {
         let text = snapshot_rendering(&f.contents).unwrap_or(&f.contents);
         assert!(
