@@ -1002,7 +1002,7 @@ mod tests {
         }
     }
 
-    /// Source: the element contract (`flexbeam_generated::interface`): the
+    /// Source: the element contract (`flexbeam_kernel::interface`): the
     /// runtime variant's tangent `∂r/∂q` is the derivative of its residual
     /// (central differences), its strain energy the exact element's, and
     /// its inertia the generated element's (the same type): mass and

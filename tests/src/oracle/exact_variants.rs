@@ -478,7 +478,7 @@ mod tests {
         [rng.vec(n, scale), rng.vec(n, 1.0), rng.vec(n, 2.0)]
     }
 
-    /// Source: the contract of `flexbeam_generated::interface`:
+    /// Source: the contract of `flexbeam_kernel::interface`:
     /// `r = M q̈ + (G + C_flow) q̇ + (K + K_ref + K_flow) q + r_nl(q) − f − f_flow`,
     /// `residual_and_tangents` = `residual` and `tangents`, and the tangents
     /// the derivatives of the residual (central differences).

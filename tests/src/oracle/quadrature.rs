@@ -13,7 +13,7 @@
 //! the kinematic coefficients of `p`, `ṗ`, `p̈`, which are affine in the state),
 //! never finite differences.
 //!
-//! Conventions (the element contract of `flexbeam_generated::interface`):
+//! Conventions (the element contract of `flexbeam_kernel::interface`):
 //! element on `[x_a, x_a + l]`, `ξ = (x − x_a)/l`, unknowns node-major,
 //! matrices row-major `ndof × ndof`, everything *adds* into its outputs, and
 //! `r = ∂V/∂q − Q`.

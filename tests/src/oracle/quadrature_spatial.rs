@@ -18,7 +18,7 @@
 //! the shape functions, so `∂V/∂q = ∫ Σ_k ∂e/∂m_k B_k dx` and
 //! `∂²V/∂q² = ∫ Bᵀ (∂²e/∂m²) B dx` exactly.
 //!
-//! Conventions (the element contract of `flexbeam_generated::interface`):
+//! Conventions (the element contract of `flexbeam_kernel::interface`):
 //! element on `[x_a, x_a + l]`, `ξ = (x − x_a)/l`, unknowns node-major,
 //! per node plain `[u, v, v_x, w, w_x, φ]` (u and φ linear Lagrange, v and w
 //! cubic Hermite) and cubic-axial `[u, u_x, v, v_x, w, w_x, φ, φ_x]` (all
