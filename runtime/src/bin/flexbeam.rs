@@ -2,7 +2,7 @@
 //! renders its error, once, in `main`. The work itself is the library's.
 
 use clap::builder::TypedValueParser;
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use flexbeam::inspect::{self, InspectError};
 use flexbeam::modal::ModalError;
 use flexbeam::simulate::Outcome;
@@ -32,176 +32,204 @@ enum Command {
     /// combination of the swept values, one run per core (`--jobs`), each
     /// in its own folder `<out>/<scene name>[/<key=value,...>]`, then a
     /// table of the runs (also `sweep.csv` in the output folder).
-    Run {
-        /// Scene files (TOML).
-        #[arg(required = true, num_args = 1..)]
-        scene: Vec<PathBuf>,
-        /// Output folder (default: out/<scene name>; for a sweep out/sweep).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Override a scene key, e.g. `--set solver.dt=5e-4` (repeatable; every run of a sweep).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Sweep a scene key over values, e.g. `--sweep solver.dt=1e-3,5e-4`
-        /// (repeatable: the grid of every combination).
-        #[arg(long = "sweep", value_name = "KEY=V1,V2,...")]
-        sweep: Vec<String>,
-        /// Runs at a time in a sweep (default: the cores available).
-        #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
-        jobs: Option<u32>,
-        /// No progress bar, no summary on the terminal (a failure and the
-        /// model-range warnings are still reported on standard error).
-        #[arg(long)]
-        quiet: bool,
-    },
+    Run(RunArgs),
     /// Run a scene once per model order (and measure family) and plot the tip deflections side by side.
-    Compare {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        /// Model orders to run, e.g. `2,3,4` or `"2 3 4"` (default: every
-        /// order of the scene's measures; each family's whole energy with
-        /// several `--kinematics`).
-        #[arg(long, action = clap::ArgAction::Append)]
-        orders: Vec<String>,
-        /// Measure families to run, e.g. `small-strain,second-order`
-        /// (default: the scene's).
-        #[arg(long, value_delimiter = ',', value_parser = name_parser(Kinematics::ALL, |k| k.name()))]
-        kinematics: Option<Vec<Kinematics>>,
-        /// Output folder (default: out/<scene name>); each model in
-        /// order-N/ (several families: <family>-order-N/).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Override a scene key (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Print only the summaries of failed runs.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Compare(CompareArgs),
     /// Static equilibrium under the scene's loads at t = 0: static.csv (the
     /// load path), static.json and a plot of the tip against the load.
-    Static {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        /// Equal load increments of the path (each solved from the last,
-        /// with load stepping where Newton fails).
-        #[arg(long = "load-steps", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
-        load_steps: u32,
-        /// Output folder (default: out/<scene name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Override a scene key (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// No summary on the terminal.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Static(StaticArgs),
     /// Modes at a constant spin about a joint axis (default z): a table, modes.csv and modes.json.
-    Modes {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        /// Spin W, rad/s (default: the scene's spin about the axis at t = 0).
-        #[arg(long)]
-        omega: Option<f64>,
-        /// The joint axis of the spin: x, y or z.
-        #[arg(long, default_value = "z", value_parser = axis_parser())]
-        axis: Axis,
-        /// Number of modes (at most the model's number of unknowns).
-        #[arg(long, default_value_t = 6)]
-        count: usize,
-        /// Output folder (default: out/<scene name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Also write statespace.json (A, B, C, D; input ω̇_z; outputs tip u,
-        /// tip lateral displacement, root bending moment).
-        #[arg(long)]
-        state_space: bool,
-        /// Override a scene key (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// No table and no notes on the terminal (the files are written).
-        #[arg(long)]
-        quiet: bool,
-    },
+    Modes(ModesArgs),
     /// Frequencies against spin: campbell.csv and a Campbell diagram (PNG, SVG).
-    Campbell {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        /// Spins as FROM:TO:STEPS, rad/s (STEPS intervals).
-        #[arg(long)]
-        omega: String,
-        /// The joint axis of the spin: x, y or z.
-        #[arg(long, default_value = "z", value_parser = axis_parser())]
-        axis: Axis,
-        /// Number of modes per spin (at most the model's number of unknowns).
-        #[arg(long, default_value_t = 6)]
-        count: usize,
-        /// Output folder (default: out/<scene name>).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Override a scene key (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// No report and no notes on the terminal (the files are written).
-        #[arg(long)]
-        quiet: bool,
-    },
+    Campbell(CampbellArgs),
     /// Validate a scene and say what a run would evaluate.
-    Check {
-        /// Scene file (TOML).
-        scene: PathBuf,
-        /// Override a scene key (repeatable).
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Print the result as one JSON object and nothing else: `scene`,
-        /// `valid`, then `warnings` and `plan`, or for an invalid scene
-        /// `error` (also on standard error; the status is 1).
-        #[arg(long, conflicts_with = "quiet")]
-        json: bool,
-        /// Print nothing; the exit status says whether the scene is valid.
-        #[arg(long)]
-        quiet: bool,
-        /// Advise an integrator, a step and elements per segment for this
-        /// relative error of the tip history (e.g. 1e-5), with the reasoning
-        /// (`advice` in the JSON).
-        #[arg(long, value_name = "RELATIVE_ERROR")]
-        accuracy: Option<f64>,
-    },
+    Check(CheckArgs),
     /// Evaluate one element kernel at a state: residual, tangents and mass as JSON.
-    Element {
-        /// Active fields: xy (u, v), xz (u, w) or xyz (u, v, w and the
-        /// twist; the section needs G, J, Iy and Iz).
-        #[arg(long, value_parser = name_parser(Fields::ALL, |f| f.name()))]
-        fields: Fields,
-        /// Add the sections' bending rotary inertia ρI_y, ρI_z to the twist's
-        /// polar part (spatial fields).
-        #[arg(long)]
-        rotary_inertia: bool,
-        /// Rotation order p of the spatial small-strain measures, 2 or 3
-        /// (default: the family's, 3).
-        #[arg(long, value_parser = order_number)]
-        rotation_order: Option<u8>,
-        /// Strain measures: small-strain (section 2a of the formulation) or
-        /// second-order (the seed's).
-        #[arg(long, value_parser = name_parser(Kinematics::ALL, |k| k.name()), default_value = "small-strain")]
-        kinematics: Kinematics,
-        /// Model order N: 2 linear, 3, 4, and 6 the whole small-strain
-        /// energy (default: the family's whole energy, 6 or 4).
-        #[arg(long, value_parser = order_number)]
-        order: Option<u8>,
-        /// Interpolation: cubic-axial (cubic Hermite u, free of membrane
-        /// locking) or plain (linear u).
-        #[arg(long, value_parser = name_parser(ElementKind::ALL, |e| e.name()), default_value = "cubic-axial")]
-        element: ElementKind,
-        /// JSON file with the element state (`-` for standard input).
-        #[arg(long)]
-        input: PathBuf,
-        /// Evaluate the element but print nothing; the exit status says
-        /// whether the input is valid.
-        #[arg(long)]
-        quiet: bool,
-    },
+    Element(ElementArgs),
+}
+
+// The arguments of `flexbeam run`.
+#[derive(Args)]
+struct RunArgs {
+    /// Scene files (TOML).
+    #[arg(required = true, num_args = 1..)]
+    scene: Vec<PathBuf>,
+    /// Output folder (default: out/<scene name>; for a sweep out/sweep).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override a scene key, e.g. `--set solver.dt=5e-4` (repeatable; every run of a sweep).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Sweep a scene key over values, e.g. `--sweep solver.dt=1e-3,5e-4`
+    /// (repeatable: the grid of every combination).
+    #[arg(long = "sweep", value_name = "KEY=V1,V2,...")]
+    sweep: Vec<String>,
+    /// Runs at a time in a sweep (default: the cores available).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    jobs: Option<u32>,
+    /// No progress bar, no summary on the terminal (a failure and the
+    /// model-range warnings are still reported on standard error).
+    #[arg(long)]
+    quiet: bool,
+}
+
+// The arguments of `flexbeam compare`.
+#[derive(Args)]
+struct CompareArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Model orders to run, e.g. `2,3,4` or `"2 3 4"` (default: every
+    /// order of the scene's measures; each family's whole energy with
+    /// several `--kinematics`).
+    #[arg(long, action = clap::ArgAction::Append)]
+    orders: Vec<String>,
+    /// Measure families to run, e.g. `small-strain,second-order`
+    /// (default: the scene's).
+    #[arg(long, value_delimiter = ',', value_parser = name_parser(Kinematics::ALL, |k| k.name()))]
+    kinematics: Option<Vec<Kinematics>>,
+    /// Output folder (default: out/<scene name>); each model in
+    /// order-N/ (several families: <family>-order-N/).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override a scene key (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Print only the summaries of failed runs.
+    #[arg(long)]
+    quiet: bool,
+}
+
+// The arguments of `flexbeam static`.
+#[derive(Args)]
+struct StaticArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Equal load increments of the path (each solved from the last,
+    /// with load stepping where Newton fails).
+    #[arg(long = "load-steps", default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..))]
+    load_steps: u32,
+    /// Output folder (default: out/<scene name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override a scene key (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// No summary on the terminal.
+    #[arg(long)]
+    quiet: bool,
+}
+
+// The arguments of `flexbeam modes`.
+#[derive(Args)]
+struct ModesArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Spin W, rad/s (default: the scene's spin about the axis at t = 0).
+    #[arg(long)]
+    omega: Option<f64>,
+    /// The joint axis of the spin: x, y or z.
+    #[arg(long, default_value = "z", value_parser = axis_parser())]
+    axis: Axis,
+    /// Number of modes (at most the model's number of unknowns).
+    #[arg(long, default_value_t = 6)]
+    count: usize,
+    /// Output folder (default: out/<scene name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Also write statespace.json (A, B, C, D; input ω̇_z; outputs tip u,
+    /// tip lateral displacement, root bending moment).
+    #[arg(long)]
+    state_space: bool,
+    /// Override a scene key (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// No table and no notes on the terminal (the files are written).
+    #[arg(long)]
+    quiet: bool,
+}
+
+// The arguments of `flexbeam campbell`.
+#[derive(Args)]
+struct CampbellArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Spins as FROM:TO:STEPS, rad/s (STEPS intervals).
+    #[arg(long)]
+    omega: String,
+    /// The joint axis of the spin: x, y or z.
+    #[arg(long, default_value = "z", value_parser = axis_parser())]
+    axis: Axis,
+    /// Number of modes per spin (at most the model's number of unknowns).
+    #[arg(long, default_value_t = 6)]
+    count: usize,
+    /// Output folder (default: out/<scene name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Override a scene key (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// No report and no notes on the terminal (the files are written).
+    #[arg(long)]
+    quiet: bool,
+}
+
+// The arguments of `flexbeam check`.
+#[derive(Args)]
+struct CheckArgs {
+    /// Scene file (TOML).
+    scene: PathBuf,
+    /// Override a scene key (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    set: Vec<String>,
+    /// Print the result as one JSON object and nothing else: `scene`,
+    /// `valid`, then `warnings` and `plan`, or for an invalid scene
+    /// `error` (also on standard error; the status is 1).
+    #[arg(long, conflicts_with = "quiet")]
+    json: bool,
+    /// Print nothing; the exit status says whether the scene is valid.
+    #[arg(long)]
+    quiet: bool,
+    /// Advise an integrator, a step and elements per segment for this
+    /// relative error of the tip history (e.g. 1e-5), with the reasoning
+    /// (`advice` in the JSON).
+    #[arg(long, value_name = "RELATIVE_ERROR")]
+    accuracy: Option<f64>,
+}
+
+// The arguments of `flexbeam element`.
+#[derive(Args)]
+struct ElementArgs {
+    /// Active fields: xy (u, v), xz (u, w) or xyz (u, v, w and the
+    /// twist; the section needs G, J, Iy and Iz).
+    #[arg(long, value_parser = name_parser(Fields::ALL, |f| f.name()))]
+    fields: Fields,
+    /// Add the sections' bending rotary inertia ρI_y, ρI_z to the twist's
+    /// polar part (spatial fields).
+    #[arg(long)]
+    rotary_inertia: bool,
+    /// Rotation order p of the spatial small-strain measures, 2 or 3
+    /// (default: the family's, 3).
+    #[arg(long, value_parser = order_number)]
+    rotation_order: Option<u8>,
+    /// Strain measures: small-strain (section 2a of the formulation) or
+    /// second-order (the seed's).
+    #[arg(long, value_parser = name_parser(Kinematics::ALL, |k| k.name()), default_value = "small-strain")]
+    kinematics: Kinematics,
+    /// Model order N: 2 linear, 3, 4, and 6 the whole small-strain
+    /// energy (default: the family's whole energy, 6 or 4).
+    #[arg(long, value_parser = order_number)]
+    order: Option<u8>,
+    /// Interpolation: cubic-axial (cubic Hermite u, free of membrane
+    /// locking) or plain (linear u).
+    #[arg(long, value_parser = name_parser(ElementKind::ALL, |e| e.name()), default_value = "cubic-axial")]
+    element: ElementKind,
+    /// JSON file with the element state (`-` for standard input).
+    #[arg(long)]
+    input: PathBuf,
+    /// Evaluate the element but print nothing; the exit status says
+    /// whether the input is valid.
+    #[arg(long)]
+    quiet: bool,
 }
 
 /// Why a command could not do its work. A simulation that fails is not one
@@ -673,343 +701,369 @@ fn run_sweep(
 
 fn run(cli: Cli) -> Result<Finished, CommandError> {
     match cli.command {
-        Command::Run {
-            scene,
-            out,
-            set,
-            sweep,
-            jobs,
-            quiet,
-        } => {
-            if scene.len() > 1 || !sweep.is_empty() {
-                return run_sweep(&scene, out, &set, &sweep, jobs, quiet);
-            }
-            let scene = scene.into_iter().next().expect("clap requires a scene");
-            let overrides = overrides(&set)?;
-            let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
-            let signal = catch_interrupts().map_err(CommandError::Signals)?;
-            let show = !quiet && std::io::stderr().is_terminal();
-            let bar = show.then(|| {
-                let bar = indicatif::ProgressBar::new(1000);
-                bar.set_style(
-                    indicatif::ProgressStyle::with_template(
-                        "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% {msg}, ETA {eta}",
-                    )
-                    .expect("progress template"),
-                );
-                bar
-            });
-            let start = std::time::Instant::now();
-            let mut progress = |t: f64, t_end: f64| {
-                if let Some(b) = &bar {
-                    b.set_position((t / t_end * 1000.0) as u64);
-                    b.set_message(progress_message(t, t_end, start.elapsed().as_secs_f64()));
-                }
-            };
-            let interrupted = || signal.load(std::sync::atomic::Ordering::Relaxed) != 0;
-            // A model-range warning goes to standard error when it is
-            // raised, in every mode (--quiet hides progress, not what the
-            // user should know about the results), above the progress bar.
-            let mut warned = |w: &flexbeam::range_watch::RunWarning| {
-                let line = format!("flexbeam: warning: {}", w.message);
-                match &bar {
-                    Some(b) => b.suspend(|| eprintln!("{line}")),
-                    None => eprintln!("{line}"),
-                }
-            };
-            let report = flexbeam::report::run_scene_with(
-                &scene,
-                &overrides,
-                &out,
-                flexbeam::report::RunOptions {
-                    progress: &mut progress,
-                    interrupted: &interrupted,
-                    warned: &mut warned,
-                    command_line: std::env::args().collect(),
-                },
-            )?;
-            if let Some(b) = bar {
-                b.finish_and_clear();
-            }
-            if !quiet {
-                say(&flexbeam::report::summary_text(&report))?;
-            }
-            // A run that did not complete says so on standard error in
-            // every mode, --quiet included.
-            Ok(match &report.result.outcome {
-                Outcome::Completed => Finished::Completed,
-                Outcome::Failed { time, reason } => {
-                    eprintln!(
-                        "flexbeam: simulation failed at t = {time} s: {reason} (results so far in {})",
-                        out.display()
-                    );
-                    Finished::SimulationFailed
-                }
-                Outcome::Stopped { time } => {
-                    eprintln!("flexbeam: simulation stopped at t = {time} s");
-                    Finished::SimulationFailed
-                }
-                Outcome::Interrupted { time } => {
-                    let code = signal.load(std::sync::atomic::Ordering::Relaxed);
-                    let code = u8::try_from(code).unwrap_or(EXIT_SIGINT);
-                    eprintln!(
-                        "flexbeam: interrupted at t = {time} s (results so far in {})",
-                        out.display()
-                    );
-                    Finished::Interrupted(code)
-                }
-            })
-        }
-        Command::Compare {
-            scene,
-            orders,
-            kinematics,
-            out,
-            set,
-            quiet,
-        } => {
-            let overrides = overrides(&set)?;
-            let orders = parse_orders(&orders)?;
-            let model = flexbeam::load_scene(&scene, &overrides)?;
-            let choices =
-                flexbeam::report::choices(&model, kinematics.as_deref(), orders.as_deref())?;
-            let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
-            let signal = catch_interrupts().map_err(CommandError::Signals)?;
-            let interrupted = || signal.load(std::sync::atomic::Ordering::Relaxed) != 0;
-            let reports = flexbeam::report::compare_models_until(
-                &scene,
-                &overrides,
-                &choices,
-                &out,
-                &mut |_| {},
-                &interrupted,
-            )?;
-            let mut failed = false;
-            for r in &reports {
-                let this_failed = r.result.outcome != Outcome::Completed;
-                if !quiet || this_failed {
-                    say(&flexbeam::report::summary_text(r))?;
-                }
-                failed |= this_failed;
-            }
-            if !quiet {
-                say_line(&format!("wrote {}", out.join("orders.png").display()))?;
-            }
-            if let Some(Outcome::Interrupted { time }) = reports.last().map(|r| &r.result.outcome) {
-                let code = signal.load(std::sync::atomic::Ordering::Relaxed);
-                let code = u8::try_from(code).unwrap_or(EXIT_SIGINT);
-                eprintln!(
-                    "flexbeam: interrupted at t = {time} s of order {}, {} of {} models run (results so far in {})",
-                    reports.last().map_or(0, |r| r.model.order),
-                    reports.len(),
-                    choices.len(),
-                    out.display()
-                );
-                return Ok(Finished::Interrupted(code));
-            }
-            Ok(if failed {
-                Finished::SimulationFailed
-            } else {
-                Finished::Completed
-            })
-        }
-        Command::Static {
-            scene,
-            load_steps,
-            out,
-            set,
-            quiet,
-        } => {
-            let overrides = overrides(&set)?;
-            let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
-            let report =
-                flexbeam::report::run_static(&scene, &overrides, &out, load_steps as usize)?;
-            let failed = report.result.outcome != flexbeam::equilibrium::StaticOutcome::Converged;
-            if !quiet || failed {
-                say(&flexbeam::report::static_text(&report))?;
-            }
-            Ok(if failed {
-                Finished::SimulationFailed
-            } else {
-                Finished::Completed
-            })
-        }
-        Command::Modes {
-            scene,
-            omega,
-            axis,
-            count,
-            out,
-            state_space,
-            set,
-            quiet,
-        } => {
-            let overrides = overrides(&set)?;
-            let model = flexbeam::load_scene(&scene, &overrides)?;
-            check_count(&model, count)?;
-            let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
-            let w = omega.unwrap_or_else(|| flexbeam::modal::initial_spin_about(&model, axis));
-            if !quiet {
-                for note in flexbeam::modal::limitations(&model, axis) {
-                    tell(&format!("note: {note}"));
-                }
-            }
-            let result = flexbeam::modal::modes_about(&model, axis, w, count)?;
-            flexbeam::output::remove_known_files(&out)?;
-            let table = flexbeam::report::write_modes(&out, &result)?;
-            if !quiet {
-                say(&table)?;
-            }
-            if state_space {
-                let ss = flexbeam::modal::state_space_about(&model, axis, w)?;
-                let text = flexbeam::report::write_state_space(&out, &ss, count)?;
-                if !quiet {
-                    say(&text)?;
-                }
-            }
-            if !quiet {
-                say_line(&format!("wrote {}", out.display()))?;
-            }
-            Ok(Finished::Completed)
-        }
-        Command::Campbell {
-            scene,
-            omega,
-            axis,
-            count,
-            out,
-            set,
-            quiet,
-        } => {
-            let overrides = overrides(&set)?;
-            let model = flexbeam::load_scene(&scene, &overrides)?;
-            let spins = parse_range(&omega)?;
-            check_count(&model, count)?;
-            let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
-            if !quiet {
-                for note in flexbeam::modal::limitations(&model, axis) {
-                    tell(&format!("note: {note}"));
-                }
-            }
-            let results = flexbeam::modal::campbell_about(&model, axis, &spins, count)?;
-            flexbeam::output::remove_known_files(&out)?;
-            let zeros = flexbeam::report::write_campbell(&out, &model.title, &results)?;
-            if quiet {
-                return Ok(Finished::Completed);
-            }
-            if zeros.is_empty() {
-                say_line(&format!(
-                    "no in-plane frequency reaches zero between {} and {} rad/s",
-                    spins[0],
-                    spins[spins.len() - 1]
-                ))?;
-            }
-            for z in zeros {
-                say_line(&format!(
-                    "an in-plane frequency reaches zero at a spin of {z:.6} rad/s (buckling of the linearized model)"
-                ))?;
-            }
-            say_line(&format!("wrote {}", out.display()))?;
-            Ok(Finished::Completed)
-        }
-        Command::Check {
-            scene,
-            set,
-            json,
-            quiet,
-            accuracy,
-        } => {
-            let loaded = overrides(&set).and_then(|o| flexbeam::load_scene(&scene, &o));
-            let model = match loaded {
-                Ok(model) => model,
-                Err(e) => {
-                    // A script reading the JSON learns it too; the error
-                    // still goes to standard error, and the status is 1.
-                    if json {
-                        let report = serde_json::json!({
-                            "scene": scene.display().to_string(),
-                            "valid": false,
-                            "error": e.to_string(),
-                        });
-                        say_line(&serde_json::to_string_pretty(&report).expect("JSON prints"))?;
-                    }
-                    return Err(e.into());
-                }
-            };
-            let warnings = flexbeam::scene::warnings(&model);
-            let plan = flexbeam::report::plan(&model);
-            let advice = accuracy
-                .map(|a| flexbeam::report::accuracy::advise(&model, a))
-                .transpose()?;
-            if json {
-                let mut report = serde_json::json!({
-                    "scene": scene.display().to_string(),
-                    "valid": true,
-                    "warnings": warnings,
-                    "plan": plan,
-                });
-                if let Some(a) = &advice {
-                    report["advice"] = a.to_json();
-                }
-                say_line(&serde_json::to_string_pretty(&report).expect("JSON prints"))?;
-            } else if !quiet {
-                let mut text = format!("{}: valid\n", scene.display());
-                for warning in &warnings {
-                    text.push_str(&format!("warning: {warning}\n"));
-                }
-                text.push_str(&plan_text(&plan));
-                if let Some(a) = &advice {
-                    text.push_str(&a.text());
-                }
-                say(&text)?;
-            }
-            Ok(Finished::Completed)
-        }
-        Command::Element {
-            fields,
-            kinematics,
-            order,
-            element,
-            rotary_inertia,
-            rotation_order,
-            input,
-            quiet,
-        } => {
-            let order = order.unwrap_or_else(|| kinematics.whole_energy_order());
-            check_element_flags(fields, element, kinematics, order, rotation_order)?;
-            let read_error = |source| CommandError::ReadInput {
-                path: input.clone(),
-                source,
-            };
-            let text = if input.as_os_str() == "-" {
-                std::io::read_to_string(std::io::stdin()).map_err(read_error)?
-            } else {
-                std::fs::read_to_string(&input).map_err(read_error)?
-            };
-            let value: serde_json::Value =
-                serde_json::from_str(&text).map_err(|source| CommandError::InputJson {
-                    path: input.clone(),
-                    source,
-                })?;
-            let out = inspect::inspect_with(
-                fields,
-                element,
-                kinematics,
-                order,
-                rotation_order,
-                rotary_inertia,
-                &value,
+        Command::Run(args) => run_command(args),
+        Command::Compare(args) => compare_command(args),
+        Command::Static(args) => static_command(args),
+        Command::Modes(args) => modes_command(args),
+        Command::Campbell(args) => campbell_command(args),
+        Command::Check(args) => check_command(args),
+        Command::Element(args) => element_command(args),
+    }
+}
+
+/// `flexbeam run`.
+fn run_command(args: RunArgs) -> Result<Finished, CommandError> {
+    let RunArgs {
+        scene,
+        out,
+        set,
+        sweep,
+        jobs,
+        quiet,
+    } = args;
+    if scene.len() > 1 || !sweep.is_empty() {
+        return run_sweep(&scene, out, &set, &sweep, jobs, quiet);
+    }
+    let scene = scene.into_iter().next().expect("clap requires a scene");
+    let overrides = overrides(&set)?;
+    let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
+    let signal = catch_interrupts().map_err(CommandError::Signals)?;
+    let show = !quiet && std::io::stderr().is_terminal();
+    let bar = show.then(|| {
+        let bar = indicatif::ProgressBar::new(1000);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {wide_bar} {percent:>3}% {msg}, ETA {eta}",
             )
-            .map_err(|source| CommandError::Element {
-                path: input.clone(),
-                source,
-            })?;
-            if !quiet {
-                say_line(&serde_json::to_string_pretty(&out).expect("JSON prints"))?;
-            }
-            Ok(Finished::Completed)
+            .expect("progress template"),
+        );
+        bar
+    });
+    let start = std::time::Instant::now();
+    let mut progress = |t: f64, t_end: f64| {
+        if let Some(b) = &bar {
+            b.set_position((t / t_end * 1000.0) as u64);
+            b.set_message(progress_message(t, t_end, start.elapsed().as_secs_f64()));
+        }
+    };
+    let interrupted = || signal.load(std::sync::atomic::Ordering::Relaxed) != 0;
+    // A model-range warning goes to standard error when it is
+    // raised, in every mode (--quiet hides progress, not what the
+    // user should know about the results), above the progress bar.
+    let mut warned = |w: &flexbeam::range_watch::RunWarning| {
+        let line = format!("flexbeam: warning: {}", w.message);
+        match &bar {
+            Some(b) => b.suspend(|| eprintln!("{line}")),
+            None => eprintln!("{line}"),
+        }
+    };
+    let report = flexbeam::report::run_scene_with(
+        &scene,
+        &overrides,
+        &out,
+        flexbeam::report::RunOptions {
+            progress: &mut progress,
+            interrupted: &interrupted,
+            warned: &mut warned,
+            command_line: std::env::args().collect(),
+        },
+    )?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    if !quiet {
+        say(&flexbeam::report::summary_text(&report))?;
+    }
+    // A run that did not complete says so on standard error in
+    // every mode, --quiet included.
+    Ok(match &report.result.outcome {
+        Outcome::Completed => Finished::Completed,
+        Outcome::Failed { time, reason } => {
+            eprintln!(
+                "flexbeam: simulation failed at t = {time} s: {reason} (results so far in {})",
+                out.display()
+            );
+            Finished::SimulationFailed
+        }
+        Outcome::Stopped { time } => {
+            eprintln!("flexbeam: simulation stopped at t = {time} s");
+            Finished::SimulationFailed
+        }
+        Outcome::Interrupted { time } => {
+            let code = signal.load(std::sync::atomic::Ordering::Relaxed);
+            let code = u8::try_from(code).unwrap_or(EXIT_SIGINT);
+            eprintln!(
+                "flexbeam: interrupted at t = {time} s (results so far in {})",
+                out.display()
+            );
+            Finished::Interrupted(code)
+        }
+    })
+}
+
+/// `flexbeam compare`.
+fn compare_command(args: CompareArgs) -> Result<Finished, CommandError> {
+    let CompareArgs {
+        scene,
+        orders,
+        kinematics,
+        out,
+        set,
+        quiet,
+    } = args;
+    let overrides = overrides(&set)?;
+    let orders = parse_orders(&orders)?;
+    let model = flexbeam::load_scene(&scene, &overrides)?;
+    let choices = flexbeam::report::choices(&model, kinematics.as_deref(), orders.as_deref())?;
+    let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
+    let signal = catch_interrupts().map_err(CommandError::Signals)?;
+    let interrupted = || signal.load(std::sync::atomic::Ordering::Relaxed) != 0;
+    let reports = flexbeam::report::compare_models_until(
+        &scene,
+        &overrides,
+        &choices,
+        &out,
+        &mut |_| {},
+        &interrupted,
+    )?;
+    let mut failed = false;
+    for r in &reports {
+        let this_failed = r.result.outcome != Outcome::Completed;
+        if !quiet || this_failed {
+            say(&flexbeam::report::summary_text(r))?;
+        }
+        failed |= this_failed;
+    }
+    if !quiet {
+        say_line(&format!("wrote {}", out.join("orders.png").display()))?;
+    }
+    if let Some(Outcome::Interrupted { time }) = reports.last().map(|r| &r.result.outcome) {
+        let code = signal.load(std::sync::atomic::Ordering::Relaxed);
+        let code = u8::try_from(code).unwrap_or(EXIT_SIGINT);
+        eprintln!(
+            "flexbeam: interrupted at t = {time} s of order {}, {} of {} models run (results so far in {})",
+            reports.last().map_or(0, |r| r.model.order),
+            reports.len(),
+            choices.len(),
+            out.display()
+        );
+        return Ok(Finished::Interrupted(code));
+    }
+    Ok(if failed {
+        Finished::SimulationFailed
+    } else {
+        Finished::Completed
+    })
+}
+
+/// `flexbeam static`.
+fn static_command(args: StaticArgs) -> Result<Finished, CommandError> {
+    let StaticArgs {
+        scene,
+        load_steps,
+        out,
+        set,
+        quiet,
+    } = args;
+    let overrides = overrides(&set)?;
+    let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
+    let report = flexbeam::report::run_static(&scene, &overrides, &out, load_steps as usize)?;
+    let failed = report.result.outcome != flexbeam::equilibrium::StaticOutcome::Converged;
+    if !quiet || failed {
+        say(&flexbeam::report::static_text(&report))?;
+    }
+    Ok(if failed {
+        Finished::SimulationFailed
+    } else {
+        Finished::Completed
+    })
+}
+
+/// `flexbeam modes`.
+fn modes_command(args: ModesArgs) -> Result<Finished, CommandError> {
+    let ModesArgs {
+        scene,
+        omega,
+        axis,
+        count,
+        out,
+        state_space,
+        set,
+        quiet,
+    } = args;
+    let overrides = overrides(&set)?;
+    let model = flexbeam::load_scene(&scene, &overrides)?;
+    check_count(&model, count)?;
+    let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
+    let w = omega.unwrap_or_else(|| flexbeam::modal::initial_spin_about(&model, axis));
+    if !quiet {
+        for note in flexbeam::modal::limitations(&model, axis) {
+            tell(&format!("note: {note}"));
         }
     }
+    let result = flexbeam::modal::modes_about(&model, axis, w, count)?;
+    flexbeam::output::remove_known_files(&out)?;
+    let table = flexbeam::report::write_modes(&out, &result)?;
+    if !quiet {
+        say(&table)?;
+    }
+    if state_space {
+        let ss = flexbeam::modal::state_space_about(&model, axis, w)?;
+        let text = flexbeam::report::write_state_space(&out, &ss, count)?;
+        if !quiet {
+            say(&text)?;
+        }
+    }
+    if !quiet {
+        say_line(&format!("wrote {}", out.display()))?;
+    }
+    Ok(Finished::Completed)
+}
+
+/// `flexbeam campbell`.
+fn campbell_command(args: CampbellArgs) -> Result<Finished, CommandError> {
+    let CampbellArgs {
+        scene,
+        omega,
+        axis,
+        count,
+        out,
+        set,
+        quiet,
+    } = args;
+    let overrides = overrides(&set)?;
+    let model = flexbeam::load_scene(&scene, &overrides)?;
+    let spins = parse_range(&omega)?;
+    check_count(&model, count)?;
+    let out = out.unwrap_or_else(|| flexbeam::report::default_out_dir(&scene));
+    if !quiet {
+        for note in flexbeam::modal::limitations(&model, axis) {
+            tell(&format!("note: {note}"));
+        }
+    }
+    let results = flexbeam::modal::campbell_about(&model, axis, &spins, count)?;
+    flexbeam::output::remove_known_files(&out)?;
+    let zeros = flexbeam::report::write_campbell(&out, &model.title, &results)?;
+    if quiet {
+        return Ok(Finished::Completed);
+    }
+    if zeros.is_empty() {
+        say_line(&format!(
+            "no in-plane frequency reaches zero between {} and {} rad/s",
+            spins[0],
+            spins[spins.len() - 1]
+        ))?;
+    }
+    for z in zeros {
+        say_line(&format!(
+            "an in-plane frequency reaches zero at a spin of {z:.6} rad/s (buckling of the linearized model)"
+        ))?;
+    }
+    say_line(&format!("wrote {}", out.display()))?;
+    Ok(Finished::Completed)
+}
+
+/// `flexbeam check`.
+fn check_command(args: CheckArgs) -> Result<Finished, CommandError> {
+    let CheckArgs {
+        scene,
+        set,
+        json,
+        quiet,
+        accuracy,
+    } = args;
+    let loaded = overrides(&set).and_then(|o| flexbeam::load_scene(&scene, &o));
+    let model = match loaded {
+        Ok(model) => model,
+        Err(e) => {
+            // A script reading the JSON learns it too; the error
+            // still goes to standard error, and the status is 1.
+            if json {
+                let report = serde_json::json!({
+                    "scene": scene.display().to_string(),
+                    "valid": false,
+                    "error": e.to_string(),
+                });
+                say_line(&serde_json::to_string_pretty(&report).expect("JSON prints"))?;
+            }
+            return Err(e.into());
+        }
+    };
+    let warnings = flexbeam::scene::warnings(&model);
+    let plan = flexbeam::report::plan(&model);
+    let advice = accuracy
+        .map(|a| flexbeam::report::accuracy::advise(&model, a))
+        .transpose()?;
+    if json {
+        let mut report = serde_json::json!({
+            "scene": scene.display().to_string(),
+            "valid": true,
+            "warnings": warnings,
+            "plan": plan,
+        });
+        if let Some(a) = &advice {
+            report["advice"] = a.to_json();
+        }
+        say_line(&serde_json::to_string_pretty(&report).expect("JSON prints"))?;
+    } else if !quiet {
+        let mut text = format!("{}: valid\n", scene.display());
+        for warning in &warnings {
+            text.push_str(&format!("warning: {warning}\n"));
+        }
+        text.push_str(&plan_text(&plan));
+        if let Some(a) = &advice {
+            text.push_str(&a.text());
+        }
+        say(&text)?;
+    }
+    Ok(Finished::Completed)
+}
+
+/// `flexbeam element`.
+fn element_command(args: ElementArgs) -> Result<Finished, CommandError> {
+    let ElementArgs {
+        fields,
+        kinematics,
+        order,
+        element,
+        rotary_inertia,
+        rotation_order,
+        input,
+        quiet,
+    } = args;
+    let order = order.unwrap_or_else(|| kinematics.whole_energy_order());
+    check_element_flags(fields, element, kinematics, order, rotation_order)?;
+    let read_error = |source| CommandError::ReadInput {
+        path: input.clone(),
+        source,
+    };
+    let text = if input.as_os_str() == "-" {
+        std::io::read_to_string(std::io::stdin()).map_err(read_error)?
+    } else {
+        std::fs::read_to_string(&input).map_err(read_error)?
+    };
+    let value: serde_json::Value =
+        serde_json::from_str(&text).map_err(|source| CommandError::InputJson {
+            path: input.clone(),
+            source,
+        })?;
+    let out = inspect::inspect_with(
+        fields,
+        element,
+        kinematics,
+        order,
+        rotation_order,
+        rotary_inertia,
+        &value,
+    )
+    .map_err(|source| CommandError::Element {
+        path: input.clone(),
+        source,
+    })?;
+    if !quiet {
+        say_line(&serde_json::to_string_pretty(&out).expect("JSON prints"))?;
+    }
+    Ok(Finished::Completed)
 }
 
 fn main() -> ExitCode {
