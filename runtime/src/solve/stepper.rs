@@ -18,7 +18,7 @@
 //!
 //! A run that records results composes these (`simulate::Simulation::run`);
 //! tests and benchmarks step directly. New integrators plug in behind
-//! [`Integrator`](super::Integrator).
+//! [`Integrator`].
 
 use super::integrator::{Attempt, Integrator, integrator_for};
 use super::newton::NewtonSettings;

@@ -8,7 +8,7 @@
 use super::VariantSystem;
 use flexbeam_generated::{BeamElement, Motion};
 
-/// The workspace of [`Beam::add_motion_rate`], allocated once.
+/// The workspace of [`Beam::add_motion_rate`](super::Beam::add_motion_rate), allocated once.
 #[derive(Clone, Debug)]
 pub struct MotionRateScratch {
     q_dot: Vec<f64>,
