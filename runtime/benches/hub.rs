@@ -9,7 +9,7 @@
 
 use flexbeam::model::{HubSpec, ModelSpec};
 use flexbeam::motion::{MotionProfile, Profile};
-use flexbeam::simulate::{Outcome, RunResult, simulate};
+use flexbeam::simulate::{Outcome, RunOptions, RunResult, simulate};
 use flexbeam_generated::{ElementKind, Fields};
 use flexbeam_tests::support::cantilever_model;
 use std::ops::ControlFlow;
@@ -31,7 +31,10 @@ fn spin_up(dt: f64, every: f64) -> ModelSpec {
 fn best_of_three(spec: &ModelSpec) -> RunResult {
     (0..3)
         .map(|_| {
-            let r = simulate(spec, &mut |_| ControlFlow::Continue(())).expect("model");
+            let r = simulate(spec, RunOptions::default(), &mut |_| {
+                ControlFlow::Continue(())
+            })
+            .expect("model");
             assert_eq!(r.outcome, Outcome::Completed);
             r
         })
@@ -46,7 +49,7 @@ fn main() {
     let s = &prescribed.segments[0];
     let inertia = s.section.rho_a * s.length.sample(0.0).value.powi(3) / 3.0;
     let (mut times, mut torque) = (Vec::new(), Vec::new());
-    simulate(&prescribed, &mut |r| {
+    simulate(&prescribed, RunOptions::default(), &mut |r| {
         times.push(r.t);
         torque.push(r.joint_torque[2] + inertia * spin.sample(r.t).rate);
         ControlFlow::Continue(())

@@ -27,7 +27,7 @@ use std::time::Instant;
 use criterion::{Criterion, criterion_group, criterion_main};
 use flexbeam::model::ModelSpec;
 use flexbeam::output::TimeSeriesWriter;
-use flexbeam::simulate::{Record, Simulation, simulate};
+use flexbeam::simulate::{Record, RunOptions, Simulation, simulate};
 use flexbeam::solve::Step;
 use flexbeam_generated::{Kinematics, XyCubicAxialSmallStrainO6};
 use flexbeam_tests::support::load_scene;
@@ -139,10 +139,14 @@ fn record(c: &mut Criterion) {
         let dir = scratch(&format!("run-{every}"));
         let once = || {
             let mut w = TimeSeriesWriter::create(&dir, &columns).expect("a scratch CSV");
-            let r = simulate(black_box(&spec), &mut |r: &Record| {
-                w.write_row(&r.values()).expect("written");
-                ControlFlow::Continue(())
-            })
+            let r = simulate(
+                black_box(&spec),
+                RunOptions::default(),
+                &mut |r: &Record| {
+                    w.write_row(&r.values()).expect("written");
+                    ControlFlow::Continue(())
+                },
+            )
             .expect("the spin-up runs");
             w.finish().expect("written");
             r

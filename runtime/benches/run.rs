@@ -24,7 +24,7 @@ use std::time::{Duration, Instant};
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use flexbeam::model::ModelSpec;
-use flexbeam::simulate::{Record, Simulation, simulate};
+use flexbeam::simulate::{Record, RunOptions, Simulation, simulate};
 use flexbeam::solve::Step;
 use flexbeam_generated::{
     BeamElement, ElementKind, Fields, XyCubicAxialSecondOrderO2, XyCubicAxialSecondOrderO4,
@@ -161,10 +161,14 @@ fn bench_step<K: BeamElement>(c: &mut Criterion, name: &str, elements: usize) ->
 fn bench_whole_run(c: &mut Criterion, kinematics: &str, order: u8) -> (f64, u64, String) {
     let spec = spin_up(kinematics, order, RUN_ELEMENTS, 30.0);
     let once = || {
-        simulate(black_box(&spec), &mut |r: &Record| {
-            black_box(r);
-            ControlFlow::Continue(())
-        })
+        simulate(
+            black_box(&spec),
+            RunOptions::default(),
+            &mut |r: &Record| {
+                black_box(r);
+                ControlFlow::Continue(())
+            },
+        )
         .expect("the spin-up runs")
     };
     let first = once();

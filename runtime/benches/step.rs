@@ -38,7 +38,7 @@ use std::time::Instant;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use flexbeam::model::ModelSpec;
-use flexbeam::simulate::{Outcome, Record, RunResult, simulate};
+use flexbeam::simulate::{Outcome, Record, RunOptions, RunResult, simulate};
 use flexbeam::solve::{Step, Stepper};
 use flexbeam::system::Assembly;
 use flexbeam_generated::XyCubicAxialSmallStrainO4 as Variant;
@@ -302,7 +302,7 @@ fn steps(c: &mut Criterion) {
 /// The spin-up's records and its result.
 fn whole_run(spec: &ModelSpec) -> (Vec<Vec<f64>>, RunResult) {
     let mut rows = Vec::new();
-    let result = simulate(spec, &mut |r: &Record| {
+    let result = simulate(spec, RunOptions::default(), &mut |r: &Record| {
         rows.push(r.values());
         ControlFlow::Continue(())
     })

@@ -20,7 +20,7 @@
 //!    loop goes unstable near 1 N s.
 
 use flexbeam::model::ModelSpec;
-use flexbeam::simulate::{Outcome, Simulation};
+use flexbeam::simulate::{Outcome, RunOptions, Simulation};
 use flexbeam::solve::Step;
 use std::f64::consts::FRAC_PI_2;
 use std::ops::ControlFlow;
@@ -87,7 +87,7 @@ fn scene_law(spec: &ModelSpec) -> Result<Slew, String> {
     sim.initialize(spec.initial).map_err(|e| e.to_string())?;
     let mut tip = Vec::new();
     let mut final_angle = f64::NAN;
-    let outcome = sim.run(spec.solver.dt, &mut |r| {
+    let outcome = sim.run(RunOptions::default().every(spec.solver.dt), &mut |r| {
         tip.push((r.t, r.tip[1]));
         final_angle = r.hub.map_or(f64::NAN, |h| h[0]);
         ControlFlow::Continue(())

@@ -9,7 +9,7 @@
 //! Without an argument it runs the Kane, Ryan & Banerjee (1987) spin-up
 //! (scenes/kane-spin-up.toml), whose tip dips to about −0.40 m near 7 s.
 
-use flexbeam::simulate::{Outcome, Simulation};
+use flexbeam::simulate::{Outcome, RunOptions, Simulation};
 use std::ops::ControlFlow;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -41,7 +41,7 @@ fn main() -> ExitCode {
     // Every record of the run, as `flexbeam run` writes them to its CSV.
     let mut lowest = (0.0, f64::INFINITY);
     let mut records = 0;
-    let outcome = sim.run(spec.output.every, &mut |r| {
+    let outcome = sim.run(RunOptions::default().every(spec.output.every), &mut |r| {
         records += 1;
         if r.tip[1] < lowest.1 {
             lowest = (r.t, r.tip[1]);

@@ -54,7 +54,7 @@ impl From<SetupError> for ModalError {
 }
 
 /// Why a modal analysis could not be done.
-#[derive(Debug, thiserror::Error)]
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum ModalError {
     /// The model cannot be set up.
     #[error(transparent)]

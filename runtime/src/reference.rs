@@ -17,7 +17,7 @@ use crate::motion::MotionProfile;
 use flexbeam_generated::Motion;
 
 /// Why a reference motion cannot be built.
-#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+#[derive(Clone, Debug, thiserror::Error, PartialEq, Eq)]
 pub enum ReferenceError {
     /// Orientation needed but not available in closed form.
     #[error(

@@ -4,7 +4,7 @@
 //! the run with its time and reason after every record so far has been
 //! delivered. The observer of the records may stop the run early.
 
-use crate::model::{IntegratorKind, ModelSpec, SolverSpec};
+use crate::model::{InitialState, IntegratorKind, ModelSpec, SolverSpec};
 use crate::range_watch::{RangeWatch, RunWarning};
 use crate::solve::{Counters, InputError, State, Step, StepError, StepFailure, Stepper};
 use crate::system::BeamSystem;
@@ -51,262 +51,251 @@ pub struct Record {
     pub hub: Option<[f64; 3]>,
 }
 
-impl Record {
-    /// Column names, in the order of [`Record::values`] without a hub.
-    pub const COLUMNS: [&'static str; 22] = [
-        "t",
-        "tip_u",
-        "tip_v",
-        "tip_w",
-        "root_axial_force",
-        "root_bending_moment",
-        "kinetic_energy",
-        "strain_energy",
-        "length",
-        "tip_x",
-        "tip_y",
-        "tip_z",
-        "tip_phi",
-        "tip_rot_x",
-        "tip_rot_y",
-        "tip_rot_z",
-        "root_moment_x",
-        "root_moment_y",
-        "root_moment_z",
-        "joint_torque_x",
-        "joint_torque_y",
-        "joint_torque_z",
-    ];
+/// The frame of the joint components.
+const JOINT: &str = "joint frame (with a hub: the frame turning with the hub)";
 
-    /// The columns a hub adds after [`Record::COLUMNS`].
-    pub const HUB_COLUMNS: [&'static str; 3] = ["hub_angle", "hub_rate", "hub_torque"];
-
-    /// The column names of a run with or without a hub.
-    pub fn columns(hub: bool) -> Vec<&'static str> {
-        let mut c = Self::COLUMNS.to_vec();
-        if hub {
-            c.extend(Self::HUB_COLUMNS);
-        }
-        c
-    }
-
-    /// What each column of [`Record::columns`] is, in the same order: its
-    /// unit, the frame of its components and its meaning (the
-    /// `columns.json` beside `timeseries.csv`).
-    pub fn column_descriptions(hub: bool) -> Vec<ColumnDescription> {
-        const JOINT: &str = "joint frame (with a hub: the frame turning with the hub)";
-        let c = |name, unit, frame, meaning| ColumnDescription {
-            name,
-            unit,
-            frame,
-            meaning,
-        };
-        let mut out = vec![
-            c(
-                "t",
-                "s",
-                "",
-                "simulated time, rounded to the decimals of output.every",
-            ),
-            c(
-                "tip_u",
-                "m",
-                JOINT,
-                "axial displacement of the tip along the joint x axis (negative: foreshortening), \
+/// Every column of the time series, in order, the hub's three last
+/// (written only with a hub): the one table the CSV header, its values and
+/// `columns.json` are read from.
+pub const COLUMNS: [Column; 25] = [
+    Column {
+        name: "t",
+        unit: "s",
+        frame: "",
+        meaning: "simulated time, rounded to the decimals of output.every",
+        value: |r| Some(r.t),
+    },
+    Column {
+        name: "tip_u",
+        unit: "m",
+        frame: JOINT,
+        meaning: "axial displacement of the tip along the joint x axis (negative: foreshortening), \
                  relative to the undeformed tip at the exposed length",
-            ),
-            c(
-                "tip_v",
-                "m",
-                JOINT,
-                "lateral displacement of the tip along the joint y axis (0 for fields x-z)",
-            ),
-            c(
-                "tip_w",
-                "m",
-                JOINT,
-                "lateral displacement of the tip along the joint z axis (0 for fields x-y)",
-            ),
-            c(
-                "root_axial_force",
-                "N",
-                JOINT,
-                "internal axial force at the root, tension positive (minus the clamp's axial \
+        value: |r| Some(r.tip[0]),
+    },
+    Column {
+        name: "tip_v",
+        unit: "m",
+        frame: JOINT,
+        meaning: "lateral displacement of the tip along the joint y axis (0 for fields x-z)",
+        value: |r| Some(r.tip[1]),
+    },
+    Column {
+        name: "tip_w",
+        unit: "m",
+        frame: JOINT,
+        meaning: "lateral displacement of the tip along the joint z axis (0 for fields x-y)",
+        value: |r| Some(r.tip[2]),
+    },
+    Column {
+        name: "root_axial_force",
+        unit: "N",
+        frame: JOINT,
+        meaning: "internal axial force at the root, tension positive (minus the clamp's axial \
                  reaction: the beam's inertia, gravity and loads included)",
-            ),
-            c(
-                "root_bending_moment",
-                "N m",
-                JOINT,
-                "internal bending moment EI s'' at the root of the plane's lateral field s \
+        value: |r| Some(r.root_axial_force),
+    },
+    Column {
+        name: "root_bending_moment",
+        unit: "N m",
+        frame: JOINT,
+        meaning: "internal bending moment EI s'' at the root of the plane's lateral field s \
                  (v for x-y and the spatial fields, w for x-z): minus the clamp's reaction \
                  at the root slope",
-            ),
-            c(
-                "kinetic_energy",
-                "J",
-                "relative to the joint frame",
-                "kinetic energy of the beam's velocity field relative to the moving joint frame, \
+        value: |r| Some(r.root_bending_moment),
+    },
+    Column {
+        name: "kinetic_energy",
+        unit: "J",
+        frame: "relative to the joint frame",
+        meaning: "kinetic energy of the beam's velocity field relative to the moving joint frame, \
                  1/2 integral of rho A |dp/dt|^2 dx with the sliding and transport terms and the \
                  tip mass (not the inertial kinetic energy): 1/2 q_dot^T M q_dot for a fixed \
                  length; the energy balance's kinetic energy",
-            ),
-            c(
-                "strain_energy",
-                "J",
-                "",
-                "strain energy of the whole beam under the model's measures and order",
-            ),
-            c(
-                "length",
-                "m",
-                "",
-                "total exposed length of the beam (constant unless a segment length varies)",
-            ),
-            c(
-                "tip_x",
-                "m",
-                "inertial frame",
-                "absolute position of the tip, x component (joint origin plus the deformed tip)",
-            ),
-            c(
-                "tip_y",
-                "m",
-                "inertial frame",
-                "absolute position of the tip, y component",
-            ),
-            c(
-                "tip_z",
-                "m",
-                "inertial frame",
-                "absolute position of the tip, z component",
-            ),
-            c(
-                "tip_phi",
-                "rad",
-                "about the tip tangent",
-                "twist of the tip section (0 for the planar fields)",
-            ),
-            c(
-                "tip_rot_x",
-                "rad",
-                JOINT,
-                "rotation vector of the tip section, x component (spatial fields; 0 when planar)",
-            ),
-            c(
-                "tip_rot_y",
-                "rad",
-                JOINT,
-                "rotation of the tip section about the joint y axis: -atan2(w', 1 + u') for \
+        value: |r| Some(r.kinetic_energy),
+    },
+    Column {
+        name: "strain_energy",
+        unit: "J",
+        frame: "",
+        meaning: "strain energy of the whole beam under the model's measures and order",
+        value: |r| Some(r.strain_energy),
+    },
+    Column {
+        name: "length",
+        unit: "m",
+        frame: "",
+        meaning: "total exposed length of the beam (constant unless a segment length varies)",
+        value: |r| Some(r.length),
+    },
+    Column {
+        name: "tip_x",
+        unit: "m",
+        frame: "inertial frame",
+        meaning: "absolute position of the tip, x component (joint origin plus the deformed tip)",
+        value: |r| Some(r.tip_position[0]),
+    },
+    Column {
+        name: "tip_y",
+        unit: "m",
+        frame: "inertial frame",
+        meaning: "absolute position of the tip, y component",
+        value: |r| Some(r.tip_position[1]),
+    },
+    Column {
+        name: "tip_z",
+        unit: "m",
+        frame: "inertial frame",
+        meaning: "absolute position of the tip, z component",
+        value: |r| Some(r.tip_position[2]),
+    },
+    Column {
+        name: "tip_phi",
+        unit: "rad",
+        frame: "about the tip tangent",
+        meaning: "twist of the tip section (0 for the planar fields)",
+        value: |r| Some(r.tip_phi),
+    },
+    Column {
+        name: "tip_rot_x",
+        unit: "rad",
+        frame: JOINT,
+        meaning: "rotation vector of the tip section, x component (spatial fields; 0 when planar)",
+        value: |r| Some(r.tip_rotation[0]),
+    },
+    Column {
+        name: "tip_rot_y",
+        unit: "rad",
+        frame: JOINT,
+        meaning: "rotation of the tip section about the joint y axis: -atan2(w', 1 + u') for \
                  fields x-z, the rotation vector's y component for spatial fields",
-            ),
-            c(
-                "tip_rot_z",
-                "rad",
-                JOINT,
-                "rotation of the tip section about the joint z axis: atan2(v', 1 + u') for \
+        value: |r| Some(r.tip_rotation[1]),
+    },
+    Column {
+        name: "tip_rot_z",
+        unit: "rad",
+        frame: JOINT,
+        meaning: "rotation of the tip section about the joint z axis: atan2(v', 1 + u') for \
                  fields x-y, the rotation vector's z component for spatial fields (the slope \
                  for a linear model)",
-            ),
-            c(
-                "root_moment_x",
-                "N m",
-                JOINT,
-                "internal moment at the root about x, the torque (the twist's reaction; 0 \
+        value: |r| Some(r.tip_rotation[2]),
+    },
+    Column {
+        name: "root_moment_x",
+        unit: "N m",
+        frame: JOINT,
+        meaning: "internal moment at the root about x, the torque (the twist's reaction; 0 \
                  without twist): minus the clamp's reaction, balancing the beam's inertia, \
                  gravity and loads",
-            ),
-            c(
-                "root_moment_y",
-                "N m",
-                JOINT,
-                "internal moment at the root about y, -EI_y w'' to first order (the generalized \
+        value: |r| Some(r.root_moment[0]),
+    },
+    Column {
+        name: "root_moment_y",
+        unit: "N m",
+        frame: JOINT,
+        meaning: "internal moment at the root about y, -EI_y w'' to first order (the generalized \
                  reaction of the root slope w' for a nonlinear model)",
-            ),
-            c(
-                "root_moment_z",
-                "N m",
-                JOINT,
-                "internal moment at the root about z, EI_z v'' to first order (the generalized \
+        value: |r| Some(r.root_moment[1]),
+    },
+    Column {
+        name: "root_moment_z",
+        unit: "N m",
+        frame: JOINT,
+        meaning: "internal moment at the root about z, EI_z v'' to first order (the generalized \
                  reaction of the root slope v' for a nonlinear model)",
-            ),
-            c(
-                "joint_torque_x",
-                "N m",
-                JOINT,
-                "torque the joint spends on the beam about x: the moment about the joint origin \
+        value: |r| Some(r.root_moment[2]),
+    },
+    Column {
+        name: "joint_torque_x",
+        unit: "N m",
+        frame: JOINT,
+        meaning: "torque the joint spends on the beam about x: the moment about the joint origin \
                  of the beam's inertia and gravity forces (tip mass and payload included) less \
                  that of the loads; what a prescribed motion requires of its drive",
-            ),
-            c("joint_torque_y", "N m", JOINT, "as joint_torque_x, about y"),
-            c(
-                "joint_torque_z",
-                "N m",
-                JOINT,
-                "as joint_torque_x, about z (with a hub about z: tau - J_h theta_ddot - c theta_dot)",
-            ),
-        ];
-        if hub {
-            out.extend([
-                c(
-                    "hub_angle",
-                    "rad",
-                    "about the hub axis, relative to the base",
-                    "the hub's angle",
-                ),
-                c(
-                    "hub_rate",
-                    "rad/s",
-                    "about the hub axis, relative to the base",
-                    "the hub's rate",
-                ),
-                c(
-                    "hub_torque",
-                    "N m",
-                    "about the hub axis",
-                    "the torque driving the hub (prescribed and controller)",
-                ),
-            ]);
-        }
-        out
+        value: |r| Some(r.joint_torque[0]),
+    },
+    Column {
+        name: "joint_torque_y",
+        unit: "N m",
+        frame: JOINT,
+        meaning: "as joint_torque_x, about y",
+        value: |r| Some(r.joint_torque[1]),
+    },
+    Column {
+        name: "joint_torque_z",
+        unit: "N m",
+        frame: JOINT,
+        meaning: "as joint_torque_x, about z (with a hub about z: tau - J_h theta_ddot - c theta_dot)",
+        value: |r| Some(r.joint_torque[2]),
+    },
+    Column {
+        name: "hub_angle",
+        unit: "rad",
+        frame: "about the hub axis, relative to the base",
+        meaning: "the hub's angle",
+        value: |r| r.hub.map(|h| h[0]),
+    },
+    Column {
+        name: "hub_rate",
+        unit: "rad/s",
+        frame: "about the hub axis, relative to the base",
+        meaning: "the hub's rate",
+        value: |r| r.hub.map(|h| h[1]),
+    },
+    Column {
+        name: "hub_torque",
+        unit: "N m",
+        frame: "about the hub axis",
+        meaning: "the torque driving the hub (prescribed and controller)",
+        value: |r| r.hub.map(|h| h[2]),
+    },
+];
+
+impl Record {
+    /// Column names, in the order of [`Record::values`] without a hub.
+    pub const COLUMNS: [&'static str; 22] = names(0);
+
+    /// The columns a hub adds after [`Record::COLUMNS`].
+    pub const HUB_COLUMNS: [&'static str; 3] = names(Self::COLUMNS.len());
+
+    /// The columns of a run with or without a hub, in order: their names,
+    /// units, frames and meanings (the `columns.json` beside
+    /// `timeseries.csv`).
+    pub fn table(hub: bool) -> &'static [Column] {
+        let hub_columns = if hub { Self::HUB_COLUMNS.len() } else { 0 };
+        &COLUMNS[..Self::COLUMNS.len() + hub_columns]
     }
 
-    /// The values, in the order of [`Record::columns`].
+    /// The column names of a run with or without a hub.
+    pub fn columns(hub: bool) -> Vec<&'static str> {
+        Self::table(hub).iter().map(|c| c.name).collect()
+    }
+
+    /// The values, in the order of [`Record::columns`] (with the hub's
+    /// when the record has a hub).
     pub fn values(&self) -> Vec<f64> {
-        let mut v = vec![
-            self.t,
-            self.tip[0],
-            self.tip[1],
-            self.tip[2],
-            self.root_axial_force,
-            self.root_bending_moment,
-            self.kinetic_energy,
-            self.strain_energy,
-            self.length,
-            self.tip_position[0],
-            self.tip_position[1],
-            self.tip_position[2],
-            self.tip_phi,
-            self.tip_rotation[0],
-            self.tip_rotation[1],
-            self.tip_rotation[2],
-            self.root_moment[0],
-            self.root_moment[1],
-            self.root_moment[2],
-            self.joint_torque[0],
-            self.joint_torque[1],
-            self.joint_torque[2],
-        ];
-        if let Some(hub) = self.hub {
-            v.extend(hub);
-        }
-        v
+        Self::table(self.hub.is_some())
+            .iter()
+            .filter_map(|c| (c.value)(self))
+            .collect()
     }
 }
 
-/// One column of the time series: what `columns.json` says of it.
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct ColumnDescription {
+/// The names of the `N` columns of [`COLUMNS`] from `first` on.
+const fn names<const N: usize>(first: usize) -> [&'static str; N] {
+    let mut out = [""; N];
+    let mut i = 0;
+    while i < N {
+        out[i] = COLUMNS[first + i].name;
+        i += 1;
+    }
+    out
+}
+
+/// One column of the time series: what `columns.json` says of it, and
+/// where its value comes from.
+#[derive(Clone, Copy, Debug, serde::Serialize)]
+pub struct Column {
     /// The column's name in the CSV header.
     pub name: &'static str,
     /// Its unit (`m`, `N m`, …).
@@ -315,6 +304,10 @@ pub struct ColumnDescription {
     pub frame: &'static str,
     /// What it is.
     pub meaning: &'static str,
+    /// Its value in a record (`None`: a hub column of a record without a
+    /// hub).
+    #[serde(skip)]
+    pub value: fn(&Record) -> Option<f64>,
 }
 
 /// How a run ended.
@@ -334,13 +327,204 @@ pub enum Outcome {
         /// Simulated time reached (the last accepted step), s.
         time: f64,
     },
-    /// Stopped early by a failing step.
+    /// Stopped early: the start could not be set up or a step failed.
     Failed {
         /// Time of the last accepted state, s.
         time: f64,
-        /// Why.
-        reason: String,
+        /// Why (written as its message, `reason`, in a summary).
+        #[serde(rename = "reason", serialize_with = "as_message")]
+        failure: Box<RunFailure>,
     },
+}
+
+/// Serializes a failure as its message.
+fn as_message<S: serde::Serializer>(failure: &RunFailure, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(failure)
+}
+
+/// Why a run stopped early ([`Outcome::Failed`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RunFailure {
+    /// The state to start from could not be set up.
+    #[error(transparent)]
+    Start(#[from] StartError),
+    /// A step failed and could not be retried.
+    #[error("{failure}{}", .remedy.as_ref().map_or_else(String::new, |r| format!("; {r}")))]
+    Step {
+        /// The failing step.
+        failure: StepFailure,
+        /// What to try, where it is clear: the limit hit and the setting
+        /// that moves it.
+        remedy: Option<String>,
+    },
+}
+
+/// Why a run cannot start where it was asked to ([`Start`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum StartError {
+    /// The model's initial state cannot be computed.
+    #[error("initial state (initial.state = \"{initial}\"): {error}")]
+    Initial {
+        /// The initial state asked for.
+        initial: InitialState,
+        /// Why it failed.
+        error: StepError,
+    },
+    /// The modes cannot be computed.
+    #[error(transparent)]
+    Modal(#[from] crate::modal::ModalError),
+    /// The mode asked for is not one of the model's.
+    #[error("mode {mode}: the model has modes 1 to {available}")]
+    NoMode {
+        /// The mode asked for.
+        mode: usize,
+        /// How many modes the model has.
+        available: usize,
+    },
+    /// The tip amplitude is not a finite number > 0.
+    #[error("tip amplitude {0} m: expected a finite number > 0")]
+    Amplitude(f64),
+    /// The mode leaves the tip where it is, so no amplitude scales it.
+    #[error("initial state (a mode shape): the mode does not move the tip")]
+    StillTip,
+    /// The mode's state cannot be set (its accelerations).
+    #[error("initial state (a mode shape): {0}")]
+    Shape(StepError),
+}
+
+/// Why [`simulate`] could not run a model.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// The model cannot be set up.
+    #[error(transparent)]
+    Setup(#[from] SetupError),
+    /// The start asked for is not possible (a mode the model lacks, an
+    /// amplitude that is not a number > 0, modes that cannot be computed).
+    #[error(transparent)]
+    Start(#[from] StartError),
+}
+
+impl From<crate::modal::ModalError> for RunError {
+    fn from(e: crate::modal::ModalError) -> Self {
+        RunError::Start(e.into())
+    }
+}
+
+/// Where a run starts.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Start {
+    /// The model's initial state (`initial.state`: at rest, or the static
+    /// equilibrium).
+    #[default]
+    Initial,
+    /// Released at rest at t = 0 from the model's mode `mode` (1 the
+    /// lowest, at the model's initial spin about z,
+    /// [`crate::modal::modes_of`]), scaled so that the tip's largest
+    /// displacement component is `tip_amplitude` m: a free vibration. For a
+    /// linear model (order 2) without motion or damping the exact response
+    /// is the mode turning at its own frequency, `q(t) = φ cos ωt`: what
+    /// the phase error of an integrator is measured against.
+    Mode {
+        /// The mode, 1 the lowest.
+        mode: usize,
+        /// The tip's largest displacement component, m.
+        tip_amplitude: f64,
+    },
+}
+
+/// How a run goes, besides its model: where it starts, how often it
+/// records, and what it asks and tells while it runs. The default starts
+/// from the model's initial state (a [`Simulation`]: from the state it
+/// holds), records every `output.every` and is never interrupted.
+///
+/// ```
+/// # use flexbeam::simulate::{RunOptions, Start};
+/// let stop = || false;
+/// let options = RunOptions::default()
+///     .start(Start::Mode { mode: 1, tip_amplitude: 0.01 })
+///     .every(1e-3)
+///     .interrupted(&stop);
+/// # let _ = options;
+/// ```
+#[derive(Default)]
+pub struct RunOptions<'a> {
+    /// Where the run starts (`None`: [`Start::Initial`] for [`simulate`];
+    /// the state it holds for [`Simulation::run`]).
+    pub start: Option<Start>,
+    /// The record interval, s (`None`: the model's `output.every`).
+    pub every: Option<f64>,
+    /// Asked after every step attempt: a yes stops the run there, at a
+    /// step boundary, as [`Outcome::Interrupted`] at the last accepted time.
+    pub interrupted: Option<&'a dyn Fn() -> bool>,
+    /// Given each model-range warning ([`crate::range_watch`]) as soon as
+    /// it is raised (each kind once per run; [`RunResult::warnings`] and
+    /// [`Simulation::warnings`] keep them all).
+    pub warned: Option<&'a mut dyn FnMut(&RunWarning)>,
+}
+
+impl<'a> RunOptions<'a> {
+    /// Starts the run at `start`.
+    #[must_use]
+    pub fn start(mut self, start: Start) -> Self {
+        self.start = Some(start);
+        self
+    }
+
+    /// Records every `every` s.
+    #[must_use]
+    pub fn every(mut self, every: f64) -> Self {
+        self.every = Some(every);
+        self
+    }
+
+    /// Asks `interrupted` after every step attempt.
+    #[must_use]
+    pub fn interrupted(mut self, interrupted: &'a dyn Fn() -> bool) -> Self {
+        self.interrupted = Some(interrupted);
+        self
+    }
+
+    /// Hands each model-range warning to `warned` as it is raised.
+    #[must_use]
+    pub fn warned(mut self, warned: &'a mut dyn FnMut(&RunWarning)) -> Self {
+        self.warned = Some(warned);
+        self
+    }
+}
+
+/// A start made ready: a mode resolved to its shape.
+enum Prepared {
+    /// The model's initial state.
+    Initial,
+    /// At rest in this shape (by global unknown), scaled to a tip amplitude, m.
+    Shape { shape: Vec<f64>, tip_amplitude: f64 },
+}
+
+impl Prepared {
+    /// `start` made ready for `spec`: a mode's shape computed.
+    fn new(spec: &ModelSpec, start: Start) -> Result<Self, StartError> {
+        let Start::Mode {
+            mode,
+            tip_amplitude,
+        } = start
+        else {
+            return Ok(Prepared::Initial);
+        };
+        if !(tip_amplitude.is_finite() && tip_amplitude > 0.0) {
+            return Err(StartError::Amplitude(tip_amplitude));
+        }
+        let omega = crate::modal::initial_spin(spec);
+        let available = crate::modal::unknowns(spec)?;
+        if mode == 0 || mode > available {
+            return Err(StartError::NoMode { mode, available });
+        }
+        let mut modes = crate::modal::modes(spec, omega, mode)?;
+        let shape = std::mem::take(&mut modes.modes[mode - 1].shape);
+        Ok(Prepared::Shape {
+            shape,
+            tip_amplitude,
+        })
+    }
 }
 
 /// Extremes over the history: every accepted step and every record (so a
@@ -580,45 +764,74 @@ impl Simulation {
     }
 
     /// Integrates to the model's t_end, calling `observe` at the current
-    /// time and at every multiple of `every` after it (and at t_end). Steps
-    /// go their own way (fixed ones stay uniform); records in between are
-    /// interpolated. `observe` returns [`ControlFlow::Break`] to stop the run
-    /// ([`Outcome::Stopped`]); a failing step ends it as
+    /// time and at every multiple of the record interval after it (and at
+    /// t_end); with [`RunOptions::start`] the state is set there first.
+    /// Steps go their own way (fixed ones stay uniform); records in between
+    /// are interpolated. `observe` returns [`ControlFlow::Break`] to stop
+    /// the run ([`Outcome::Stopped`]); a failing step ends it as
     /// [`Outcome::Failed`], after every record before it was delivered.
-    pub fn run(
-        &mut self,
-        every: f64,
-        observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-    ) -> Outcome {
-        self.run_until(every, observe, &|| false)
-    }
-
-    /// [`Simulation::run`], asking `interrupted` after every step attempt:
-    /// when it says yes the run stops there, at a step boundary, as
-    /// [`Outcome::Interrupted`] at the last accepted time.
     ///
     /// Record times are `k · every` rounded to the decimals of `every` (so
     /// `2999 · 0.01` is recorded as `29.99`, not `29.990000000000002`), and
     /// `t_end` itself.
-    pub fn run_until(
+    pub fn run(
         &mut self,
-        every: f64,
+        mut options: RunOptions<'_>,
         observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-        interrupted: &dyn Fn() -> bool,
     ) -> Outcome {
-        self.run_watched(every, observe, interrupted, &mut |_| {})
+        let Some(start) = options.start.take() else {
+            return self.run_from_here(options, observe);
+        };
+        let started = Prepared::new(&self.spec, start).and_then(|s| self.begin(s));
+        self.run_started(started, options, observe)
     }
 
-    /// [`Simulation::run_until`], handing each model-range warning
-    /// ([`crate::range_watch`]) to `warned` as soon as it is raised (each
-    /// kind once per run; [`Simulation::warnings`] keeps them all).
-    pub fn run_watched(
+    /// Sets the state where `start` says.
+    fn begin(&mut self, start: Prepared) -> Result<(), StartError> {
+        match start {
+            Prepared::Initial => {
+                let initial = self.spec.initial;
+                self.initialize(initial)
+                    .map_err(|error| StartError::Initial { initial, error })
+            }
+            Prepared::Shape {
+                shape,
+                tip_amplitude,
+            } => self.start_from_shape(&shape, tip_amplitude),
+        }
+    }
+
+    /// Runs on from a start that was just set up (or failed): a failed
+    /// start fails the run at t = 0, an interruption before the first
+    /// record stops it there.
+    fn run_started(
         &mut self,
-        every: f64,
+        started: Result<(), StartError>,
+        options: RunOptions<'_>,
         observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-        interrupted: &dyn Fn() -> bool,
-        warned: &mut dyn FnMut(&RunWarning),
     ) -> Outcome {
+        match started {
+            Err(e) => Outcome::Failed {
+                time: 0.0,
+                failure: Box::new(e.into()),
+            },
+            Ok(()) if options.interrupted.is_some_and(|i| i()) => {
+                Outcome::Interrupted { time: 0.0 }
+            }
+            Ok(()) => self.run_from_here(options, observe),
+        }
+    }
+
+    /// [`Simulation::run`] from the state the simulation holds.
+    fn run_from_here(
+        &mut self,
+        options: RunOptions<'_>,
+        observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
+    ) -> Outcome {
+        let every = options.every.unwrap_or(self.spec.output.every);
+        let interrupted = options.interrupted.unwrap_or(&|| false);
+        let mut ignore = |_: &RunWarning| {};
+        let warned = options.warned.unwrap_or(&mut ignore);
         let t_end = self.stepper.solver().t_end;
         self.stepper.set_stop_time(t_end);
         let eps = 1e-12 * t_end.max(1.0);
@@ -678,14 +891,12 @@ impl Simulation {
                     }
                 }
                 Err(failure) => {
-                    let mut reason = failure.to_string();
-                    if let Some(remedy) = remedy(&failure, self.stepper.solver(), self.model) {
-                        reason.push_str("; ");
-                        reason.push_str(&remedy);
-                    }
                     return Outcome::Failed {
                         time: failure.time(),
-                        reason,
+                        failure: Box::new(RunFailure::Step {
+                            remedy: remedy(&failure, self.stepper.solver(), self.model),
+                            failure,
+                        }),
                     };
                 }
             }
@@ -826,215 +1037,45 @@ pub(crate) fn record_of(system: &mut BeamSystem, s: &State) -> Record {
     }
 }
 
-/// Runs a model with its generated variant, delivering every record to
-/// `observe` as it is produced.
+/// Runs a model with its generated variant from `options.start` (the
+/// model's initial state by default), delivering every record to
+/// `observe` as it is produced ([`Simulation::run`]).
+///
+/// ```no_run
+/// # use flexbeam::simulate::{simulate, RunOptions};
+/// # use std::ops::ControlFlow;
+/// let spec = flexbeam::scene::load(std::path::Path::new("scenes/kane-spin-up.toml"), &[])?;
+/// let mut peak = 0.0_f64;
+/// let result = simulate(&spec, RunOptions::default(), &mut |r| {
+///     peak = peak.max(r.tip[1].abs());
+///     ControlFlow::Continue(())
+/// })?;
+/// println!("{:?}: largest |tip_v| {peak} m", result.outcome);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 ///
 /// # Errors
-/// If the model cannot be set up.
+/// If the model cannot be set up, or the start asked for is not possible
+/// (a mode the model lacks, an amplitude that is not a number > 0).
 pub fn simulate(
     spec: &ModelSpec,
+    mut options: RunOptions<'_>,
     observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-) -> Result<RunResult, SetupError> {
-    simulate_until(spec, observe, &|| false)
-}
-
-/// What a run asks and tells while it goes, besides its records.
-pub struct RunHooks<'a> {
-    /// Asked after every step attempt: a yes stops the run there
-    /// ([`Outcome::Interrupted`]).
-    pub interrupted: &'a dyn Fn() -> bool,
-    /// Given each model-range warning as soon as it is raised
-    /// ([`Simulation::run_watched`]).
-    pub warned: &'a mut dyn FnMut(&RunWarning),
-}
-
-/// [`simulate`], asking `interrupted` after every step attempt (see
-/// [`Simulation::run_until`]): a yes ends the run as
-/// [`Outcome::Interrupted`] with every record so far delivered.
-///
-/// # Errors
-/// If the model cannot be set up.
-pub fn simulate_until(
-    spec: &ModelSpec,
-    observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-    interrupted: &dyn Fn() -> bool,
-) -> Result<RunResult, SetupError> {
-    simulate_with(
-        spec,
-        observe,
-        RunHooks {
-            interrupted,
-            warned: &mut |_| {},
-        },
-    )
-}
-
-/// [`simulate_until`] with the warnings of the run handed on as they are
-/// raised ([`RunHooks`]).
-///
-/// # Errors
-/// If the model cannot be set up.
-pub fn simulate_with(
-    spec: &ModelSpec,
-    observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-    hooks: RunHooks<'_>,
-) -> Result<RunResult, SetupError> {
+) -> Result<RunResult, RunError> {
     let variant = SetupError::variant_of(spec)?;
+    let start = Prepared::new(spec, options.start.take().unwrap_or_default())?;
     let started = Instant::now();
-    let sim = Simulation::new(spec)?;
-    Ok(run(
-        started,
-        sim,
-        spec,
-        &variant,
-        observe,
-        hooks,
-        Start::Initial,
-    ))
-}
-
-/// Why a free vibration from a mode cannot start.
-#[derive(Debug, thiserror::Error)]
-pub enum FreeVibrationError {
-    /// The model cannot be set up.
-    #[error(transparent)]
-    Setup(#[from] SetupError),
-    /// Its modes cannot be computed.
-    #[error(transparent)]
-    Modal(#[from] crate::modal::ModalError),
-    /// The mode asked for is not one of the model's.
-    #[error("mode {mode}: the model has modes 1 to {available}")]
-    NoMode {
-        /// The mode asked for.
-        mode: usize,
-        /// How many modes the model has.
-        available: usize,
-    },
-    /// The tip amplitude is not a finite number > 0.
-    #[error("tip amplitude {0} m: expected a finite number > 0")]
-    Amplitude(f64),
-}
-
-/// Runs a free vibration of `spec`: the beam released at rest at t = 0
-/// from its mode `mode` (1 the lowest, at the model's initial spin about
-/// z, [`crate::modal::modes_of`]), scaled so that the tip's largest
-/// displacement component is `tip_amplitude` m, instead of the initial
-/// state the model names. Records go to `observe` as in [`simulate`].
-///
-/// For a linear model (order 2) without motion or damping the exact
-/// response is the mode turning at its own frequency, `q(t) = φ cos ωt`:
-/// what the phase error of an integrator is measured against.
-///
-/// # Errors
-/// If the model cannot be set up, its modes cannot be computed, it has no
-/// mode `mode`, or the amplitude is not a finite number > 0.
-pub fn simulate_from_mode(
-    spec: &ModelSpec,
-    mode: usize,
-    tip_amplitude: f64,
-    observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-) -> Result<RunResult, FreeVibrationError> {
-    simulate_from_mode_until(spec, mode, tip_amplitude, observe, &|| false)
-}
-
-/// [`simulate_from_mode`], asking `interrupted` after every step attempt
-/// as [`simulate_until`] does.
-///
-/// # Errors
-/// As [`simulate_from_mode`].
-pub fn simulate_from_mode_until(
-    spec: &ModelSpec,
-    mode: usize,
-    tip_amplitude: f64,
-    observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-    interrupted: &dyn Fn() -> bool,
-) -> Result<RunResult, FreeVibrationError> {
-    if !(tip_amplitude.is_finite() && tip_amplitude > 0.0) {
-        return Err(FreeVibrationError::Amplitude(tip_amplitude));
-    }
-    let variant = SetupError::variant_of(spec)?;
-    let omega = crate::modal::initial_spin(spec);
-    let available = crate::modal::unknowns(spec)?;
-    if mode == 0 || mode > available {
-        return Err(FreeVibrationError::NoMode { mode, available });
-    }
-    let modes = crate::modal::modes(spec, omega, mode)?;
-    let shape = modes.modes[mode - 1].shape.clone();
-    let hooks = RunHooks {
-        interrupted,
-        warned: &mut |_| {},
-    };
-    let from = Start::Shape {
-        shape,
-        tip_amplitude,
-    };
-    let started = Instant::now();
-    let sim = Simulation::new(spec)?;
-    Ok(run(started, sim, spec, &variant, observe, hooks, from))
-}
-
-/// Where a run starts.
-enum Start {
-    /// The model's initial state (`initial.state`).
-    Initial,
-    /// At rest in this shape (by global unknown), scaled to a tip amplitude, m.
-    Shape { shape: Vec<f64>, tip_amplitude: f64 },
-}
-
-impl Simulation {
-    /// Sets the state to `shape` scaled so that its largest tip
-    /// displacement component is `tip_amplitude`, at rest.
-    fn start_from_shape(&mut self, shape: &[f64], tip_amplitude: f64) -> Result<(), String> {
-        let tip = self.system().tip_displacement(shape);
-        let largest = tip.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-        if largest == 0.0 {
-            return Err("the mode does not move the tip".to_owned());
-        }
-        let q: Vec<f64> = shape.iter().map(|x| x * tip_amplitude / largest).collect();
-        let q_dot = vec![0.0; q.len()];
-        self.set_state(&q, &q_dot).map_err(|e| e.to_string())
-    }
-}
-
-/// Runs `sim`, set up from `spec` since `started`, from `from` to the end,
-/// recording every `spec.output.every`.
-fn run(
-    started: Instant,
-    mut sim: Simulation,
-    spec: &ModelSpec,
-    variant: &str,
-    observe: &mut dyn FnMut(&Record) -> ControlFlow<()>,
-    hooks: RunHooks<'_>,
-    from: Start,
-) -> RunResult {
-    let RunHooks {
-        interrupted,
-        warned,
-    } = hooks;
+    let mut sim = Simulation::new(spec)?;
     let mut records = 0u64;
-    let mut watch = |r: &Record| {
+    let mut counted = |r: &Record| {
         records += 1;
         observe(r)
     };
-    let initialized = match &from {
-        Start::Initial => sim
-            .initialize(spec.initial)
-            .map_err(|e| format!("initial state (initial.state = \"{}\"): {e}", spec.initial)),
-        Start::Shape {
-            shape,
-            tip_amplitude,
-        } => sim
-            .start_from_shape(shape, *tip_amplitude)
-            .map_err(|e| format!("initial state (a mode shape): {e}")),
-    };
-    let outcome = match initialized {
-        Ok(()) if interrupted() => Outcome::Interrupted { time: 0.0 },
-        Ok(()) => sim.run_watched(spec.output.every, &mut watch, interrupted, warned),
-        Err(reason) => Outcome::Failed { time: 0.0, reason },
-    };
-    RunResult {
+    let begun = sim.begin(start);
+    let outcome = sim.run_started(begun, options, &mut counted);
+    Ok(RunResult {
         outcome,
-        variant: variant.to_owned(),
+        variant,
         unknowns: sim.system().unknowns(),
         counters: sim.counters(),
         wall_time: started.elapsed().as_secs_f64(),
@@ -1042,6 +1083,21 @@ fn run(
         records,
         smallest_substep: sim.stepper().smallest_substep(),
         warnings: sim.warnings().to_vec(),
+    })
+}
+
+impl Simulation {
+    /// Sets the state to `shape` scaled so that its largest tip
+    /// displacement component is `tip_amplitude`, at rest.
+    fn start_from_shape(&mut self, shape: &[f64], tip_amplitude: f64) -> Result<(), StartError> {
+        let tip = self.system().tip_displacement(shape);
+        let largest = tip.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        if largest == 0.0 {
+            return Err(StartError::StillTip);
+        }
+        let q: Vec<f64> = shape.iter().map(|x| x * tip_amplitude / largest).collect();
+        let q_dot = vec![0.0; q.len()];
+        self.set_state(&q, &q_dot).map_err(StartError::Shape)
     }
 }
 
@@ -1050,17 +1106,34 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_column_is_described_in_its_order() {
-        for hub in [false, true] {
-            let names: Vec<&str> = Record::column_descriptions(hub)
-                .iter()
-                .map(|c| c.name)
-                .collect();
-            assert_eq!(names, Record::columns(hub));
-            assert_eq!(
-                names.len(),
-                Record::default().values().len() + 3 * usize::from(hub)
-            );
+    fn every_column_reads_its_own_field_in_order() {
+        let r = Record {
+            t: 1.0,
+            tip: [2.0, 3.0, 4.0],
+            root_axial_force: 5.0,
+            root_bending_moment: 6.0,
+            kinetic_energy: 7.0,
+            strain_energy: 8.0,
+            length: 9.0,
+            tip_position: [10.0, 11.0, 12.0],
+            tip_phi: 13.0,
+            tip_rotation: [14.0, 15.0, 16.0],
+            root_moment: [17.0, 18.0, 19.0],
+            joint_torque: [20.0, 21.0, 22.0],
+            hub: Some([23.0, 24.0, 25.0]),
+        };
+        let expected: Vec<f64> = (1..=25).map(f64::from).collect();
+        assert_eq!(r.values(), expected);
+        assert_eq!(Record { hub: None, ..r }.values(), expected[..22]);
+        assert_eq!(Record::columns(true).len(), 25);
+        assert_eq!(Record::columns(false), Record::COLUMNS);
+        assert_eq!(Record::columns(true)[22..], Record::HUB_COLUMNS);
+        let mut names = Record::columns(true);
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), 25, "column names are unique");
+        for c in &COLUMNS {
+            assert!(!c.unit.is_empty() && !c.meaning.is_empty(), "{}", c.name);
         }
     }
 

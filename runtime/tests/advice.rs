@@ -8,7 +8,7 @@
 
 use flexbeam::model::ModelSpec;
 use flexbeam::report::accuracy::advise;
-use flexbeam::simulate::{Outcome, simulate};
+use flexbeam::simulate::{Outcome, RunOptions, simulate};
 use flexbeam_tests::support::workspace_root;
 use std::ops::ControlFlow;
 
@@ -23,7 +23,7 @@ fn load(scene: &str, overrides: &[(String, String)]) -> ModelSpec {
 /// `(t, tip_v)` at every record of a completed run.
 fn tip_history(model: &ModelSpec) -> Vec<(f64, f64)> {
     let mut records = Vec::new();
-    let r = simulate(model, &mut |r| {
+    let r = simulate(model, RunOptions::default(), &mut |r| {
         records.push((r.t, r.tip[1]));
         ControlFlow::Continue(())
     })

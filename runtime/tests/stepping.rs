@@ -3,7 +3,7 @@
 //! on says which limit it hit and what to try (runtime/src/simulate.rs).
 
 use flexbeam::model::{IntegratorKind, ModelSpec};
-use flexbeam::simulate::{Outcome, Simulation};
+use flexbeam::simulate::{Outcome, RunOptions, Simulation};
 use flexbeam::solve::{Step, StepFailure, Stepper};
 use flexbeam_generated::{
     BeamElement, ElementKind, XyCubicAxialSecondOrderO3, XyCubicAxialSecondOrderO4,
@@ -95,10 +95,13 @@ fn a_run_stopped_by_dt_min_says_so_and_what_to_try() {
     m.solver.tolerance = 1e-12;
     let mut sim = Simulation::of::<XyCubicAxialSecondOrderO4>(&m).unwrap();
     sim.initialize(m.initial).unwrap();
-    let outcome = sim.run(m.output.every, &mut |_| ControlFlow::Continue(()));
-    let Outcome::Failed { reason, .. } = outcome else {
+    let outcome = sim.run(RunOptions::default().every(m.output.every), &mut |_| {
+        ControlFlow::Continue(())
+    });
+    let Outcome::Failed { failure, .. } = outcome else {
         panic!("{outcome:?}");
     };
+    let reason = failure.to_string();
     assert!(
         reason.contains("fell below dt_min") && reason.contains("solver.dt_min = 5e-4"),
         "{reason}"

@@ -6,7 +6,7 @@
 //! generalized-α ρ∞ = 0.9 at dt = 2e-3 s (the scene ships Radau IIA at
 //! h = 0.1 s; the study sets [`BASE`]) or Radau IIA at a fixed h = 0.05 s,
 //! with overrides, through the
-//! non-generic [`flexbeam::simulate::simulate_until`] (compiled optimized, see
+//! non-generic [`flexbeam::simulate::simulate`] (compiled optimized, see
 //! the work-precision study). Each time is the fastest of `repeats` runs.
 //!
 //! - **Mesh**: 4 to 1024 elements. The cost of one step is the difference
@@ -24,7 +24,7 @@
 use flexbeam::model::{ModelSpec, SegmentSpec};
 use flexbeam::motion::MotionProfile;
 use flexbeam::scene;
-use flexbeam::simulate::{Outcome, RunResult, simulate_until};
+use flexbeam::simulate::{Outcome, RunOptions, RunResult, simulate};
 use std::ops::ControlFlow;
 use std::path::Path;
 
@@ -76,12 +76,9 @@ fn model(root: &Path, overrides: &[(&str, String)]) -> Result<ModelSpec, String>
 fn fastest(model: &ModelSpec, repeats: usize) -> Result<RunResult, String> {
     let mut best: Option<RunResult> = None;
     for _ in 0..repeats {
-        let r = simulate_until(
-            model,
-            &mut |_| ControlFlow::Continue(()),
-            &crate::signals::interrupted,
-        )
-        .map_err(|e| e.to_string())?;
+        let options = RunOptions::default().interrupted(&crate::signals::interrupted);
+        let r = simulate(model, options, &mut |_| ControlFlow::Continue(()))
+            .map_err(|e| e.to_string())?;
         if let Outcome::Interrupted { time } = r.outcome {
             return Err(format!(
                 "{}: interrupted at t = {time} s; the tables above are complete",

@@ -108,8 +108,8 @@ fn row(case: &Case, ran: flexbeam_tests::stress::Run) -> Row {
         Outcome::Interrupted { time } => format!("interrupted at t = {time} s"),
     };
     let mut sees = Vec::new();
-    if let Outcome::Failed { reason, .. } = &r.outcome {
-        sees.push(format!("failure: {reason}"));
+    if let Outcome::Failed { failure, .. } = &r.outcome {
+        sees.push(format!("failure: {failure}"));
     }
     if let Some(smallest) = r.smallest_substep {
         sees.push(format!(

@@ -14,7 +14,7 @@ use flexbeam::model::{
 };
 use flexbeam::motion::MotionProfile;
 use flexbeam::scene;
-use flexbeam::simulate::{Outcome, Record, RunResult, Simulation, simulate};
+use flexbeam::simulate::{Outcome, Record, RunOptions, RunResult, Simulation, simulate};
 use flexbeam::system::BeamSystem;
 use flexbeam_generated::{
     Dof, ElementInputs, ElementKind, Fields, Flow, Kinematics, Motion, Section,
@@ -162,7 +162,7 @@ pub fn load_scene(name: &str, overrides: &[(&str, &str)]) -> ModelSpec {
 /// If the model cannot be set up.
 pub fn simulate_records(spec: &ModelSpec) -> (RunResult, Vec<Record>) {
     let mut rows = Vec::new();
-    let result = simulate(spec, &mut |r| {
+    let result = simulate(spec, RunOptions::default(), &mut |r| {
         rows.push(*r);
         ControlFlow::Continue(())
     })
@@ -174,7 +174,7 @@ pub fn simulate_records(spec: &ModelSpec) -> (RunResult, Vec<Record>) {
 /// keeping every record.
 pub fn run_records(sim: &mut Simulation, every: f64) -> (Outcome, Vec<Record>) {
     let mut rows = Vec::new();
-    let outcome = sim.run(every, &mut |r| {
+    let outcome = sim.run(RunOptions::default().every(every), &mut |r| {
         rows.push(*r);
         ControlFlow::Continue(())
     });

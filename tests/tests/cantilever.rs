@@ -937,9 +937,10 @@ fn large_amplitude_release_under_the_trapezoidal_rule_fails_naming_the_remedies(
         "ρ∞ = 1, T₁/20: {outcome:?}; largest ΔE/E₀ {largest:.3e} over {} records ({counters:?})",
         dev.len()
     );
-    let Outcome::Failed { time, reason } = outcome else {
+    let Outcome::Failed { time, failure } = outcome else {
         panic!("the trapezoidal rule completed the release: {outcome:?}");
     };
+    let reason = failure.to_string();
     assert!(time < 100.0 * 1.91, "{time}");
     assert!(largest > 0.05, "{largest}");
     for remedy in [

@@ -658,7 +658,7 @@ fn check_and_run(path: &Path, overrides: &[String], out: &Path) -> Result<Verdic
         e.max_root_axial_force,
     ];
     match &r.outcome {
-        Outcome::Failed { reason, .. } if reason.trim().is_empty() => {
+        Outcome::Failed { failure, .. } if failure.to_string().trim().is_empty() => {
             Err("a failed run gives no reason".to_owned())
         }
         Outcome::Failed { .. } => Ok(Verdict::Ran),

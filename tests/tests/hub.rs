@@ -10,7 +10,7 @@
 use flexbeam::modal::{ModeKind, modes, state_space};
 use flexbeam::model::{HubControl, HubSpec, ModelSpec};
 use flexbeam::motion::{MotionProfile, Profile};
-use flexbeam::simulate::{Outcome, Record, simulate};
+use flexbeam::simulate::{Outcome, Record, RunOptions, simulate};
 use flexbeam::solve::{Step, Stepper};
 use flexbeam_generated::{ElementKind, Fields, XyCubicAxialSmallStrainO6};
 use flexbeam_tests::reference::hub_arm;
@@ -37,7 +37,7 @@ fn spun_beam(final_spin: f64, duration: f64, t_end: f64, dt: f64) -> ModelSpec {
 
 fn run(spec: &ModelSpec) -> Vec<Record> {
     let mut records = Vec::new();
-    let result = simulate(spec, &mut |r| {
+    let result = simulate(spec, RunOptions::default(), &mut |r| {
         records.push(*r);
         ControlFlow::Continue(())
     })

@@ -84,7 +84,8 @@ fn spin_up_third_order_model_loses_stability_early() {
         // fails after 1.3-1.9 s at every mesh and step; the run must stop
         // with the time and the reason rather than print garbage.
         match outcome {
-            Outcome::Failed { time, reason } => {
+            Outcome::Failed { time, failure } => {
+                let reason = failure.to_string();
                 eprintln!("order 3, Ωs = {spin}: stopped at t = {time} s: {reason}");
                 assert!((1.0..2.5).contains(&time), "stopped at {time}");
                 assert!(

@@ -4,7 +4,7 @@
 //! physics: every comparison is with the same computation done another way.
 
 use flexbeam::model::ModelSpec;
-use flexbeam::simulate::{Outcome, Record, Simulation};
+use flexbeam::simulate::{Outcome, Record, RunOptions, Simulation};
 use flexbeam::solve::{State, Step, StepFailure, Stepper};
 use flexbeam_generated::{
     BeamElement, ElementKind, XyCubicAxialSecondOrderO3, XyCubicAxialSecondOrderO4,
@@ -23,7 +23,7 @@ fn records<K: BeamElement>(m: &ModelSpec) -> (Outcome, Vec<Record>) {
     let mut sim = Simulation::of::<K>(m).unwrap();
     sim.initialize(m.initial).unwrap();
     let mut rows = Vec::new();
-    let outcome = sim.run(m.output.every, &mut |r| {
+    let outcome = sim.run(RunOptions::default().every(m.output.every), &mut |r| {
         rows.push(*r);
         ControlFlow::Continue(())
     });
@@ -106,7 +106,7 @@ fn the_observer_stops_a_run() {
     let mut sim = Simulation::of::<XyCubicAxialSecondOrderO4>(&m).unwrap();
     sim.initialize(m.initial).unwrap();
     let mut seen = 0;
-    let outcome = sim.run(m.output.every, &mut |r| {
+    let outcome = sim.run(RunOptions::default().every(m.output.every), &mut |r| {
         seen += 1;
         if r.t >= 0.5 - 1e-12 {
             ControlFlow::Break(())
@@ -293,7 +293,7 @@ fn a_failed_fixed_step_is_retried_in_substeps_and_the_step_returns() {
     let mut sim = Simulation::of::<XyCubicAxialSecondOrderO4>(&m).unwrap();
     sim.initialize(m.initial).unwrap();
     let mut rows = Vec::new();
-    let outcome = sim.run(m.output.every, &mut |r| {
+    let outcome = sim.run(RunOptions::default().every(m.output.every), &mut |r| {
         rows.push(*r);
         ControlFlow::Continue(())
     });
@@ -319,7 +319,7 @@ fn a_failed_fixed_step_is_retried_in_substeps_and_the_step_returns() {
     sim.initialize(fine.initial).unwrap();
     let mut reference = Vec::new();
     assert_eq!(
-        sim.run(fine.output.every, &mut |r| {
+        sim.run(RunOptions::default().every(fine.output.every), &mut |r| {
             reference.push(*r);
             ControlFlow::Continue(())
         }),

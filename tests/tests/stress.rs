@@ -28,7 +28,8 @@ fn the_reduced_stress_scenes_complete_or_stop_with_a_located_reason() {
         );
         match &report.result.outcome {
             Outcome::Completed => {}
-            Outcome::Failed { time, reason } => {
+            Outcome::Failed { time, failure } => {
+                let reason = failure.to_string();
                 // Located: the step's time in the reason, and a remedy.
                 assert!(
                     reason.contains(&format!("t = {time} s")) && reason.contains("try "),

@@ -778,9 +778,9 @@ fn run_command(args: RunArgs) -> Result<Finished, CommandError> {
     // every mode, --quiet included.
     Ok(match &report.result.outcome {
         Outcome::Completed => Finished::Completed,
-        Outcome::Failed { time, reason } => {
+        Outcome::Failed { time, failure } => {
             eprintln!(
-                "flexbeam: simulation failed at t = {time} s: {reason} (results so far in {})",
+                "flexbeam: simulation failed at t = {time} s: {failure} (results so far in {})",
                 out.display()
             );
             Finished::SimulationFailed

@@ -7,7 +7,7 @@ use crate::model::{IntegratorKind, JacobianPolicy, LoadPlace, ModelSpec};
 use crate::output::{self, OutputError, Panel, TimeSeriesWriter};
 use crate::range_watch::RunWarning;
 use crate::scene::{self, SceneError};
-use crate::simulate::{Outcome, Record, RunHooks, RunResult, SetupError, simulate_with};
+use crate::simulate::{self, Outcome, Record, RunResult, SetupError, StartError};
 use serde_json::json;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
@@ -22,9 +22,21 @@ pub enum RunError {
     /// The model cannot be set up.
     #[error(transparent)]
     Setup(#[from] SetupError),
+    /// The run cannot start where it was asked.
+    #[error(transparent)]
+    Start(#[from] StartError),
     /// Output could not be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+}
+
+impl From<simulate::RunError> for RunError {
+    fn from(e: simulate::RunError) -> Self {
+        match e {
+            simulate::RunError::Setup(e) => RunError::Setup(e),
+            simulate::RunError::Start(e) => RunError::Start(e),
+        }
+    }
 }
 
 /// What a finished run produced.
@@ -177,7 +189,7 @@ pub fn run_scene_with(
         &columns_path,
         &json!({
             "file": output::TIMESERIES_FILE,
-            "columns": Record::column_descriptions(hub),
+            "columns": Record::table(hub),
         }),
     )?;
     let mut writer = TimeSeriesWriter::create(out_dir, &Record::columns(hub))?;
@@ -186,27 +198,25 @@ pub fn run_scene_with(
     // Asked after every row too: one step can pass many output times (an
     // `output.every` far below the step), and an interrupt stops there.
     let mut interrupted_at_row = false;
-    let mut result = simulate_with(
-        &model,
-        &mut |r: &Record| match writer.write_row(&r.values()) {
-            Ok(()) => {
-                progress(r.t, t_end);
-                if interrupted() {
-                    interrupted_at_row = true;
-                    return ControlFlow::Break(());
-                }
-                ControlFlow::Continue(())
+    let options = simulate::RunOptions::default()
+        .interrupted(interrupted)
+        .warned(warned);
+    let mut result = simulate::simulate(&model, options, &mut |r: &Record| match writer
+        .write_row(&r.values())
+    {
+        Ok(()) => {
+            progress(r.t, t_end);
+            if interrupted() {
+                interrupted_at_row = true;
+                return ControlFlow::Break(());
             }
-            Err(e) => {
-                write_error = Some(e);
-                ControlFlow::Break(())
-            }
-        },
-        RunHooks {
-            interrupted,
-            warned,
-        },
-    )?;
+            ControlFlow::Continue(())
+        }
+        Err(e) => {
+            write_error = Some(e);
+            ControlFlow::Break(())
+        }
+    })?;
     if let Some(e) = write_error {
         return Err(e.into());
     }
@@ -321,8 +331,8 @@ pub fn summary_text(report: &RunReport) -> String {
         Outcome::Completed => {
             s.push_str(&format!("  completed t = {} s", report.model.solver.t_end))
         }
-        Outcome::Failed { time, reason } => {
-            s.push_str(&format!("  FAILED at t = {time} s: {reason}"))
+        Outcome::Failed { time, failure } => {
+            s.push_str(&format!("  FAILED at t = {time} s: {failure}"))
         }
         Outcome::Stopped { time } => s.push_str(&format!("  stopped at t = {time} s")),
         Outcome::Interrupted { time } => s.push_str(&format!("  interrupted at t = {time} s")),

@@ -277,7 +277,7 @@ pub fn outcome_text(outcome: &SweepOutcome) -> String {
     match outcome {
         SweepOutcome::Ran { outcome, .. } => match outcome {
             Outcome::Completed => "completed".to_owned(),
-            Outcome::Failed { time, reason } => format!("failed at t = {time} s: {reason}"),
+            Outcome::Failed { time, failure } => format!("failed at t = {time} s: {failure}"),
             Outcome::Stopped { time } => format!("stopped at t = {time} s"),
             Outcome::Interrupted { time } => format!("interrupted at t = {time} s"),
         },

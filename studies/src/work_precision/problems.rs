@@ -42,7 +42,7 @@ use super::run::{RunOutcome, run_outcome};
 use flexbeam::model::{ModelSpec, ReferenceMotionSpec};
 use flexbeam::output::{format_number, plot_xy};
 use flexbeam::scene;
-use flexbeam::simulate::{Record, simulate_from_mode_until, simulate_until};
+use flexbeam::simulate::{Record, RunOptions, Start, simulate};
 use flexbeam::solve::Counters;
 use flexbeam_generated::ElementKind;
 use std::ops::ControlFlow;
@@ -250,16 +250,15 @@ fn run(problem: Problem, model: &ModelSpec, budget: Option<f64>) -> Result<Run, 
         };
         // SIGINT or SIGTERM stops the run at a step boundary; the study
         // then writes what ran.
-        let interrupted = &crate::signals::interrupted;
-        match problem {
-            Problem::Telescopic => {
-                simulate_until(model, &mut observe, interrupted).map_err(|e| e.to_string())
-            }
-            Problem::FreeVibration => {
-                simulate_from_mode_until(model, MODE, AMPLITUDE, &mut observe, interrupted)
-                    .map_err(|e| e.to_string())
-            }
-        }
+        let options = RunOptions::default().interrupted(&crate::signals::interrupted);
+        let options = match problem {
+            Problem::Telescopic => options,
+            Problem::FreeVibration => options.start(Start::Mode {
+                mode: MODE,
+                tip_amplitude: AMPLITUDE,
+            }),
+        };
+        simulate(model, options, &mut observe).map_err(|e| e.to_string())
     }?;
     Ok(Run {
         records,

@@ -6,7 +6,7 @@ use super::cases::{
     Case, EVERY, FULL_REFERENCE_DT, QUICK_REFERENCE_DT, TIME_MATCH, reference_case,
 };
 use flexbeam::model::ModelSpec;
-use flexbeam::simulate::{Outcome, Record, simulate_until};
+use flexbeam::simulate::{Outcome, Record, RunOptions, simulate};
 use flexbeam::solve::Counters;
 use std::ops::ControlFlow;
 use std::path::Path;
@@ -86,7 +86,8 @@ pub(super) fn run(model: &ModelSpec, budget: Option<f64>) -> Result<Run, String>
                 _ => ControlFlow::Continue(()),
             }
         };
-        simulate_until(model, &mut observe, &crate::signals::interrupted)
+        let options = RunOptions::default().interrupted(&crate::signals::interrupted);
+        simulate(model, options, &mut observe)
     };
     match result {
         Ok(r) => Ok(Run {
@@ -103,7 +104,10 @@ pub(super) fn run(model: &ModelSpec, budget: Option<f64>) -> Result<Run, String>
 pub(super) fn run_outcome(outcome: Outcome, budget: Option<f64>) -> RunOutcome {
     match outcome {
         Outcome::Completed => RunOutcome::Completed,
-        Outcome::Failed { time, reason } => RunOutcome::Failed { time, reason },
+        Outcome::Failed { time, failure } => RunOutcome::Failed {
+            time,
+            reason: failure.to_string(),
+        },
         // SIGINT or SIGTERM: the study stops after this run.
         Outcome::Interrupted { time } => RunOutcome::Failed {
             time,
