@@ -447,14 +447,14 @@ impl<K: BeamElement> VariantSystem<K> {
             hub_diagonal += contribution.1;
         }
         // The dead loads' moment about the joint origin, −e·Σ(p × F + M).
-        for load in &self.loads {
-            let (p, force, moment) = self.load_at(load, q);
+        for load in self.loads.iter() {
+            let (p, force, moment) = self.loads.at(load, &self.geometry, &self.mesh, q);
             let m = cross(p, force);
             hub_row -= (0..3).map(|k| e_axis[k] * (m[k] + moment[k])).sum::<f64>();
             if let Some((matrix, c)) = tangent.as_mut() {
                 let dofs = self.mesh.dofs(load.element);
                 for (j, d) in dofs.iter().enumerate() {
-                    if let (Some(g), Some(k)) = (d, self.layout.components[j]) {
+                    if let (Some(g), Some(k)) = (d, self.loads.layout.components[j]) {
                         let mut dp = [0.0; 3];
                         dp[k] = load.n[j];
                         let dm = cross(dp, force);
@@ -652,35 +652,12 @@ impl<K: BeamElement> VariantSystem<K> {
     /// components: `Σ(p × F + M)`.
     fn load_moment(&self, q: &[f64]) -> [f64; 3] {
         let mut total = [0.0; 3];
-        for load in &self.loads {
-            let (p, force, moment) = self.load_at(load, q);
+        for load in self.loads.iter() {
+            let (p, force, moment) = self.loads.at(load, &self.geometry, &self.mesh, q);
             let m = cross(p, force);
             (0..3).for_each(|k| total[k] += m[k] + moment[k]);
         }
         total
-    }
-
-    /// A dead load's place p (joint components) at `q` and its force and
-    /// moment at the current factor.
-    fn load_at(
-        &self,
-        load: &super::loads::PlacedLoad,
-        q: &[f64],
-    ) -> ([f64; 3], [f64; 3], [f64; 3]) {
-        let e = load.element;
-        let x = self.geometry[e].x_a + self.geometry[e].l * load.xi;
-        let factor = load.factor * self.load_factor;
-        let mut p = [x, 0.0, 0.0];
-        for (j, d) in self.mesh.dofs(e).iter().enumerate() {
-            if let (Some(g), Some(k)) = (d, self.layout.components[j]) {
-                p[k] += load.n[j] * q[*g];
-            }
-        }
-        (
-            p,
-            load.spec.force.map(|c| c * factor),
-            load.spec.moment.map(|c| c * factor),
-        )
     }
 }
 

@@ -2,7 +2,9 @@
 //! mesh, their generalized forces and exact tangents.
 
 use super::frame::{FrameRates, VARIABLES};
-use crate::model::LoadSpec;
+use crate::mesh::{ElementGeometry, Mesh};
+use crate::model::{LoadPlace, LoadSpec, ModelSpec};
+use crate::solve::banded::BandedMatrix;
 use flexbeam_generated::{Axis, BeamElement, Field};
 
 /// A point load ([`LoadSpec`]) placed on the mesh at the current time: its
@@ -34,6 +36,213 @@ pub(super) struct PlacedLoad {
     pub(super) table: Option<usize>,
     /// A scale set from outside between steps, in place of the profile's.
     pub(super) input: Option<f64>,
+}
+
+/// The point loads of a system (the tip load and the `[[load]]` tables),
+/// each placed on the mesh at the current time, with the layout of the
+/// variant's unknowns they read, the load-stepping factor, and element
+/// scratch of their own.
+#[derive(Clone, Debug)]
+pub(super) struct Loads {
+    placed: Vec<PlacedLoad>,
+    /// Where the fields of the local unknowns are.
+    pub(super) layout: Layout,
+    /// Fraction of the state-dependent loads applied by
+    /// [`Loads::add_nonlinear`] (load stepping; 1 otherwise).
+    pub(super) factor: f64,
+    // Element scratch: unknowns, forces and their tangent.
+    q_e: Vec<f64>,
+    r_e: Vec<f64>,
+    f_e: Vec<f64>,
+    k_e: Vec<f64>,
+}
+
+impl Loads {
+    /// The loads of `spec` for the variant `K` (the tip load only if it is
+    /// not zero), not yet placed.
+    pub(super) fn new<K: BeamElement>(spec: &ModelSpec) -> Self {
+        let n = K::NDOF;
+        let tip = LoadSpec::tip(&spec.tip_load);
+        let placed = std::iter::once((None, tip))
+            .filter(|(_, l)| l.force.iter().chain(&l.moment).any(|c| *c != 0.0))
+            .chain(
+                spec.loads
+                    .iter()
+                    .cloned()
+                    .enumerate()
+                    .map(|(i, l)| (Some(i), l)),
+            )
+            .map(|(table, spec)| PlacedLoad {
+                spec,
+                element: 0,
+                xi: 1.0,
+                n: vec![0.0; n],
+                n_x: vec![0.0; n],
+                factor: 1.0,
+                table,
+                input: None,
+            })
+            .collect();
+        Loads {
+            placed,
+            layout: Layout::of::<K>(),
+            factor: 1.0,
+            q_e: vec![0.0; n],
+            r_e: vec![0.0; n],
+            f_e: vec![0.0; n],
+            k_e: vec![0.0; n * n],
+        }
+    }
+
+    /// The loads, placed.
+    pub(super) fn iter(&self) -> std::slice::Iter<'_, PlacedLoad> {
+        self.placed.iter()
+    }
+
+    /// Finds each load's element and its shape functions at time `t`.
+    pub(super) fn place<K: BeamElement>(&mut self, geometry: &[ElementGeometry], t: f64) {
+        let last = geometry.len() - 1;
+        for load in &mut self.placed {
+            let (e, xi) = match load.spec.at {
+                LoadPlace::Tip => (last, 1.0),
+                LoadPlace::At(x) => {
+                    let e = geometry
+                        .iter()
+                        .position(|g| x <= g.x_a + g.l)
+                        .unwrap_or(last);
+                    let g = &geometry[e];
+                    (e, ((x - g.x_a) / g.l).clamp(0.0, 1.0))
+                }
+            };
+            load.element = e;
+            load.xi = xi;
+            K::shape_functions(xi, geometry[e].l, &mut load.n, &mut load.n_x);
+            load.factor = load.input.unwrap_or_else(|| load.spec.factor(t));
+        }
+    }
+
+    /// Whether every load is the same at all times.
+    pub(super) fn constant(&self) -> bool {
+        self.placed.iter().all(PlacedLoad::is_constant)
+    }
+
+    /// Sets the scale of the `[[load]]` table `table` from outside (`None`:
+    /// its profile's again); whether the table exists. The loads are
+    /// placed again by the caller.
+    pub(super) fn set_scale(&mut self, table: usize, scale: Option<f64>) -> bool {
+        let Some(load) = self.placed.iter_mut().find(|l| l.table == Some(table)) else {
+            return false;
+        };
+        load.input = scale;
+        true
+    }
+
+    /// Adds the state-independent generalized forces into `load` (global)
+    /// and, for a linear model, a follower force's stiffness into
+    /// `stiffness`.
+    pub(super) fn assemble<K: BeamElement>(
+        &mut self,
+        mesh: &Mesh,
+        load: &mut [f64],
+        stiffness: &mut BandedMatrix,
+    ) {
+        for placed in &self.placed {
+            let dofs = mesh.dofs(placed.element);
+            self.f_e.fill(0.0);
+            placed.add_constant(&self.layout, !K::NONLINEAR, &mut self.f_e);
+            for (i, d) in dofs.iter().enumerate() {
+                if let Some(g) = d {
+                    load[*g] += self.f_e[i];
+                }
+            }
+            if !K::NONLINEAR && placed.spec.follower {
+                self.k_e.fill(0.0);
+                placed.add_linear_stiffness(&self.layout, &mut self.k_e);
+                stiffness.add_block(dofs, &self.k_e);
+            }
+        }
+    }
+
+    /// A nonlinear model's state-dependent load terms at `q`: `−factor·Q(q)`
+    /// into `r` and, with a tangent `(matrix, c)`, `−c·factor·∂Q/∂q` into
+    /// the matrix (global).
+    pub(super) fn add_nonlinear(
+        &mut self,
+        mesh: &Mesh,
+        q: &[f64],
+        r: &mut [f64],
+        tangent: &mut Option<(&mut BandedMatrix, f64)>,
+    ) {
+        for placed in &self.placed {
+            if !placed.state_dependent(&self.layout) {
+                continue;
+            }
+            let dofs = mesh.dofs(placed.element);
+            for (i, d) in dofs.iter().enumerate() {
+                self.q_e[i] = d.map_or(0.0, |g| q[g]);
+            }
+            self.r_e.fill(0.0);
+            self.k_e.fill(0.0);
+            let k = tangent.is_some().then_some(&mut self.k_e[..]);
+            placed.add_nonlinear(&self.layout, self.factor, &self.q_e, &mut self.r_e, k);
+            if let Some((matrix, factor)) = tangent.as_mut() {
+                matrix.add_scaled_block(dofs, *factor, &self.k_e);
+            }
+            for (i, d) in dofs.iter().enumerate() {
+                if let Some(g) = d {
+                    r[*g] += self.r_e[i];
+                }
+            }
+        }
+    }
+
+    /// Takes the loads on the first element out of its residual `r_e` at
+    /// its unknowns `q_e` (local): the internal forces at the root balance
+    /// them too.
+    pub(super) fn remove_at_root<K: BeamElement>(&mut self, q_e: &[f64], r_e: &mut [f64]) {
+        let n = q_e.len();
+        for load in self.placed.iter().filter(|l| l.element == 0) {
+            self.f_e.fill(0.0);
+            load.add_constant(&self.layout, !K::NONLINEAR, &mut self.f_e);
+            for (r, f) in r_e.iter_mut().zip(&self.f_e) {
+                *r -= f;
+            }
+            if K::NONLINEAR {
+                load.add_nonlinear(&self.layout, self.factor, q_e, r_e, None);
+            } else if load.spec.follower {
+                self.k_e.fill(0.0);
+                load.add_linear_stiffness(&self.layout, &mut self.k_e);
+                for i in 0..n {
+                    r_e[i] += (0..n).map(|j| self.k_e[i * n + j] * q_e[j]).sum::<f64>();
+                }
+            }
+        }
+    }
+
+    /// A dead load's place p (joint components) at `q` and its force and
+    /// moment at the current factor.
+    pub(super) fn at(
+        &self,
+        load: &PlacedLoad,
+        geometry: &[ElementGeometry],
+        mesh: &Mesh,
+        q: &[f64],
+    ) -> ([f64; 3], [f64; 3], [f64; 3]) {
+        let e = load.element;
+        let x = geometry[e].x_a + geometry[e].l * load.xi;
+        let factor = load.factor * self.factor;
+        let mut p = [x, 0.0, 0.0];
+        for (j, d) in mesh.dofs(e).iter().enumerate() {
+            if let (Some(g), Some(k)) = (d, self.layout.components[j]) {
+                p[k] += load.n[j] * q[*g];
+            }
+        }
+        (
+            p,
+            load.spec.force.map(|c| c * factor),
+            load.spec.moment.map(|c| c * factor),
+        )
+    }
 }
 
 /// Where the fields of a variant's local unknowns are: for a planar

@@ -11,7 +11,7 @@
 //! an unknown is (its field, derivative, clamp) it reads from the variant.
 
 use crate::mesh::{ElementGeometry, Mesh};
-use crate::model::{DampingSpec, LoadPlace, LoadSpec, ModelSpec};
+use crate::model::{DampingSpec, ModelSpec};
 use crate::reference::{JointMotion, ReferenceError};
 use crate::solve::banded::BandedMatrix;
 use flexbeam_generated::{
@@ -30,7 +30,7 @@ pub use beam::{Beam, BeamSystem, Builder, SetupError};
 pub use hub::TangentCoefficients;
 pub use time_rate::MotionRateScratch;
 
-use loads::{Layout, PlacedLoad};
+use loads::Loads;
 
 /// The state-independent matrices and load at one time.
 #[derive(Clone, Debug)]
@@ -223,12 +223,7 @@ pub(crate) struct VariantSystem<K: BeamElement> {
     payload_point: Vec<Option<usize>>,
     /// The point loads (the tip load and `[[load]]`), placed at the
     /// current time.
-    loads: Vec<PlacedLoad>,
-    /// Where the fields of the local unknowns are, for the loads.
-    layout: Layout,
-    /// Fraction of the state-dependent loads applied by
-    /// [`Beam::add_nonlinear`] (load stepping; 1 otherwise).
-    load_factor: f64,
+    loads: Loads,
     // Element scratch, allocated once.
     q_e: Vec<f64>,
     /// An element's q̇ and q̈ (the records' kinetic energy and root forces).
@@ -287,27 +282,6 @@ impl<K: BeamElement> VariantSystem<K> {
             "{}: a point reads at most {POINT_UNKNOWNS} unknowns",
             K::FIELDS
         );
-        let tip = LoadSpec::tip(&spec.tip_load);
-        let loads = std::iter::once((None, tip))
-            .filter(|(_, l)| l.force.iter().chain(&l.moment).any(|c| *c != 0.0))
-            .chain(
-                spec.loads
-                    .iter()
-                    .cloned()
-                    .enumerate()
-                    .map(|(i, l)| (Some(i), l)),
-            )
-            .map(|(table, spec)| PlacedLoad {
-                spec,
-                element: 0,
-                xi: 1.0,
-                n: vec![0.0; n],
-                n_x: vec![0.0; n],
-                factor: 1.0,
-                table,
-                input: None,
-            })
-            .collect();
         let mut s = VariantSystem {
             mesh,
             motion,
@@ -323,9 +297,7 @@ impl<K: BeamElement> VariantSystem<K> {
             time: f64::NAN,
             tip_point,
             payload_point,
-            loads,
-            layout: Layout::of::<K>(),
-            load_factor: 1.0,
+            loads: Loads::new::<K>(spec),
             q_e: vec![0.0; n],
             qd_e: vec![0.0; n],
             qdd_e: vec![0.0; n],
@@ -457,37 +429,18 @@ impl<K: BeamElement> VariantSystem<K> {
 
     /// Finds each load's element and its shape functions at time `t`.
     fn place_loads(&mut self, t: f64) {
-        for load in &mut self.loads {
-            let last = self.geometry.len() - 1;
-            let (e, xi) = match load.spec.at {
-                LoadPlace::Tip => (last, 1.0),
-                LoadPlace::At(x) => {
-                    let e = self
-                        .geometry
-                        .iter()
-                        .position(|g| x <= g.x_a + g.l)
-                        .unwrap_or(last);
-                    let g = &self.geometry[e];
-                    (e, ((x - g.x_a) / g.l).clamp(0.0, 1.0))
-                }
-            };
-            load.element = e;
-            load.xi = xi;
-            K::shape_functions(xi, self.geometry[e].l, &mut load.n, &mut load.n_x);
-            load.factor = load.input.unwrap_or_else(|| load.spec.factor(t));
-        }
+        self.loads.place::<K>(&self.geometry, t);
     }
 
     /// Whether every load is the same at all times.
     fn loads_constant(&self) -> bool {
-        self.loads.iter().all(PlacedLoad::is_constant)
+        self.loads.constant()
     }
 
     pub fn set_load_scale(&mut self, table: usize, scale: Option<f64>) -> bool {
-        let Some(load) = self.loads.iter_mut().find(|l| l.table == Some(table)) else {
+        if !self.loads.set_scale(table, scale) {
             return false;
-        };
-        load.input = scale;
+        }
         let t = self.time;
         if t.is_finite() {
             self.place_loads(t);
@@ -610,26 +563,13 @@ impl<K: BeamElement> VariantSystem<K> {
             // `J_h (θ̈ + e·ω̇_B)`.
             parts.load[i] += torque - hub.spec.inertia * hub.base_acceleration();
         }
-        for load in &self.loads {
-            let dofs = self.mesh.dofs(load.element);
-            self.f_e.fill(0.0);
-            load.add_constant(&self.layout, !K::NONLINEAR, &mut self.f_e);
-            for (i, d) in dofs.iter().enumerate() {
-                if let Some(g) = d {
-                    parts.load[*g] += self.f_e[i];
-                }
-            }
-            if !K::NONLINEAR && load.spec.follower {
-                self.b_e.fill(0.0);
-                load.add_linear_stiffness(&self.layout, &mut self.b_e);
-                parts.reference_stiffness.add_block(dofs, &self.b_e);
-            }
-        }
+        self.loads
+            .assemble::<K>(&self.mesh, &mut parts.load, &mut parts.reference_stiffness);
         parts.time = t;
     }
 
     pub fn set_load_factor(&mut self, factor: f64) {
-        self.load_factor = factor;
+        self.loads.factor = factor;
     }
 
     /// Adds the tip mass (`payload = false`) or the payload's rotary inertia
@@ -702,31 +642,7 @@ impl<K: BeamElement> VariantSystem<K> {
         if !K::NONLINEAR {
             return;
         }
-        for l in 0..self.loads.len() {
-            if !self.loads[l].state_dependent(&self.layout) {
-                continue;
-            }
-            let e = self.loads[l].element;
-            self.gather(e, q);
-            self.r_e.fill(0.0);
-            self.c_e.fill(0.0);
-            let k = tangent.is_some().then_some(&mut self.c_e[..]);
-            self.loads[l].add_nonlinear(
-                &self.layout,
-                self.load_factor,
-                &self.q_e,
-                &mut self.r_e,
-                k,
-            );
-            if let Some((matrix, factor)) = tangent.as_mut() {
-                matrix.add_scaled_block(self.mesh.dofs(e), *factor, &self.c_e);
-            }
-            for (i, d) in self.mesh.dofs(e).iter().enumerate() {
-                if let Some(g) = d {
-                    r[*g] += self.r_e[i];
-                }
-            }
-        }
+        self.loads.add_nonlinear(&self.mesh, q, r, &mut tangent);
         let grouped = if lanes::StrainLanes::used::<K>(self.disabled) {
             let tangent = tangent.as_mut().map(|(m, f)| (&mut **m, *f));
             self.strain_lanes
@@ -805,7 +721,6 @@ impl<K: BeamElement> VariantSystem<K> {
     }
 
     pub fn root_forces(&mut self, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> RootForces {
-        let n = K::NDOF;
         for (i, d) in self.mesh.dofs(0).iter().enumerate() {
             self.qd_e[i] = d.map_or(0.0, |g| q_dot[g]);
             self.qdd_e[i] = d.map_or(0.0, |g| q_ddot[g]);
@@ -818,8 +733,7 @@ impl<K: BeamElement> VariantSystem<K> {
         }
         K::residual(&input, &self.q_e, &self.qd_e, &self.qdd_e, &mut self.r_e);
         if self.disabled != 0 {
-            // The whole energy's nonlinear residual out, the kept parts' in
-            // (`f_e` holds the whole one until the loads below need it).
+            // The whole energy's nonlinear residual out, the kept parts' in.
             let whole = &mut self.f_e;
             whole.fill(0.0);
             K::strain_nonlinear_residual(&input, &self.q_e, whole);
@@ -828,30 +742,7 @@ impl<K: BeamElement> VariantSystem<K> {
         }
         // Point loads on the first element act on its clamped unknowns too:
         // the internal forces at the root balance them as well.
-        for load in self.loads.iter().filter(|l| l.element == 0) {
-            self.f_e.fill(0.0);
-            load.add_constant(&self.layout, !K::NONLINEAR, &mut self.f_e);
-            for (r, f) in self.r_e.iter_mut().zip(&self.f_e) {
-                *r -= f;
-            }
-            if K::NONLINEAR {
-                load.add_nonlinear(
-                    &self.layout,
-                    self.load_factor,
-                    &self.q_e,
-                    &mut self.r_e,
-                    None,
-                );
-            } else if load.spec.follower {
-                self.b_e.fill(0.0);
-                load.add_linear_stiffness(&self.layout, &mut self.b_e);
-                for i in 0..n {
-                    self.r_e[i] += (0..n)
-                        .map(|j| self.b_e[i * n + j] * self.q_e[j])
-                        .sum::<f64>();
-                }
-            }
-        }
+        self.loads.remove_at_root::<K>(&self.q_e, &mut self.r_e);
         let u = self
             .mesh
             .local_unknown(Field::U, 0)
@@ -922,7 +813,7 @@ impl<K: BeamElement> VariantSystem<K> {
             let (mut r1, mut phi) = ([1.0, 0.0, 0.0], 0.0);
             for (j, d) in self.mesh.dofs(e).iter().enumerate() {
                 let value = d.map_or(0.0, |g| q[g]);
-                match self.layout.components[j] {
+                match self.loads.layout.components[j] {
                     Some(c) => r1[c] += shape_x[j] * value,
                     None => phi += shape[j] * value,
                 }
@@ -936,16 +827,16 @@ impl<K: BeamElement> VariantSystem<K> {
         let (mut a, mut b) = (1.0, 0.0);
         for (j, d) in self.mesh.dofs(e).iter().enumerate() {
             let value = d.map_or(0.0, |g| q[g]);
-            if self.layout.axial[j] {
+            if self.loads.layout.axial[j] {
                 a += shape_x[j] * value;
-            } else if self.layout.lateral[j] {
+            } else if self.loads.layout.lateral[j] {
                 b += shape_x[j] * value;
             }
         }
         let mut out = [0.0; 3];
         // A linear model's rotation is its lateral slope.
         let angle = if K::NONLINEAR { b.atan2(a) } else { b };
-        out[self.layout.normal] = self.layout.sign * angle;
+        out[self.loads.layout.normal] = self.loads.layout.sign * angle;
         out
     }
 
