@@ -229,6 +229,7 @@ fn spinning(spec: &ModelSpec, axis: Axis, omega_profile: MotionProfile) -> Model
     s.motion.omega = [None, None, None];
     s.motion.omega[axis_index(axis)] = Some(omega_profile);
     s.motion.rotation = None;
+    s.motion.driven = None;
     s.motion.origin = [None, None, None];
     s
 }
@@ -940,6 +941,11 @@ pub fn limitations(spec: &ModelSpec, axis: Axis) -> Vec<String> {
             "the scene's joint motion other than a spin about {name} (angle profiles, origin \
              motion, rates about other axes) is left out: the modes are about a steady spin \
              about {name}"
+        ));
+    } else if spec.motion.driven.is_some() {
+        notes.push(format!(
+            "the joint's rotation is driven by the program: the modes are about a steady spin \
+             about {name} (--omega, default the driven rate at t = 0), not about its motion"
         ));
     } else if varying_spin {
         notes.push(format!(

@@ -161,6 +161,42 @@ pub struct ReferenceMotionSpec {
     pub origin: [Option<MotionProfile>; 3],
     /// Gravity in inertial components, m/s². Default: none, `[0, 0, 0]`.
     pub gravity: [f64; 3],
+    /// The joint turned about one of its axes by the program between steps
+    /// ([`crate::solve::Stepper::set_joint_motion`]) instead of by
+    /// profiles; not given together with `omega` or `rotation`. Built in
+    /// code only: a scene has no key for it. Default: none.
+    pub driven: Option<DrivenJoint>,
+}
+
+/// A joint whose rotation about one of its axes the program gives, a
+/// target at a time, between steps
+/// ([`crate::solve::Stepper::set_joint_motion`]): the angle θ about the
+/// axis is the quintic that joins the angle, rate and acceleration of the
+/// motion at the time the target is set to those of the target at its
+/// time, and after the target's time θ goes on at the target's
+/// acceleration. θ is C²
+/// throughout: the angular velocity θ̇ and its rate θ̈, which load the beam,
+/// are continuous; the jerk jumps where a target is set or reached.
+/// Gravity and the tip's inertial position turn with θ.
+///
+/// ```
+/// use flexbeam::model::{DrivenJoint, ReferenceMotionSpec};
+/// use flexbeam::motion::Sample;
+///
+/// // Turned about z by the program, from rest at θ = 0.
+/// let motion = ReferenceMotionSpec {
+///     driven: Some(DrivenJoint { axis: 2, start: Sample::default() }),
+///     ..ReferenceMotionSpec::default()
+/// };
+/// # assert!(flexbeam::reference::JointMotion::new(&motion).is_ok());
+/// ```
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DrivenJoint {
+    /// The axis turned about: 0 = x, 1 = y, 2 = z.
+    pub axis: usize,
+    /// The angle (rad), rate (rad/s) and acceleration (rad/s²) at t = 0;
+    /// until the first target the angle goes on at that acceleration.
+    pub start: crate::motion::Sample,
 }
 
 /// Rayleigh damping `D = mass·M + stiffness·K_linear`. Default: none.
@@ -559,6 +595,7 @@ impl ModelSpec {
             .into_iter()
             .find(|&(_, normal, spin)| {
                 (0..3).all(|k| k == spin || m.omega[k].is_none())
+                    && m.driven.is_none_or(|d| d.axis == spin)
                     && self.hub.as_ref().is_none_or(|h| h.axis == spin)
                     && m.origin[normal].is_none()
                     && m.gravity[normal] == 0.0

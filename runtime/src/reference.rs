@@ -11,9 +11,13 @@
 //! nothing needs the orientation (no gravity, no origin motion); otherwise
 //! it is refused when the motion is built, with the angle profiles as the
 //! remedy.
+//!
+//! A third way is the program's: a joint turned about one axis by targets
+//! set between steps ([`crate::model::DrivenJoint`],
+//! [`JointMotion::set_target`]), its angle a C² chain of quintics.
 
-use crate::model::{ReferenceMotionSpec, RotationSpec};
-use crate::motion::MotionProfile;
+use crate::model::{DrivenJoint, ReferenceMotionSpec, RotationSpec};
+use crate::motion::{MotionProfile, Sample};
 use flexbeam_generated::Motion;
 
 /// Why a reference motion cannot be built.
@@ -29,6 +33,30 @@ pub enum ReferenceError {
     SeveralSpinAxes {
         /// The axes with a spin profile.
         axes: String,
+    },
+    /// A joint driven by the program that also has rate or angle profiles.
+    #[error(
+        "the joint is turned about {axis} by the program (motion.driven) and also by profiles \
+         (motion.omega_x/y/z or motion.rotation): give its rotation one way; profiles of the \
+         origin and gravity may go with it"
+    )]
+    DrivenAndProfiled {
+        /// The driven axis, `x`, `y` or `z`.
+        axis: &'static str,
+    },
+    /// A driven joint's axis is not 0, 1 or 2.
+    #[error("motion.driven: axis {axis} is not a joint axis; it must be 0 (x), 1 (y) or 2 (z)")]
+    DrivenAxis {
+        /// The axis given.
+        axis: usize,
+    },
+    /// A driven joint's start is not finite.
+    #[error("motion.driven: the start's {what} = {value}: expected a finite number")]
+    DrivenStart {
+        /// `angle`, `rate` or `acceleration`.
+        what: &'static str,
+        /// The value given, as written by `{}`.
+        value: String,
     },
 }
 
@@ -123,6 +151,93 @@ enum Orientation {
     Axis(usize),
     /// Three angle profiles of an intrinsic sequence.
     Angles(Box<RotationSpec>),
+    /// It turns about its axis `axis` by the angle the program drives.
+    Driven {
+        /// The axis, 0 = x.
+        axis: usize,
+        /// The angle about it.
+        angle: DrivenAngle,
+    },
+}
+
+/// The angle of a driven joint: on `[start, end)` the quintic
+/// `θ(start + τ) = Σ c_k τ^k` that joins the motion at `start` (value,
+/// rate, acceleration) to the target at `end`; from `end` on, the target
+/// with its acceleration held, `θ₁ + θ̇₁ τ + ½θ̈₁ τ²`, `τ = t − end`.
+/// Before `start` the quintic is extrapolated (a step never starts there:
+/// the stepper restarts at `start`).
+#[derive(Clone, Debug, PartialEq)]
+struct DrivenAngle {
+    start: f64,
+    end: f64,
+    quintic: [f64; 6],
+    target: Sample,
+}
+
+/// Angle, rate, acceleration and jerk.
+type AngleDerivatives = [f64; 4];
+
+impl DrivenAngle {
+    /// The angle starting at t = 0 from `start`, its acceleration held.
+    fn new(start: Sample) -> Self {
+        DrivenAngle {
+            start: 0.0,
+            end: 0.0,
+            quintic: [0.0; 6],
+            target: start,
+        }
+    }
+
+    /// θ, θ̇, θ̈ and the jerk at `t`.
+    fn at(&self, t: f64) -> AngleDerivatives {
+        if t >= self.end {
+            let tau = t - self.end;
+            let Sample {
+                value,
+                rate,
+                acceleration,
+            } = self.target;
+            return [
+                value + tau * (rate + 0.5 * tau * acceleration),
+                rate + tau * acceleration,
+                acceleration,
+                0.0,
+            ];
+        }
+        let tau = t - self.start;
+        let c = &self.quintic;
+        [
+            c[0] + tau * (c[1] + tau * (c[2] + tau * (c[3] + tau * (c[4] + tau * c[5])))),
+            c[1] + tau * (2.0 * c[2] + tau * (3.0 * c[3] + tau * (4.0 * c[4] + tau * 5.0 * c[5]))),
+            2.0 * c[2] + tau * (6.0 * c[3] + tau * (12.0 * c[4] + tau * 20.0 * c[5])),
+            6.0 * c[3] + tau * (24.0 * c[4] + tau * 60.0 * c[5]),
+        ]
+    }
+
+    /// Re-plans from `now` (the motion there kept: value, rate and
+    /// acceleration) to `target` at `end > now`: the quintic Hermite
+    /// interpolant of the two.
+    fn plan(&mut self, now: f64, end: f64, target: Sample) {
+        let [value, rate, acceleration, _] = self.at(now);
+        let h = end - now;
+        let c2 = 0.5 * acceleration;
+        // What the end conditions miss with the cubic and higher terms zero.
+        let d0 = target.value - (value + h * (rate + h * c2));
+        let d1 = (target.rate - (rate + 2.0 * h * c2)) * h;
+        let d2 = (target.acceleration - acceleration) * h * h;
+        let h3 = h * h * h;
+        self.quintic = [
+            value,
+            rate,
+            c2,
+            (20.0 * d0 - 8.0 * d1 + d2) / (2.0 * h3),
+            (-30.0 * d0 + 14.0 * d1 - 2.0 * d2) / (2.0 * h3 * h),
+            (12.0 * d0 - 6.0 * d1 + d2) / (2.0 * h3 * h * h),
+        ];
+        self.start = now;
+        self.end = end;
+        self.target = target;
+    }
 }
 
 /// Reference motion, ready to sample.
@@ -141,6 +256,9 @@ impl JointMotion {
     /// If the orientation is needed (gravity or origin motion) while the joint
     /// spins about more than one axis given by rates.
     pub fn new(spec: &ReferenceMotionSpec) -> Result<Self, ReferenceError> {
+        if let Some(driven) = spec.driven {
+            return Self::driven(spec, driven);
+        }
         let spinning: Vec<usize> = (0..3)
             .filter(|&k| {
                 spec.omega[k]
@@ -171,11 +289,85 @@ impl JointMotion {
         })
     }
 
+    /// The motion of a joint turned by the program (`spec.driven`).
+    fn driven(spec: &ReferenceMotionSpec, driven: DrivenJoint) -> Result<Self, ReferenceError> {
+        let DrivenJoint { axis, start } = driven;
+        let Some(name) = ["x", "y", "z"].get(axis) else {
+            return Err(ReferenceError::DrivenAxis { axis });
+        };
+        if spec.rotation.is_some() || spec.omega.iter().any(Option::is_some) {
+            return Err(ReferenceError::DrivenAndProfiled { axis: name });
+        }
+        for (what, value) in [
+            ("angle", start.value),
+            ("rate", start.rate),
+            ("acceleration", start.acceleration),
+        ] {
+            if !value.is_finite() {
+                return Err(ReferenceError::DrivenStart {
+                    what,
+                    value: value.to_string(),
+                });
+            }
+        }
+        Ok(JointMotion {
+            omega: [None, None, None],
+            origin: spec.origin.clone(),
+            gravity: spec.gravity,
+            orientation: Orientation::Driven {
+                axis,
+                angle: DrivenAngle::new(start),
+            },
+        })
+    }
+
+    /// Whether the program drives the joint's rotation
+    /// ([`crate::model::DrivenJoint`]).
+    pub fn is_driven(&self) -> bool {
+        matches!(self.orientation, Orientation::Driven { .. })
+    }
+
+    /// Sets the driven joint's next target: from `now` on, the angle about
+    /// its axis is the quintic that keeps the angle, rate and acceleration
+    /// it has at `now` and reaches `target` (angle, rate, acceleration) at
+    /// `time`, then goes on at the target's acceleration. `time` must be
+    /// after `now` and every number finite (the stepper checks; see
+    /// [`crate::solve::Stepper::set_joint_motion`]). False, and nothing
+    /// changed, when the joint is not driven.
+    ///
+    /// The motion before `now` is not kept.
+    pub fn set_target(&mut self, now: f64, time: f64, target: Sample) -> bool {
+        match &mut self.orientation {
+            Orientation::Driven { angle, .. } => {
+                angle.plan(now, time, target);
+                true
+            }
+            _ => false,
+        }
+    }
+
+    /// The driven joint's angle about its axis at `t` (value, rate,
+    /// acceleration); `None` when the joint is not driven.
+    pub fn driven_angle(&self, t: f64) -> Option<Sample> {
+        match &self.orientation {
+            Orientation::Driven { angle, .. } => {
+                let [value, rate, acceleration, _] = angle.at(t);
+                Some(Sample {
+                    value,
+                    rate,
+                    acceleration,
+                })
+            }
+            _ => None,
+        }
+    }
+
     /// Whether ω and ω̇ are the same at all times (so the gyroscopic and
     /// reference-stiffness matrices are constant).
     pub fn spin_is_constant(&self) -> bool {
         let angles_constant = match &self.orientation {
             Orientation::Angles(r) => r.angles.iter().all(MotionProfile::is_constant),
+            Orientation::Driven { .. } => false,
             _ => true,
         };
         angles_constant && self.omega.iter().flatten().all(MotionProfile::is_constant)
@@ -190,8 +382,9 @@ impl JointMotion {
                 let spin = self.omega[*k].as_ref().map_or(0.0, |p| p.sample(0.0).value);
                 spin != 0.0 && (0..3).any(|j| j != *k && self.gravity[j] != 0.0)
             }
-            // Constant angles (checked by `spin_is_constant`) keep gravity fixed.
-            Orientation::Angles(_) => false,
+            // Constant angles (checked by `spin_is_constant`) keep gravity
+            // fixed; a driven joint is never constant.
+            Orientation::Angles(_) | Orientation::Driven { .. } => false,
         };
         self.spin_is_constant()
             && self.origin.iter().flatten().all(MotionProfile::is_constant)
@@ -215,6 +408,7 @@ impl JointMotion {
                     &elementary(c, t3),
                 )
             }
+            Orientation::Driven { axis, angle } => elementary(*axis, angle.at(t)[0]),
         }
     }
 
@@ -251,6 +445,13 @@ impl JointMotion {
                 );
                 (omega, omega_dot)
             }
+            Orientation::Driven { axis, angle } => {
+                let [_, rate, acceleration, _] = angle.at(t);
+                let (mut omega, mut omega_dot) = ([0.0; 3], [0.0; 3]);
+                omega[*axis] = rate;
+                omega_dot[*axis] = acceleration;
+                (omega, omega_dot)
+            }
             _ => {
                 let mut omega = [0.0; 3];
                 let mut omega_dot = [0.0; 3];
@@ -279,7 +480,8 @@ impl JointMotion {
     /// The time derivative of [`JointMotion::at`] at `t` in its fields
     /// `(ω̇, ω̈, ȧ_G, ġ)`, exactly from the profiles' derivatives, where they
     /// give it: a joint that turns about one axis (or not at all) by rate
-    /// profiles, `ω̈` their second derivative and `ġ = −ω × g` (the joint's
+    /// profiles (or by the program, `ω̈` its angle's jerk), `ω̈` their second
+    /// derivative and `ġ = −ω × g` (the joint's
     /// turning carries gravity round, `d(Rᵀx)/dt = −ω × Rᵀx`), with a fixed
     /// origin (`a_G = 0`). `None` where it would need a derivative the
     /// profiles do not give: a moving origin (the jerk of its profile) or
@@ -302,6 +504,12 @@ impl JointMotion {
                 rate.omega[k] = s.rate;
                 rate.omega_dot[k] = s.acceleration;
             }
+        }
+        if let Orientation::Driven { axis, angle } = &self.orientation {
+            let [_, spin, acceleration, jerk] = angle.at(t);
+            omega[*axis] = spin;
+            rate.omega[*axis] = acceleration;
+            rate.omega_dot[*axis] = jerk;
         }
         let g = self.at(t).g;
         let turn = cross(omega, g);
@@ -344,6 +552,7 @@ mod tests {
             origin: [None, None, None],
             rotation: None,
             gravity: [0.0, -9.81, 0.0],
+            driven: None,
         };
         let m = JointMotion::new(&spec).unwrap();
         let g = m.at(1.0).g;
@@ -361,6 +570,7 @@ mod tests {
             origin: [None, None, None],
             rotation: None,
             gravity: [0.0, -9.81, 0.0],
+            driven: None,
         };
         // Gravity perpendicular to a nonzero spin turns in the joint frame.
         assert!(!JointMotion::new(&spin(1.0)).unwrap().is_constant());
@@ -392,6 +602,7 @@ mod tests {
             origin: [None, None, None],
             rotation: None,
             gravity: [0.0, 0.0, -9.81],
+            driven: None,
         };
         let e = JointMotion::new(&spec).unwrap_err();
         assert!(e.to_string().contains("x, z"), "{e}");
@@ -422,6 +633,7 @@ mod tests {
             }),
             origin: [None, None, None],
             gravity,
+            driven: None,
         })
         .unwrap()
     }
@@ -510,6 +722,7 @@ mod tests {
             rotation: None,
             origin: [None, None, None],
             gravity: g,
+            driven: None,
         })
         .unwrap();
         for t in [0.3, 1.1, 3.7] {

@@ -737,6 +737,20 @@ impl Simulation {
         self.stepper.set_load_scale(table, scale)
     }
 
+    /// Sets the next target of a joint the program drives: its angle, rate
+    /// and acceleration about the driven axis at `time`, reached along a
+    /// quintic ([`Stepper::set_joint_motion`], which has an example).
+    ///
+    /// # Errors
+    /// As [`Stepper::set_joint_motion`].
+    pub fn set_joint_motion(
+        &mut self,
+        time: f64,
+        target: crate::motion::Sample,
+    ) -> Result<(), InputError> {
+        self.stepper.set_joint_motion(time, target)
+    }
+
     /// Computes the initial state the model asks for.
     ///
     /// # Errors

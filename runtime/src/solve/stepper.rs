@@ -25,6 +25,7 @@ use super::newton::NewtonSettings;
 use super::statics::{initial_acceleration, static_equilibrium};
 use super::{Counters, State, StepError};
 use crate::model::{InitialState, ModelSpec, SolverSpec};
+use crate::motion::Sample;
 use crate::system::{BeamSystem, LinearParts, SetupError};
 use flexbeam_generated::BeamElement;
 
@@ -106,6 +107,20 @@ pub enum InputError {
         table: usize,
         /// How many the model has.
         available: usize,
+    },
+    /// The joint's motion is not driven by the program: the model has no
+    /// [`DrivenJoint`](crate::model::DrivenJoint) (`motion.driven`).
+    #[error(
+        "the joint's motion is not driven by the program: it needs motion.driven (a DrivenJoint) in place of rate or angle profiles"
+    )]
+    NotDriven,
+    /// A joint target's time is not after the current time.
+    #[error("the joint target's time t = {time} s is not after the current time t = {now} s")]
+    TargetNotAhead {
+        /// The target's time, s.
+        time: f64,
+        /// The current time, s.
+        now: f64,
     },
     /// The value is not a finite number.
     #[error("{what} = {value}: expected a finite number")]
@@ -201,6 +216,9 @@ pub struct Stepper {
     breakpoints: Vec<f64>,
     /// How many `[[load]]` tables the model has.
     tables: usize,
+    /// The last target of a driven joint, its time and value
+    /// ([`Stepper::set_joint_motion`]): a step ends at that time.
+    joint_target: Option<(f64, Sample)>,
 }
 
 impl Stepper {
@@ -272,6 +290,7 @@ impl Stepper {
             smallest_substep: f64::INFINITY,
             breakpoints,
             tables: spec.loads.len(),
+            joint_target: None,
         }
     }
 
@@ -449,6 +468,95 @@ impl Stepper {
         self.input_changed()
     }
 
+    /// Sets the next target of the joint's rotation, when the program
+    /// drives it ([`DrivenJoint`](crate::model::DrivenJoint)): at `time` (s,
+    /// after the current time) the angle about the driven axis is
+    /// `target.value` (rad), its rate `target.rate` (rad/s) and its
+    /// acceleration `target.acceleration` (rad/s²).
+    ///
+    /// Between now and `time` the angle is the quintic polynomial in t that
+    /// keeps the angle, rate and acceleration the motion has now and takes
+    /// the target's at `time` (the Hermite interpolant of both ends); after
+    /// `time`, until the next target, it goes on at the target's
+    /// acceleration, `θ₁ + θ̇₁ (t − time) + ½ θ̈₁ (t − time)²`. So the angle
+    /// is twice continuously differentiable at all times: the joint's
+    /// angular velocity and its rate, which load the beam, are continuous
+    /// within and across steps, and only the jerk jumps, where a target is
+    /// set or reached. A step ends at `time` (as at the stop time): a
+    /// fixed step `dt` keeps its size for targets set at `t + dt`, and the
+    /// state at `time` is there to read before the next target. A target
+    /// set at every step is the usual use; a new one replaces the last.
+    ///
+    /// The integrator restarts from the current state with its
+    /// accelerations made consistent (as after
+    /// [`Stepper::set_hub_torque`]); nothing is done when the target is the
+    /// one already set. The motion at the current time is unchanged by a
+    /// new target, so the accelerations are those the state had.
+    ///
+    /// The angle's rounding enters the acceleration over a step h as about
+    /// `60 · ulp(θ) / h²`: small next to the motion's own for the angles
+    /// and steps of a beam's maneuver, it grows for small steps at large
+    /// angles.
+    ///
+    /// ```no_run
+    /// use flexbeam::model::DrivenJoint;
+    /// use flexbeam::motion::Sample;
+    /// use flexbeam::simulate::Simulation;
+    /// use flexbeam::solve::Step;
+    /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
+    /// let mut spec = flexbeam::load_scene(std::path::Path::new("scenes/kane-spin-up.toml"), &[])?;
+    /// // The spin about z from the program instead of the scene's profile.
+    /// spec.motion.omega = [None, None, None];
+    /// spec.motion.driven = Some(DrivenJoint { axis: 2, start: Sample::default() });
+    /// let mut sim = Simulation::new(&spec)?;
+    /// sim.initialize(spec.initial)?;
+    /// let dt = spec.solver.dt;
+    /// for k in 1.. {
+    ///     // Up to 2 rad/s at 0.5 rad/s², then held.
+    ///     let t = k as f64 * dt;
+    ///     let (rate, acceleration) = if t < 4.0 { (0.5 * t, 0.5) } else { (2.0, 0.0) };
+    ///     let angle = if t < 4.0 { 0.25 * t * t } else { 4.0 + 2.0 * (t - 4.0) };
+    ///     sim.set_joint_motion(t, Sample { value: angle, rate, acceleration })?;
+    ///     if let Step::AtStopTime = sim.step()? {
+    ///         break;
+    ///     }
+    /// }
+    /// # Ok(())
+    /// # }
+    /// ```
+    ///
+    /// # Errors
+    /// [`InputError::NotDriven`] when the model's joint is not driven by
+    /// the program, [`InputError::NotFinite`] for a time or value that is
+    /// not finite, [`InputError::TargetNotAhead`] for a time not after
+    /// the current one, or if the consistent accelerations cannot be
+    /// computed.
+    pub fn set_joint_motion(&mut self, time: f64, target: Sample) -> Result<(), InputError> {
+        for (what, value) in [
+            ("joint target time", time),
+            ("joint angle", target.value),
+            ("joint rate", target.rate),
+            ("joint acceleration", target.acceleration),
+        ] {
+            if !value.is_finite() {
+                return Err(InputError::NotFinite { what, value });
+            }
+        }
+        if !self.system.motion().is_driven() {
+            return Err(InputError::NotDriven);
+        }
+        let now = self.state.t;
+        if time <= now + self.time_epsilon() {
+            return Err(InputError::TargetNotAhead { time, now });
+        }
+        if self.joint_target == Some((time, target)) {
+            return Ok(());
+        }
+        self.system.set_joint_target(now, time, target);
+        self.joint_target = Some((time, target));
+        self.input_changed()
+    }
+
     /// The accelerations made consistent with an input just changed, and
     /// the integrator restarted from the state.
     fn input_changed(&mut self) -> Result<(), InputError> {
@@ -539,12 +647,19 @@ impl Stepper {
         let eps = self.time_epsilon();
         // The next breakpoint (if any, before the stop time) ends a step
         // like the stop time does.
+        // So does a driven joint's target ahead.
+        let joint = self
+            .joint_target
+            .map(|(time, _)| time)
+            .filter(|time| *time > self.state.t + eps);
         let target = self
             .breakpoints
             .iter()
             .copied()
             .find(|b| *b > self.state.t + eps)
-            .map_or(self.stop_time, |b| b.min(self.stop_time));
+            .into_iter()
+            .chain(joint)
+            .fold(self.stop_time, f64::min);
         if self.state.t >= target - eps {
             return Ok(Step::AtStopTime);
         }

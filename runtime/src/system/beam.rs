@@ -13,7 +13,7 @@ use super::{
 };
 use crate::mesh::Mesh;
 use crate::model::ModelSpec;
-use crate::motion::MotionProfile;
+use crate::motion::{MotionProfile, Sample};
 use crate::reference::{JointMotion, ReferenceError};
 use crate::solve::banded::BandedMatrix;
 use flexbeam_generated::{BeamElement, Dof, Field, Kinematics, Motion, with_variant_at};
@@ -130,6 +130,14 @@ beam_interface! {
     /// current time on (`None`: the profile again); false without such a
     /// table. See [`crate::solve::Stepper::set_load_scale`].
     fn set_load_scale(&mut self, table: usize, scale: Option<f64>) -> bool;
+    /// Sets the next target of a joint the program drives
+    /// ([`crate::model::DrivenJoint`]): from `now` on, the angle about its
+    /// axis joins the motion at `now` to `target` (angle, rate,
+    /// acceleration) at `time` ([`JointMotion::set_target`]); false, and
+    /// nothing changed, when the joint is not driven. See
+    /// [`crate::solve::Stepper::set_joint_motion`], which checks the
+    /// numbers and makes the accelerations consistent.
+    fn set_joint_target(&mut self, now: f64, time: f64, target: Sample) -> bool;
     /// Moves the element inputs to time `t`.
     fn set_time(&mut self, t: f64);
     /// Assembles the linear parts at time `t`: everything, or only what

@@ -12,6 +12,7 @@
 
 use crate::mesh::{ElementGeometry, Mesh};
 use crate::model::{DampingSpec, LoadPlace, LoadSpec, ModelSpec};
+use crate::motion::Sample;
 use crate::reference::{JointMotion, ReferenceError};
 use crate::solve::banded::BandedMatrix;
 use flexbeam_generated::{
@@ -491,6 +492,20 @@ impl<K: BeamElement> VariantSystem<K> {
         let t = self.time;
         if t.is_finite() {
             self.place_loads(t);
+        }
+        true
+    }
+
+    pub fn set_joint_target(&mut self, now: f64, time: f64, target: Sample) -> bool {
+        if !self.motion.set_target(now, time, target) {
+            return false;
+        }
+        // The element inputs at the current time are moved again, from the
+        // new plan (which keeps the motion at `now`).
+        let t = self.time;
+        if t.is_finite() {
+            self.time = f64::NAN;
+            self.set_time(t);
         }
         true
     }
