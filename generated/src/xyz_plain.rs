@@ -9,7 +9,7 @@
 )]
 use flexbeam_kernel::{
     BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics,
-    Lanes, PointInputs, PointMassEnergy, StrainModel, add_linear_residual,
+    PointInputs, PointMassEnergy, StrainModel, add_linear_residual,
 };
 use std::marker::PhantomData;
 /// Adds the mass matrix M = ∂r/∂q̈ (row-major).
@@ -22234,10 +22234,7 @@ impl<S: StrainModel> BeamElement for XyzPlain<S> {
     ];
     const FIELDS: Fields = Fields::Xyz;
     const ELEMENT: ElementKind = ElementKind::Plain;
-    const KINEMATICS: Kinematics = S::KINEMATICS;
-    const ORDER: u8 = S::ORDER;
-    const KINEMATIC_ORDER: u8 = S::KINEMATIC_ORDER;
-    const NONLINEAR: bool = S::ORDER > 2;
+    type Strain = S;
     const POINT_MASS_FIELDS: &'static [Field] = &[Field::U, Field::V, Field::W];
     fn point_mass_matrix(p: &PointInputs, m: &mut [f64]) {
         crate::point_mass::xyz_mass(p, m)
@@ -22318,88 +22315,11 @@ impl<S: StrainModel> BeamElement for XyzPlain<S> {
     fn stiffness(e: &ElementInputs, k: &mut [f64]) {
         stiffness(e, k)
     }
-    fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]) {
-        S::strain_nonlinear(e, q, r, k)
-    }
     fn reference_motion(e: &ElementInputs, g: &mut [f64], k: &mut [f64], f: &mut [f64]) {
         reference_motion(e, g, k, f)
     }
     fn flow(e: &ElementInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
         flow(e, c, k, f)
-    }
-    fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) {
-        S::strain_nonlinear_residual(e, q, r)
-    }
-    fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 {
-        S::strain_energy(e, q)
-    }
-    const STRAIN_COEFFICIENTS: usize = S::STRAIN_COEFFICIENTS;
-    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
-        S::prepare_strain(e, c)
-    }
-    fn strain_nonlinear_prepared(
-        e: &ElementInputs,
-        c: &[f64],
-        q: &[f64],
-        r: &mut [f64],
-        k: &mut [f64],
-    ) {
-        S::strain_nonlinear_prepared(e, c, q, r, k)
-    }
-    fn strain_nonlinear_residual_prepared(
-        e: &ElementInputs,
-        c: &[f64],
-        q: &[f64],
-        r: &mut [f64],
-    ) {
-        S::strain_nonlinear_residual_prepared(e, c, q, r)
-    }
-    const STRAIN_LANES: bool = S::STRAIN_LANES;
-    fn strain_nonlinear_lanes<const L: usize>(
-        e: &[ElementInputs; L],
-        c: &[Lanes<L>],
-        q: &[Lanes<L>],
-        r: &mut [Lanes<L>],
-        k: &mut [Lanes<L>],
-    ) {
-        S::strain_nonlinear_lanes(e, c, q, r, k)
-    }
-    fn strain_nonlinear_residual_lanes<const L: usize>(
-        e: &[ElementInputs; L],
-        c: &[Lanes<L>],
-        q: &[Lanes<L>],
-        r: &mut [Lanes<L>],
-    ) {
-        S::strain_nonlinear_residual_lanes(e, c, q, r)
-    }
-    const COUPLING_GROUPS: u8 = S::COUPLING_GROUPS;
-    fn strain_nonlinear_coupled(
-        e: &ElementInputs,
-        q: &[f64],
-        enabled: u8,
-        r: &mut [f64],
-        k: &mut [f64],
-    ) {
-        S::strain_nonlinear_coupled(e, q, enabled, r, k)
-    }
-    fn strain_nonlinear_residual_coupled(
-        e: &ElementInputs,
-        q: &[f64],
-        enabled: u8,
-        r: &mut [f64],
-    ) {
-        S::strain_nonlinear_residual_coupled(e, q, enabled, r)
-    }
-    fn strain_energy_coupled(e: &ElementInputs, q: &[f64], enabled: u8) -> f64 {
-        S::strain_energy_coupled(e, q, enabled)
-    }
-    fn strain_energy_flow_coupled(
-        e: &ElementInputs,
-        q: &[f64],
-        enabled: u8,
-        out: &mut [f64],
-    ) {
-        S::strain_energy_flow_coupled(e, q, enabled, out)
     }
     fn kinetic_energy(e: &ElementInputs, q: &[f64], q_dot: &[f64]) -> f64 {
         kinetic_energy(e, q, q_dot)
@@ -22463,7 +22383,7 @@ impl<S: StrainModel> BeamElement for XyzPlain<S> {
         reference_motion(e, &mut c, &mut k, &mut f);
         flow(e, &mut c, &mut k, &mut f);
         add_linear_residual(12, &m, &c, &k, &f, q, q_dot, q_ddot, r);
-        Self::strain_nonlinear_residual(e, q, r);
+        S::strain_nonlinear_residual(e, q, r);
     }
     fn tangents(
         e: &ElementInputs,
@@ -22478,7 +22398,7 @@ impl<S: StrainModel> BeamElement for XyzPlain<S> {
         stiffness(e, d_q);
         reference_motion(e, d_q_dot, d_q, &mut f);
         flow(e, d_q_dot, d_q, &mut f);
-        Self::strain_nonlinear(e, q, &mut r, d_q);
+        S::strain_nonlinear(e, q, &mut r, d_q);
     }
     fn residual_and_tangents(
         e: &ElementInputs,
@@ -22499,7 +22419,7 @@ impl<S: StrainModel> BeamElement for XyzPlain<S> {
         reference_motion(e, d_q_dot, d_q, &mut f);
         flow(e, d_q_dot, d_q, &mut f);
         add_linear_residual(12, mass_matrix, d_q_dot, d_q, &f, q, q_dot, q_ddot, r);
-        Self::strain_nonlinear(e, q, r, d_q);
+        S::strain_nonlinear(e, q, r, d_q);
     }
 }
 /// Strain model: small-strain measures (kinematic order p = 3), model order N = 2 (the linear model, the same for both measure families).

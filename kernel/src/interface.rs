@@ -311,18 +311,21 @@ pub trait BeamElement: 'static {
     const POINT_MASS_FIELDS: &'static [Field];
     /// Interpolation.
     const ELEMENT: ElementKind;
-    /// The strain measures.
-    const KINEMATICS: Kinematics;
+    /// The strain model: measures, model order and strain kernels (every
+    /// strain kernel of the variant is this type's).
+    type Strain: StrainModel;
+    /// The strain measures (the strain model's).
+    const KINEMATICS: Kinematics = <Self::Strain as StrainModel>::KINEMATICS;
     /// Model order N: the strain energy truncated at total degree N in the
     /// field quantities (2 linear, the same for both measure families; 3;
     /// 4; 6 the whole small-strain energy).
-    const ORDER: u8;
+    const ORDER: u8 = <Self::Strain as StrainModel>::ORDER;
     /// Kinematic order p of the strain measures (2 for the second-order
     /// ones; 3 for the small-strain ones, counting u' and u'' as second
     /// order).
-    const KINEMATIC_ORDER: u8;
+    const KINEMATIC_ORDER: u8 = <Self::Strain as StrainModel>::KINEMATIC_ORDER;
     /// Whether the strain energy has terms beyond quadratic (N > 2).
-    const NONLINEAR: bool;
+    const NONLINEAR: bool = Self::ORDER > 2;
 
     /// Writes the shape function `N_j(ξ, l)` of every element unknown at
     /// `ξ = xi` into `n` and its axial derivative `∂N_j/∂x` into `n_x`: a
@@ -335,9 +338,6 @@ pub trait BeamElement: 'static {
     /// Adds the linear strain stiffness `K` (the quadratic energy's Hessian;
     /// depends on l and the section only).
     fn stiffness(e: &ElementInputs, k: &mut [f64]);
-    /// Adds the strain residual beyond the linear part, `r_nl(q)`, and its
-    /// tangent `∂r_nl/∂q` (nothing for N = 2).
-    fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]);
     /// Adds the fixed-length inertia of the reference motion: gyroscopic
     /// matrix `G` (of q̇), reference stiffness `K_ref` (of q) and load `f`
     /// (gravity, joint acceleration, centrifugal), with `r ∋ −f`.
@@ -345,117 +345,6 @@ pub trait BeamElement: 'static {
     /// Adds the terms that exist only when the length varies or material
     /// slides (`Flow` nonzero): `C_flow` (of q̇), `K_flow` (of q), `f_flow`.
     fn flow(e: &ElementInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]);
-
-    /// Adds the strain residual beyond the linear part, `r_nl(q)`, without
-    /// its tangent (nothing for N = 2).
-    fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]);
-
-    /// Number of the strain kernels' prepared coefficients: the values that
-    /// depend on the element's length and section alone, computed once per
-    /// length by [`Self::prepare_strain`] so that
-    /// [`Self::strain_nonlinear_prepared`] evaluates only the state
-    /// polynomials. 0 for a variant without prepared kernels (the linear
-    /// model, the spatial variants): its prepared methods evaluate the
-    /// ordinary kernels from the inputs they are given.
-    const STRAIN_COEFFICIENTS: usize = 0;
-    /// Overwrites `c` (`STRAIN_COEFFICIENTS` entries) with the prepared
-    /// strain coefficients at `e`'s length and section.
-    fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
-        let _ = (e, c);
-    }
-    /// [`Self::strain_nonlinear`] from coefficients `c` prepared at `e`'s
-    /// length and section (the same values to round-off; `e` is read only
-    /// by a variant without prepared kernels).
-    fn strain_nonlinear_prepared(
-        e: &ElementInputs,
-        c: &[f64],
-        q: &[f64],
-        r: &mut [f64],
-        k: &mut [f64],
-    ) {
-        let _ = c;
-        Self::strain_nonlinear(e, q, r, k);
-    }
-    /// [`Self::strain_nonlinear_residual`] from prepared coefficients (see
-    /// [`Self::strain_nonlinear_prepared`]).
-    fn strain_nonlinear_residual_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) {
-        let _ = c;
-        Self::strain_nonlinear_residual(e, q, r);
-    }
-    /// Whether the variant has generated lane kernels: its
-    /// [`Self::strain_nonlinear_lanes`] and
-    /// [`Self::strain_nonlinear_residual_lanes`] evaluate L elements in one
-    /// pass laid out for SIMD. Without them (false) those evaluate the
-    /// prepared kernels lane by lane, allocating their buffers.
-    const STRAIN_LANES: bool = false;
-    /// [`Self::strain_nonlinear_prepared`] of L elements at once: `c`, `q`,
-    /// `r` and `k` hold one [`Lanes`] per entry of the one-element slices
-    /// (`STRAIN_COEFFICIENTS`, `NDOF`, `NDOF`, `NDOF²`), lane j for the
-    /// element with inputs `e[j]`; the same values as the one-element
-    /// kernel on each lane, bit for bit.
-    fn strain_nonlinear_lanes<const L: usize>(
-        e: &[ElementInputs; L],
-        c: &[Lanes<L>],
-        q: &[Lanes<L>],
-        r: &mut [Lanes<L>],
-        k: &mut [Lanes<L>],
-    ) {
-        crate::lanes::lane_by_lane(c, q, r, k, |j, c, q, r, k| {
-            Self::strain_nonlinear_prepared(&e[j], c, q, r, k)
-        });
-    }
-    /// [`Self::strain_nonlinear_residual_prepared`] of L elements at once
-    /// (see [`Self::strain_nonlinear_lanes`]).
-    fn strain_nonlinear_residual_lanes<const L: usize>(
-        e: &[ElementInputs; L],
-        c: &[Lanes<L>],
-        q: &[Lanes<L>],
-        r: &mut [Lanes<L>],
-    ) {
-        crate::lanes::lane_by_lane(c, q, r, &mut [], |j, c, q, r, _| {
-            Self::strain_nonlinear_residual_prepared(&e[j], c, q, r)
-        });
-    }
-
-    /// Strain energy of the element at `q`.
-    fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64;
-
-    /// The coupling groups whose strain-energy terms this model can switch
-    /// off ([`AXIAL_BENDING`], [`BENDING_BENDING`], [`BENDING_TORSION`]);
-    /// 0 for none (the linear model, the whole energy of order 6).
-    const COUPLING_GROUPS: u8 = 0;
-    /// [`Self::strain_nonlinear`] with the groups of
-    /// [`Self::COUPLING_GROUPS`] that are not in `enabled` switched off; the
-    /// default (no switchable groups) is the whole energy.
-    fn strain_nonlinear_coupled(
-        e: &ElementInputs,
-        q: &[f64],
-        enabled: u8,
-        r: &mut [f64],
-        k: &mut [f64],
-    ) {
-        let _ = enabled;
-        Self::strain_nonlinear(e, q, r, k);
-    }
-    /// [`Self::strain_nonlinear_residual`] with groups switched off.
-    fn strain_nonlinear_residual_coupled(e: &ElementInputs, q: &[f64], enabled: u8, r: &mut [f64]) {
-        let _ = enabled;
-        Self::strain_nonlinear_residual(e, q, r);
-    }
-    /// [`Self::strain_energy`] with groups switched off.
-    fn strain_energy_coupled(e: &ElementInputs, q: &[f64], enabled: u8) -> f64 {
-        let _ = enabled;
-        Self::strain_energy(e, q)
-    }
-    /// The strain parts of [`Self::energy_flow`] (`out[0]` its
-    /// `drive_strain`, `out[1]` its `strain_inflow`) with groups switched
-    /// off.
-    fn strain_energy_flow_coupled(e: &ElementInputs, q: &[f64], enabled: u8, out: &mut [f64]) {
-        let _ = enabled;
-        let flow = Self::energy_flow(e, q, &vec![0.0; q.len()], &vec![0.0; q.len()]);
-        out[0] += flow.drive_strain;
-        out[1] += flow.strain_inflow;
-    }
 
     /// Kinetic energy `½∫ρA|ṗ|² dx` of the element's material relative to
     /// the joint frame, the sliding speed and the transport terms included
@@ -651,18 +540,29 @@ pub trait StrainModel: 'static {
     const ORDER: u8;
     /// Kinematic order p of the strain measures.
     const KINEMATIC_ORDER: u8;
-    /// Adds `r_nl(q)` and `∂r_nl/∂q` (nothing for N = 2).
+    /// Adds the strain residual beyond the linear part, `r_nl(q)`, and its
+    /// tangent `∂r_nl/∂q` (nothing for N = 2).
     fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]);
-    /// Adds `r_nl(q)` (nothing for N = 2).
+    /// Adds the strain residual beyond the linear part, `r_nl(q)`, without
+    /// its tangent (nothing for N = 2).
     fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]);
-    /// Number of prepared strain coefficients (see
-    /// [`BeamElement::STRAIN_COEFFICIENTS`]; 0 for none).
+
+    /// Number of the strain kernels' prepared coefficients: the values that
+    /// depend on the element's length and section alone, computed once per
+    /// length by [`Self::prepare_strain`] so that
+    /// [`Self::strain_nonlinear_prepared`] evaluates only the state
+    /// polynomials. 0 for a variant without prepared kernels (the linear
+    /// model, the spatial variants): its prepared methods evaluate the
+    /// ordinary kernels from the inputs they are given.
     const STRAIN_COEFFICIENTS: usize = 0;
-    /// Overwrites `c` with the prepared strain coefficients at `e`.
+    /// Overwrites `c` (`STRAIN_COEFFICIENTS` entries) with the prepared
+    /// strain coefficients at `e`'s length and section.
     fn prepare_strain(e: &ElementInputs, c: &mut [f64]) {
         let _ = (e, c);
     }
-    /// [`Self::strain_nonlinear`] from prepared coefficients.
+    /// [`Self::strain_nonlinear`] from coefficients `c` prepared at `e`'s
+    /// length and section (the same values to round-off; `e` is read only
+    /// by a variant without prepared kernels).
     fn strain_nonlinear_prepared(
         e: &ElementInputs,
         c: &[f64],
@@ -673,16 +573,23 @@ pub trait StrainModel: 'static {
         let _ = c;
         Self::strain_nonlinear(e, q, r, k);
     }
-    /// [`Self::strain_nonlinear_residual`] from prepared coefficients.
+    /// [`Self::strain_nonlinear_residual`] from prepared coefficients (see
+    /// [`Self::strain_nonlinear_prepared`]).
     fn strain_nonlinear_residual_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) {
         let _ = c;
         Self::strain_nonlinear_residual(e, q, r);
     }
-    /// Whether the model has generated lane kernels (see
-    /// [`BeamElement::STRAIN_LANES`]).
+    /// Whether the variant has generated lane kernels: its
+    /// [`Self::strain_nonlinear_lanes`] and
+    /// [`Self::strain_nonlinear_residual_lanes`] evaluate L elements in one
+    /// pass laid out for SIMD. Without them (false) those evaluate the
+    /// prepared kernels lane by lane, allocating their buffers.
     const STRAIN_LANES: bool = false;
-    /// [`Self::strain_nonlinear_prepared`] of L elements at once (see
-    /// [`BeamElement::strain_nonlinear_lanes`]).
+    /// [`Self::strain_nonlinear_prepared`] of L elements at once: `c`, `q`,
+    /// `r` and `k` hold one [`Lanes`] per entry of the one-element slices
+    /// (`STRAIN_COEFFICIENTS`, `NDOF`, `NDOF`, `NDOF²`), lane j for the
+    /// element with inputs `e[j]`; the same values as the one-element
+    /// kernel on each lane, bit for bit.
     fn strain_nonlinear_lanes<const L: usize>(
         e: &[ElementInputs; L],
         c: &[Lanes<L>],
@@ -694,7 +601,8 @@ pub trait StrainModel: 'static {
             Self::strain_nonlinear_prepared(&e[j], c, q, r, k)
         });
     }
-    /// [`Self::strain_nonlinear_residual_prepared`] of L elements at once.
+    /// [`Self::strain_nonlinear_residual_prepared`] of L elements at once
+    /// (see [`Self::strain_nonlinear_lanes`]).
     fn strain_nonlinear_residual_lanes<const L: usize>(
         e: &[ElementInputs; L],
         c: &[Lanes<L>],
@@ -705,6 +613,7 @@ pub trait StrainModel: 'static {
             Self::strain_nonlinear_residual_prepared(&e[j], c, q, r)
         });
     }
+
     /// Strain energy of the element at `q`.
     fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64;
     /// Adds the strain parts of the energy flow: `out[0]` the drive power's

@@ -6,6 +6,7 @@
 //! kernel, measured in this run (`cargo bench -p flexbeam --bench
 //! couplings`).
 
+use flexbeam_generated::StrainModel as _;
 use std::hint::black_box;
 
 use flexbeam_generated::{
@@ -34,7 +35,7 @@ fn row<K: BeamElement>(name: &str) {
     let q: Vec<f64> = (0..n).map(|i| 0.05 * (i as f64 * 0.7).sin()).collect();
     let (mut r, mut k) = (vec![0.0; n], vec![0.0; n * n]);
     let whole = time_per_call(|| {
-        K::strain_nonlinear(black_box(&e), black_box(&q), &mut r, &mut k);
+        K::Strain::strain_nonlinear(black_box(&e), black_box(&q), &mut r, &mut k);
     });
     let mut cells = vec![format!("{whole:.0}")];
     for kept in [
@@ -50,7 +51,7 @@ fn row<K: BeamElement>(name: &str) {
             continue;
         }
         let t = time_per_call(|| {
-            K::strain_nonlinear_coupled(black_box(&e), black_box(&q), kept, &mut r, &mut k);
+            K::Strain::strain_nonlinear_coupled(black_box(&e), black_box(&q), kept, &mut r, &mut k);
         });
         cells.push(format!("{t:.0} ({:.2})", t / whole));
     }

@@ -11,6 +11,7 @@
 //! the lanes of r and k back to one-element buffers. After the criterion
 //! runs, a table prints ns per element, fastest batch, measured in this run.
 
+use flexbeam_generated::StrainModel as _;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -65,8 +66,8 @@ impl<const L: usize> Batch<L> {
         let c: Vec<Vec<f64>> = e
             .iter()
             .map(|e| {
-                let mut c = vec![0.0; K::STRAIN_COEFFICIENTS];
-                K::prepare_strain(e, &mut c);
+                let mut c = vec![0.0; K::Strain::STRAIN_COEFFICIENTS];
+                K::Strain::prepare_strain(e, &mut c);
                 c
             })
             .collect();
@@ -91,7 +92,7 @@ impl<const L: usize> Batch<L> {
             self.r[j].fill(0.0);
             if tangent {
                 self.k[j].fill(0.0);
-                K::strain_nonlinear_prepared(
+                K::Strain::strain_nonlinear_prepared(
                     &self.e[j],
                     black_box(&self.c[j]),
                     black_box(&self.q[j]),
@@ -99,7 +100,7 @@ impl<const L: usize> Batch<L> {
                     &mut self.k[j],
                 );
             } else {
-                K::strain_nonlinear_residual_prepared(
+                K::Strain::strain_nonlinear_residual_prepared(
                     &self.e[j],
                     black_box(&self.c[j]),
                     black_box(&self.q[j]),
@@ -117,7 +118,7 @@ impl<const L: usize> Batch<L> {
         self.r_lanes.fill(Lanes::ZERO);
         if tangent {
             self.k_lanes.fill(Lanes::ZERO);
-            K::strain_nonlinear_lanes(
+            K::Strain::strain_nonlinear_lanes(
                 &e,
                 black_box(&self.c_lanes[g]),
                 black_box(&self.q_lanes[g]),
@@ -125,7 +126,7 @@ impl<const L: usize> Batch<L> {
                 &mut self.k_lanes,
             );
         } else {
-            K::strain_nonlinear_residual_lanes(
+            K::Strain::strain_nonlinear_residual_lanes(
                 &e,
                 black_box(&self.c_lanes[g]),
                 black_box(&self.q_lanes[g]),

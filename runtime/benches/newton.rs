@@ -11,6 +11,7 @@
 //! length), with and without the tangent. After the criterion runs, a
 //! table prints the times and ratios measured in this run.
 
+use flexbeam_generated::StrainModel as _;
 use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -45,8 +46,8 @@ struct Element {
 impl Element {
     fn new<K: BeamElement>() -> Self {
         let e = inputs();
-        let mut c = vec![0.0; K::STRAIN_COEFFICIENTS];
-        K::prepare_strain(&e, &mut c);
+        let mut c = vec![0.0; K::Strain::STRAIN_COEFFICIENTS];
+        K::Strain::prepare_strain(&e, &mut c);
         Element {
             e,
             c,
@@ -58,7 +59,7 @@ impl Element {
     fn tangent<K: BeamElement>(&mut self) {
         self.r.fill(0.0);
         self.k.fill(0.0);
-        K::strain_nonlinear(
+        K::Strain::strain_nonlinear(
             black_box(&self.e),
             black_box(&self.q),
             &mut self.r,
@@ -68,7 +69,7 @@ impl Element {
     fn tangent_prepared<K: BeamElement>(&mut self) {
         self.r.fill(0.0);
         self.k.fill(0.0);
-        K::strain_nonlinear_prepared(
+        K::Strain::strain_nonlinear_prepared(
             &self.e,
             black_box(&self.c),
             black_box(&self.q),
@@ -78,11 +79,11 @@ impl Element {
     }
     fn residual<K: BeamElement>(&mut self) {
         self.r.fill(0.0);
-        K::strain_nonlinear_residual(black_box(&self.e), black_box(&self.q), &mut self.r);
+        K::Strain::strain_nonlinear_residual(black_box(&self.e), black_box(&self.q), &mut self.r);
     }
     fn residual_prepared<K: BeamElement>(&mut self) {
         self.r.fill(0.0);
-        K::strain_nonlinear_residual_prepared(
+        K::Strain::strain_nonlinear_residual_prepared(
             &self.e,
             black_box(&self.c),
             black_box(&self.q),
@@ -90,7 +91,7 @@ impl Element {
         );
     }
     fn prepare<K: BeamElement>(&mut self) {
-        K::prepare_strain(black_box(&self.e), &mut self.c);
+        K::Strain::prepare_strain(black_box(&self.e), &mut self.c);
     }
 }
 
@@ -160,7 +161,7 @@ fn newton(c: &mut Criterion) {
     for v in planar {
         let (count, t) =
             with_variant_at!(v.fields, v.element, v.kinematics, v.rotation_order, v.order, K =>
-            (K::STRAIN_COEFFICIENTS, row::<K>()))
+            (<K as BeamElement>::Strain::STRAIN_COEFFICIENTS, row::<K>()))
             .unwrap();
         println!(
             "{:<34} {:>4} {:>9.1} {:>9.1} {:>6.2} {:>9.1} {:>9.1} {:>6.2} {:>8.1}",

@@ -15,6 +15,7 @@
 
 use crate::oracle::exact::{ExactElement, MAX_NDOF, derivative_rows};
 use flexbeam::solve::BandedMatrix;
+use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{BeamElement, ElementInputs, ElementKind, Section};
 use std::marker::PhantomData;
 
@@ -67,7 +68,7 @@ impl<K: BeamElement> StrainModel for Generated<K> {
                 k[i * n + j] += linear[i * n + j];
             }
         }
-        K::strain_nonlinear(e, q, r, k);
+        K::Strain::strain_nonlinear(e, q, r, k);
     }
 }
 

@@ -15,6 +15,7 @@
 use flexbeam::equilibrium::{StaticOutcome, solve_static};
 use flexbeam::modal::{ModeKind, modes_about};
 use flexbeam::model::ModelSpec;
+use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{
     ALL_COUPLINGS, AXIAL_BENDING, Axis, BENDING_BENDING, BENDING_TORSION, BeamElement, CATALOGUE,
     Field, Fields, Kinematics, with_variant_at,
@@ -39,26 +40,26 @@ fn check_variant<K: BeamElement>() {
         e.flow = Default::default();
         let q = rng.vec(n, 0.3);
         let (mut r, mut k) = (vec![0.0; n], vec![0.0; n * n]);
-        K::strain_nonlinear(&e, &q, &mut r, &mut k);
+        K::Strain::strain_nonlinear(&e, &q, &mut r, &mut k);
         let (mut rc, mut kc) = (vec![0.0; n], vec![0.0; n * n]);
-        K::strain_nonlinear_coupled(&e, &q, ALL_COUPLINGS, &mut rc, &mut kc);
+        K::Strain::strain_nonlinear_coupled(&e, &q, ALL_COUPLINGS, &mut rc, &mut kc);
         let scale = r.iter().chain(&k).fold(1.0_f64, |m, x| m.max(x.abs()));
         for (a, b) in r.iter().chain(&k).zip(rc.iter().chain(&kc)) {
             assert!((a - b).abs() < 1e-12 * scale, "all kept: {a} vs {b}");
         }
-        let whole = K::strain_energy(&e, &q);
+        let whole = K::Strain::strain_energy(&e, &q);
         assert!(
-            (K::strain_energy_coupled(&e, &q, ALL_COUPLINGS) - whole).abs()
+            (K::Strain::strain_energy_coupled(&e, &q, ALL_COUPLINGS) - whole).abs()
                 < 1e-12 * whole.abs().max(1.0)
         );
         let residual = |kept: u8| {
             let mut r = vec![0.0; n];
-            K::strain_nonlinear_residual_coupled(&e, &q, kept, &mut r);
+            K::Strain::strain_nonlinear_residual_coupled(&e, &q, kept, &mut r);
             r
         };
-        for kept in subsets(K::COUPLING_GROUPS) {
+        for kept in subsets(K::Strain::COUPLING_GROUPS) {
             let (mut r1, mut k1) = (vec![0.0; n], vec![0.0; n * n]);
-            K::strain_nonlinear_coupled(&e, &q, kept, &mut r1, &mut k1);
+            K::Strain::strain_nonlinear_coupled(&e, &q, kept, &mut r1, &mut k1);
             let r2 = residual(kept);
             for (a, b) in r1.iter().zip(&r2) {
                 assert!((a - b).abs() < 1e-13 * scale);
@@ -69,8 +70,8 @@ fn check_variant<K: BeamElement>() {
                 let (mut qp, mut qm) = (q.clone(), q.clone());
                 qp[j] += h;
                 qm[j] -= h;
-                let diff = (K::strain_energy_coupled(&e, &qp, kept)
-                    - K::strain_energy_coupled(&e, &qm, kept))
+                let diff = (K::Strain::strain_energy_coupled(&e, &qp, kept)
+                    - K::Strain::strain_energy_coupled(&e, &qm, kept))
                     / (2.0 * h);
                 let mut kq = vec![0.0; n * n];
                 K::stiffness(&e, &mut kq);
@@ -90,7 +91,7 @@ fn check_variant<K: BeamElement>() {
             (BENDING_BENDING, Field::W),
             (BENDING_TORSION, Field::Phi),
         ] {
-            if K::COUPLING_GROUPS & group == 0 {
+            if K::Strain::COUPLING_GROUPS & group == 0 {
                 continue;
             }
             let mut q0 = q.clone();
@@ -100,8 +101,8 @@ fn check_variant<K: BeamElement>() {
                 }
             }
             let (a, b) = (
-                K::strain_energy_coupled(&e, &q0, ALL_COUPLINGS),
-                K::strain_energy_coupled(&e, &q0, ALL_COUPLINGS & !group),
+                K::Strain::strain_energy_coupled(&e, &q0, ALL_COUPLINGS),
+                K::Strain::strain_energy_coupled(&e, &q0, ALL_COUPLINGS & !group),
             );
             assert!(
                 (a - b).abs() < 1e-13 * a.abs().max(1.0),

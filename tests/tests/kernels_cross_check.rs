@@ -11,6 +11,7 @@
 //! second-order differentiation at the Gauss points; every variant of the
 //! catalogue is compared with it.
 
+use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{
     BeamElement, CATALOGUE, ElementInputs, Flow, Lanes, Motion, Variant, with_variant,
 };
@@ -161,7 +162,7 @@ fn strain_tangents_are_symmetric() {
         let (mut k, mut r) = (vec![0.0; n * n], vec![0.0; n]);
         with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
             K::stiffness(&e, &mut k);
-            K::strain_nonlinear(&e, &q, &mut r, &mut k);
+            <K as BeamElement>::Strain::strain_nonlinear(&e, &q, &mut r, &mut k);
         })
         .unwrap();
         for i in 0..n {
@@ -186,7 +187,7 @@ fn strain_tangents_are_symmetric() {
 #[test]
 fn prepared_strain_kernels_equal_the_ordinary_ones_and_the_quadrature() {
     each_variant(|v, rng| {
-        let (n, count) = with_variant!(v.fields, v.element, v.kinematics, v.order, K => (K::NDOF, K::STRAIN_COEFFICIENTS)).unwrap();
+        let (n, count) = with_variant!(v.fields, v.element, v.kinematics, v.order, K => (K::NDOF, <K as BeamElement>::Strain::STRAIN_COEFFICIENTS)).unwrap();
         if v.order == 2 {
             return;
         }
@@ -213,11 +214,11 @@ fn prepared_strain_kernels_equal_the_ordinary_ones_and_the_quadrature() {
                 ..Default::default()
             };
             with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
-                K::prepare_strain(&e, &mut c);
-                K::strain_nonlinear(&e, &q, &mut r, &mut k);
-                K::strain_nonlinear_prepared(&other, &c, &q, &mut rp, &mut kp);
-                K::strain_nonlinear_residual(&e, &q, &mut rr);
-                K::strain_nonlinear_residual_prepared(&other, &c, &q, &mut rrp);
+                <K as BeamElement>::Strain::prepare_strain(&e, &mut c);
+                <K as BeamElement>::Strain::strain_nonlinear(&e, &q, &mut r, &mut k);
+                <K as BeamElement>::Strain::strain_nonlinear_prepared(&other, &c, &q, &mut rp, &mut kp);
+                <K as BeamElement>::Strain::strain_nonlinear_residual(&e, &q, &mut rr);
+                <K as BeamElement>::Strain::strain_nonlinear_residual_prepared(&other, &c, &q, &mut rrp);
                 K::stiffness(&e, &mut k_lin);
             })
             .unwrap();
@@ -263,7 +264,7 @@ fn prepared_strain_kernels_equal_the_ordinary_ones_and_the_quadrature() {
 /// or the operations differ). Run on fresh outputs and on outputs already
 /// holding values (every kernel adds).
 fn lanes_equal_single<K: BeamElement, const L: usize>(v: &Variant, rng: &mut Rng) {
-    let (n, nc) = (K::NDOF, K::STRAIN_COEFFICIENTS);
+    let (n, nc) = (K::NDOF, K::Strain::STRAIN_COEFFICIENTS);
     let e: [ElementInputs; L] = std::array::from_fn(|_| {
         let mut e = random_inputs(rng);
         e.motion = Motion::default();
@@ -274,7 +275,7 @@ fn lanes_equal_single<K: BeamElement, const L: usize>(v: &Variant, rng: &mut Rng
         .iter()
         .map(|e| {
             let mut c = vec![f64::NAN; nc];
-            K::prepare_strain(e, &mut c);
+            K::Strain::prepare_strain(e, &mut c);
             c
         })
         .collect();
@@ -287,16 +288,16 @@ fn lanes_equal_single<K: BeamElement, const L: usize>(v: &Variant, rng: &mut Rng
     };
     let (cl, ql) = (lanes(&c, nc), lanes(&q, n));
     let (mut rl, mut kl, mut rrl) = (lanes(&start, n), lanes(&start, n * n), lanes(&start, n));
-    K::strain_nonlinear_lanes(&e, &cl, &ql, &mut rl, &mut kl);
-    K::strain_nonlinear_residual_lanes(&e, &cl, &ql, &mut rrl);
+    K::Strain::strain_nonlinear_lanes(&e, &cl, &ql, &mut rl, &mut kl);
+    K::Strain::strain_nonlinear_residual_lanes(&e, &cl, &ql, &mut rrl);
     for j in 0..L {
         let (mut r, mut k, mut rr) = (
             start[j][..n].to_vec(),
             start[j].clone(),
             start[j][..n].to_vec(),
         );
-        K::strain_nonlinear_prepared(&e[j], &c[j], &q[j], &mut r, &mut k);
-        K::strain_nonlinear_residual_prepared(&e[j], &c[j], &q[j], &mut rr);
+        K::Strain::strain_nonlinear_prepared(&e[j], &c[j], &q[j], &mut r, &mut k);
+        K::Strain::strain_nonlinear_residual_prepared(&e[j], &c[j], &q[j], &mut rr);
         for (what, lane, single) in [
             ("residual", &rl, &r),
             ("tangent", &kl, &k),
@@ -324,7 +325,7 @@ fn lane_strain_kernels_equal_the_one_element_kernels_bit_for_bit() {
             return;
         }
         with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
-            if !K::STRAIN_LANES {
+            if !<K as BeamElement>::Strain::STRAIN_LANES {
                 without.push(v.name);
             }
             for _ in 0..3 {
@@ -443,7 +444,7 @@ fn generated_strain_energy_equals_quadrature_and_its_gradient_is_the_residual() 
             let zero = vec![0.0; n];
             let mut r = vec![0.0; n];
             K::residual(&e, &q, &zero, &zero, &mut r);
-            (K::strain_energy(&e, &q), r)
+            (<K as BeamElement>::Strain::strain_energy(&e, &q), r)
         })
         .unwrap();
         let el = QuadratureElement::with_kinematics(v.fields, v.element, v.kinematics, v.order);
@@ -459,9 +460,9 @@ fn generated_strain_energy_equals_quadrature_and_its_gradient_is_the_residual() 
             let (mut qp, mut qm) = (q.clone(), q.clone());
             qp[i] += h;
             qm[i] -= h;
-            let vp = with_variant!(v.fields, v.element, v.kinematics, v.order, K => K::strain_energy(&e, &qp))
+            let vp = with_variant!(v.fields, v.element, v.kinematics, v.order, K => <K as BeamElement>::Strain::strain_energy(&e, &qp))
                 .unwrap();
-            let vm = with_variant!(v.fields, v.element, v.kinematics, v.order, K => K::strain_energy(&e, &qm))
+            let vm = with_variant!(v.fields, v.element, v.kinematics, v.order, K => <K as BeamElement>::Strain::strain_energy(&e, &qm))
                 .unwrap();
             let fd = (vp - vm) / (2.0 * h);
             assert!(
@@ -489,7 +490,7 @@ fn strain_energy_flow_is_the_strain_energy_rate_at_fixed_unknowns() {
             let (flow, rate) = with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
                 let flow = K::energy_flow(&e, &q, &qd, &qdd);
                 let h = 1e-3 * e.l;
-                let at = |steps: f64| K::strain_energy(&ElementInputs { l: e.l + steps * h, ..e }, &q);
+                let at = |steps: f64| <K as BeamElement>::Strain::strain_energy(&ElementInputs { l: e.l + steps * h, ..e }, &q);
                 let d = (8.0 * (at(1.0) - at(-1.0)) - (at(2.0) - at(-2.0))) / (12.0 * h);
                 (flow.drive_strain + flow.strain_inflow, d * e.flow.l_dot)
             })

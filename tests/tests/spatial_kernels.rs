@@ -9,6 +9,7 @@
 //!   fields is the planar one;
 //! - the textbook consistent matrices of the linear element.
 
+use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{
     BeamElement, CATALOGUE, Dof, ElementInputs, ElementKind, Field, Fields, Flow, Kinematics,
     Motion, Section, Variant, with_variant_at,
@@ -52,9 +53,9 @@ fn kernels<K: BeamElement>(e: &ElementInputs, q: &[f64], qd: &[f64], qdd: &[f64]
     let mut stiffness = zeros(n * n);
     K::stiffness(e, &mut stiffness);
     let mut r_nl = zeros(n);
-    K::strain_nonlinear_residual(e, q, &mut r_nl);
+    K::Strain::strain_nonlinear_residual(e, q, &mut r_nl);
     let (mut r_nl_t, mut k_nl) = (zeros(n), zeros(n * n));
-    K::strain_nonlinear(e, q, &mut r_nl_t, &mut k_nl);
+    K::Strain::strain_nonlinear(e, q, &mut r_nl_t, &mut k_nl);
     let r_strain = (0..n)
         .map(|i| r_nl[i] + (0..n).map(|j| stiffness[i * n + j] * q[j]).sum::<f64>())
         .collect();
@@ -80,7 +81,7 @@ fn kernels<K: BeamElement>(e: &ElementInputs, q: &[f64], qd: &[f64], qdd: &[f64]
     }
     Kernels {
         dofs: K::DOFS,
-        energy: K::strain_energy(e, q),
+        energy: K::Strain::strain_energy(e, q),
         r_strain,
         k_strain,
         r_nl_pair: (r_nl_t, r_nl),
@@ -110,7 +111,7 @@ fn residuals_of<K: BeamElement>(
     let mut strain: Vec<f64> = (0..n)
         .map(|i| (0..n).map(|j| k[i * n + j] * q[j]).sum())
         .collect();
-    K::strain_nonlinear_residual(e, q, &mut strain);
+    K::Strain::strain_nonlinear_residual(e, q, &mut strain);
     let mut whole = vec![0.0; n];
     K::residual(e, q, qd, qdd, &mut whole);
     [strain, whole]
@@ -338,7 +339,7 @@ fn spatial_tangents_equal_finite_differences_and_are_symmetric() {
                 v.name
             );
             let fd = jacobian(&q, h, |x| {
-                vec![with_variant_at!(v.fields, v.element, v.kinematics, v.rotation_order, v.order, K => K::strain_energy(&e, x)).unwrap()]
+                vec![with_variant_at!(v.fields, v.element, v.kinematics, v.rotation_order, v.order, K => <K as BeamElement>::Strain::strain_energy(&e, x)).unwrap()]
             });
             let err = relative(&g.r_strain, &fd);
             worst[1] = worst[1].max(err);

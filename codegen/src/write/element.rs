@@ -220,31 +220,13 @@ pub(crate) fn element_module(
             const DOFS: &'static [Dof] = &[#(#dof_table),*];
             const FIELDS: Fields = #fields;
             const ELEMENT: ElementKind = #kind;
-            const KINEMATICS: Kinematics = S::KINEMATICS;
-            const ORDER: u8 = S::ORDER;
-            const KINEMATIC_ORDER: u8 = S::KINEMATIC_ORDER;
-            const NONLINEAR: bool = S::ORDER > 2;
+            type Strain = S;
             #point_items
             fn shape_functions(xi: f64, l: f64, n: &mut [f64], n_x: &mut [f64]) { crate::#strain_module::shape_functions(xi, l, n, n_x) }
             fn mass(e: &ElementInputs, m: &mut [f64]) { mass(e, m) }
             fn stiffness(e: &ElementInputs, k: &mut [f64]) { stiffness(e, k) }
-            fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]) { S::strain_nonlinear(e, q, r, k) }
             fn reference_motion(e: &ElementInputs, g: &mut [f64], k: &mut [f64], f: &mut [f64]) { reference_motion(e, g, k, f) }
             fn flow(e: &ElementInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) { flow(e, c, k, f) }
-            fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) { S::strain_nonlinear_residual(e, q, r) }
-            fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 { S::strain_energy(e, q) }
-            const STRAIN_COEFFICIENTS: usize = S::STRAIN_COEFFICIENTS;
-            fn prepare_strain(e: &ElementInputs, c: &mut [f64]) { S::prepare_strain(e, c) }
-            fn strain_nonlinear_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64], k: &mut [f64]) { S::strain_nonlinear_prepared(e, c, q, r, k) }
-            fn strain_nonlinear_residual_prepared(e: &ElementInputs, c: &[f64], q: &[f64], r: &mut [f64]) { S::strain_nonlinear_residual_prepared(e, c, q, r) }
-            const STRAIN_LANES: bool = S::STRAIN_LANES;
-            fn strain_nonlinear_lanes<const L: usize>(e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>], k: &mut [Lanes<L>]) { S::strain_nonlinear_lanes(e, c, q, r, k) }
-            fn strain_nonlinear_residual_lanes<const L: usize>(e: &[ElementInputs; L], c: &[Lanes<L>], q: &[Lanes<L>], r: &mut [Lanes<L>]) { S::strain_nonlinear_residual_lanes(e, c, q, r) }
-            const COUPLING_GROUPS: u8 = S::COUPLING_GROUPS;
-            fn strain_nonlinear_coupled(e: &ElementInputs, q: &[f64], enabled: u8, r: &mut [f64], k: &mut [f64]) { S::strain_nonlinear_coupled(e, q, enabled, r, k) }
-            fn strain_nonlinear_residual_coupled(e: &ElementInputs, q: &[f64], enabled: u8, r: &mut [f64]) { S::strain_nonlinear_residual_coupled(e, q, enabled, r) }
-            fn strain_energy_coupled(e: &ElementInputs, q: &[f64], enabled: u8) -> f64 { S::strain_energy_coupled(e, q, enabled) }
-            fn strain_energy_flow_coupled(e: &ElementInputs, q: &[f64], enabled: u8, out: &mut [f64]) { S::strain_energy_flow_coupled(e, q, enabled, out) }
             fn kinetic_energy(e: &ElementInputs, q: &[f64], q_dot: &[f64]) -> f64 { kinetic_energy(e, q, q_dot) }
             fn joint_moment(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) { joint_moment(e, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion) }
             fn motion_gradient(e: &ElementInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) { motion_gradient(e, q, q_dot, out) }
@@ -268,7 +250,7 @@ pub(crate) fn element_module(
                 reference_motion(e, &mut c, &mut k, &mut f);
                 flow(e, &mut c, &mut k, &mut f);
                 add_linear_residual(#ndof, &m, &c, &k, &f, q, q_dot, q_ddot, r);
-                Self::strain_nonlinear_residual(e, q, r);
+                S::strain_nonlinear_residual(e, q, r);
             }
             fn tangents(e: &ElementInputs, q: &[f64], d_q: &mut [f64], d_q_dot: &mut [f64], mass_matrix: &mut [f64]) {
                 let mut f = [0.0; #ndof];
@@ -277,7 +259,7 @@ pub(crate) fn element_module(
                 stiffness(e, d_q);
                 reference_motion(e, d_q_dot, d_q, &mut f);
                 flow(e, d_q_dot, d_q, &mut f);
-                Self::strain_nonlinear(e, q, &mut r, d_q);
+                S::strain_nonlinear(e, q, &mut r, d_q);
             }
             fn residual_and_tangents(
                 e: &ElementInputs,
@@ -298,7 +280,7 @@ pub(crate) fn element_module(
                 reference_motion(e, d_q_dot, d_q, &mut f);
                 flow(e, d_q_dot, d_q, &mut f);
                 add_linear_residual(#ndof, mass_matrix, d_q_dot, d_q, &f, q, q_dot, q_ddot, r);
-                Self::strain_nonlinear(e, q, r, d_q);
+                S::strain_nonlinear(e, q, r, d_q);
             }
         }
     });
@@ -394,10 +376,12 @@ pub(crate) fn element_module(
             pub type #ty = #element_type<#model>;
         });
     }
+    // The lane kernels are the planar strain models' (`prepared` above).
+    let lanes = (!s.fields.is_spatial()).then(|| quote!(Lanes,));
     let tokens = quote! {
         #![doc = #module_doc]
         #![allow(clippy::too_many_lines, clippy::too_many_arguments, clippy::unreadable_literal, clippy::excessive_precision, unused_variables)]
-        use flexbeam_kernel::{BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics, Lanes, PointInputs, PointMassEnergy, StrainModel, add_linear_residual};
+        use flexbeam_kernel::{BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics, #lanes PointInputs, PointMassEnergy, StrainModel, add_linear_residual};
         use std::marker::PhantomData;
         #(#items)*
     };

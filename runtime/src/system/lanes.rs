@@ -9,6 +9,7 @@
 
 use crate::mesh::Mesh;
 use crate::solve::banded::BandedMatrix;
+use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{BeamElement, ElementInputs, Lanes};
 
 /// Elements per group.
@@ -17,7 +18,7 @@ pub(super) const WIDTH: usize = 4;
 /// The lanes of the element groups and their scratch, allocated once.
 #[derive(Clone, Debug, Default)]
 pub(super) struct StrainLanes {
-    /// Prepared coefficients per group (`K::STRAIN_COEFFICIENTS` lanes).
+    /// Prepared coefficients per group (`K::Strain::STRAIN_COEFFICIENTS` lanes).
     c: Vec<Lanes<WIDTH>>,
     q: Vec<Lanes<WIDTH>>,
     r: Vec<Lanes<WIDTH>>,
@@ -25,16 +26,10 @@ pub(super) struct StrainLanes {
 }
 
 impl StrainLanes {
-    /// Whether groups run through lane kernels: the variant has them and
-    /// the whole energy is kept (no coupling group switched off).
-    pub(super) fn used<K: BeamElement>(disabled: u8) -> bool {
-        K::STRAIN_LANES && K::STRAIN_COEFFICIENTS > 0 && disabled == 0
-    }
-
-    /// Packs the prepared coefficients (`K::STRAIN_COEFFICIENTS` per
+    /// Packs the prepared coefficients (`K::Strain::STRAIN_COEFFICIENTS` per
     /// element, in element order) of every whole group into lanes.
     pub(super) fn prepare<K: BeamElement>(&mut self, coefficients: &[f64]) {
-        let nc = K::STRAIN_COEFFICIENTS;
+        let nc = K::Strain::STRAIN_COEFFICIENTS;
         let n = K::NDOF;
         let groups = coefficients.len() / nc / WIDTH;
         self.c.resize(groups * nc, Lanes::ZERO);
@@ -61,7 +56,7 @@ impl StrainLanes {
         r: &mut [f64],
         mut tangent: Option<(&mut BandedMatrix, f64)>,
     ) -> usize {
-        let nc = K::STRAIN_COEFFICIENTS;
+        let nc = K::Strain::STRAIN_COEFFICIENTS;
         let groups = self.c.len() / nc;
         for g in 0..groups {
             let first = g * WIDTH;
@@ -76,9 +71,9 @@ impl StrainLanes {
             match tangent.as_mut() {
                 Some(_) => {
                     self.k.fill(Lanes::ZERO);
-                    K::strain_nonlinear_lanes(&e, c, &self.q, &mut self.r, &mut self.k);
+                    K::Strain::strain_nonlinear_lanes(&e, c, &self.q, &mut self.r, &mut self.k);
                 }
-                None => K::strain_nonlinear_residual_lanes(&e, c, &self.q, &mut self.r),
+                None => K::Strain::strain_nonlinear_residual_lanes(&e, c, &self.q, &mut self.r),
             }
             for j in 0..WIDTH {
                 let dofs = mesh.dofs(first + j);

@@ -14,9 +14,8 @@ use crate::mesh::{ElementGeometry, Mesh};
 use crate::model::{DampingSpec, ModelSpec};
 use crate::reference::{JointMotion, ReferenceError};
 use crate::solve::banded::BandedMatrix;
-use flexbeam_generated::{
-    ALL_COUPLINGS, BeamElement, Dof, ElementInputs, Field, PointInputs, Section,
-};
+use flexbeam_generated::StrainModel as _;
+use flexbeam_generated::{BeamElement, Dof, ElementInputs, Field, PointInputs};
 use std::marker::PhantomData;
 
 mod beam;
@@ -25,6 +24,7 @@ mod hub;
 mod lanes;
 mod loads;
 mod probe;
+mod strain;
 mod time_rate;
 
 pub use beam::{Beam, BeamSystem, Builder, SetupError};
@@ -102,79 +102,6 @@ pub enum Assembly {
     TimeVarying,
 }
 
-/// `K::strain_nonlinear`, or its kept coupling parts when groups are
-/// switched off (`disabled`).
-fn strain_nonlinear<K: BeamElement>(
-    disabled: u8,
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-    k: &mut [f64],
-) {
-    if disabled == 0 {
-        K::strain_nonlinear(e, q, r, k);
-    } else {
-        K::strain_nonlinear_coupled(e, q, ALL_COUPLINGS & !disabled, r, k);
-    }
-}
-
-/// [`strain_nonlinear`] with the whole energy's kernels prepared at the
-/// element's length (`c` from `K::prepare_strain` at `e`'s length and
-/// section).
-fn strain_nonlinear_prepared<K: BeamElement>(
-    disabled: u8,
-    e: &ElementInputs,
-    c: &[f64],
-    q: &[f64],
-    r: &mut [f64],
-    k: &mut [f64],
-) {
-    if disabled == 0 {
-        K::strain_nonlinear_prepared(e, c, q, r, k);
-    } else {
-        K::strain_nonlinear_coupled(e, q, ALL_COUPLINGS & !disabled, r, k);
-    }
-}
-
-/// `K::strain_nonlinear_residual` with groups switched off.
-fn strain_nonlinear_residual<K: BeamElement>(
-    disabled: u8,
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-) {
-    if disabled == 0 {
-        K::strain_nonlinear_residual(e, q, r);
-    } else {
-        K::strain_nonlinear_residual_coupled(e, q, ALL_COUPLINGS & !disabled, r);
-    }
-}
-
-/// [`strain_nonlinear_residual`] from prepared coefficients (see
-/// [`strain_nonlinear_prepared`]).
-fn strain_nonlinear_residual_prepared<K: BeamElement>(
-    disabled: u8,
-    e: &ElementInputs,
-    c: &[f64],
-    q: &[f64],
-    r: &mut [f64],
-) {
-    if disabled == 0 {
-        K::strain_nonlinear_residual_prepared(e, c, q, r);
-    } else {
-        K::strain_nonlinear_residual_coupled(e, q, ALL_COUPLINGS & !disabled, r);
-    }
-}
-
-/// `K::strain_energy` with groups switched off.
-fn strain_energy<K: BeamElement>(disabled: u8, e: &ElementInputs, q: &[f64]) -> f64 {
-    if disabled == 0 {
-        K::strain_energy(e, q)
-    } else {
-        K::strain_energy_coupled(e, q, ALL_COUPLINGS & !disabled)
-    }
-}
-
 /// The internal forces at the root, from the clamp's reactions.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct RootForces {
@@ -202,19 +129,11 @@ pub(crate) struct VariantSystem<K: BeamElement> {
     tip_mass: f64,
     /// A payload's principal moments of inertia at the tip, kg m².
     tip_rotary: [f64; 3],
-    /// The coupling groups of the strain energy switched off (of those the
-    /// fields have; `AXIAL_BENDING`, …): 0 runs the whole energy's kernels.
-    disabled: u8,
+    /// The strain kernels along the path chosen at set-up, with their
+    /// prepared coefficients.
+    strain: strain::Strain<K>,
     geometry: Vec<ElementGeometry>,
     inputs: Vec<ElementInputs>,
-    /// Each element's prepared strain coefficients (`K::STRAIN_COEFFICIENTS`
-    /// per element, in element order), and the length and section they were
-    /// prepared at: recomputed only when these change (once per run for a
-    /// fixed length).
-    strain_coefficients: Vec<f64>,
-    prepared_at: Vec<(f64, Section)>,
-    /// The prepared coefficients in lanes, for groups of elements per call.
-    strain_lanes: lanes::StrainLanes,
     time: f64,
     /// Global unknowns of the tip mass (the tip's unknowns of
     /// `K::POINT_MASS_FIELDS`).
@@ -268,7 +187,7 @@ impl<K: BeamElement> VariantSystem<K> {
             .collect();
         let disabled = K::FIELDS.coupling_groups() & !spec.couplings;
         assert_eq!(
-            K::COUPLING_GROUPS & disabled,
+            K::Strain::COUPLING_GROUPS & disabled,
             disabled,
             "{}: the variant cannot switch off the coupling groups {disabled:#b} (the scene reader admits only those it can)",
             K::FIELDS
@@ -289,12 +208,9 @@ impl<K: BeamElement> VariantSystem<K> {
             damping: spec.damping,
             tip_mass: spec.tip_mass,
             tip_rotary: spec.tip_rotary_inertia,
-            disabled,
+            strain: strain::Strain::new(disabled),
             geometry: Vec::new(),
             inputs: Vec::new(),
-            strain_coefficients: Vec::new(),
-            prepared_at: Vec::new(),
-            strain_lanes: lanes::StrainLanes::default(),
             time: f64::NAN,
             tip_point,
             payload_point,
@@ -402,30 +318,8 @@ impl<K: BeamElement> VariantSystem<K> {
                 flow: g.flow,
             });
         }
-        self.prepare_strain();
+        self.strain.prepare(&self.inputs);
         self.place_loads(t);
-    }
-
-    /// Prepares the strain coefficients of the elements whose length or
-    /// section changed since they were last prepared.
-    fn prepare_strain(&mut self) {
-        let nc = K::STRAIN_COEFFICIENTS;
-        let count = self.inputs.len();
-        self.strain_coefficients.resize(count * nc, 0.0);
-        self.prepared_at
-            .resize(count, (f64::NAN, Section::default()));
-        let mut changed = false;
-        for (e, input) in self.inputs.iter().enumerate() {
-            let at = (input.l, input.section);
-            if self.prepared_at[e] != at {
-                K::prepare_strain(input, &mut self.strain_coefficients[e * nc..(e + 1) * nc]);
-                self.prepared_at[e] = at;
-                changed = true;
-            }
-        }
-        if changed && lanes::StrainLanes::used::<K>(self.disabled) {
-            self.strain_lanes.prepare::<K>(&self.strain_coefficients);
-        }
     }
 
     /// Finds each load's element and its shape functions at time `t`.
@@ -644,13 +538,10 @@ impl<K: BeamElement> VariantSystem<K> {
             return;
         }
         self.loads.add_nonlinear(&self.mesh, q, r, &mut tangent);
-        let grouped = if lanes::StrainLanes::used::<K>(self.disabled) {
-            let tangent = tangent.as_mut().map(|(m, f)| (&mut **m, *f));
-            self.strain_lanes
-                .add::<K>(&self.mesh, &self.inputs, q, r, tangent)
-        } else {
-            0
-        };
+        let lanes_tangent = tangent.as_mut().map(|(m, f)| (&mut **m, *f));
+        let grouped = self
+            .strain
+            .add_lanes(&self.mesh, &self.inputs, q, r, lanes_tangent);
         for e in grouped..self.inputs.len() {
             self.gather(e, q);
             self.r_e.fill(0.0);
@@ -658,27 +549,13 @@ impl<K: BeamElement> VariantSystem<K> {
             match tangent.as_mut() {
                 Some((matrix, factor)) => {
                     self.c_e.fill(0.0);
-                    let nc = K::STRAIN_COEFFICIENTS;
-                    strain_nonlinear_prepared::<K>(
-                        self.disabled,
-                        &input,
-                        &self.strain_coefficients[e * nc..(e + 1) * nc],
-                        &self.q_e,
-                        &mut self.r_e,
-                        &mut self.c_e,
-                    );
+                    self.strain
+                        .newton(e, &input, &self.q_e, &mut self.r_e, &mut self.c_e);
                     matrix.add_scaled_block(self.mesh.dofs(e), *factor, &self.c_e);
                 }
-                None => {
-                    let nc = K::STRAIN_COEFFICIENTS;
-                    strain_nonlinear_residual_prepared::<K>(
-                        self.disabled,
-                        &input,
-                        &self.strain_coefficients[e * nc..(e + 1) * nc],
-                        &self.q_e,
-                        &mut self.r_e,
-                    )
-                }
+                None => self
+                    .strain
+                    .newton_residual(e, &input, &self.q_e, &mut self.r_e),
             }
             for (i, d) in self.mesh.dofs(e).iter().enumerate() {
                 if let Some(g) = d {
@@ -757,7 +634,7 @@ impl<K: BeamElement> VariantSystem<K> {
         let mut k = vec![0.0; n * n];
         let mut r = vec![0.0; n];
         K::stiffness(&input, &mut k);
-        strain_nonlinear::<K>(self.disabled, &input, &self.q_e, &mut r, &mut k);
+        self.strain.nonlinear(&input, &self.q_e, &mut r, &mut k);
         let slope = self.bending_slope();
         self.mesh
             .dofs(0)
@@ -817,7 +694,7 @@ mod tests {
     /// and the iteration matrix, with a last element outside every group.
     fn nonlinear_by_lanes_equals_one_element_per_call<K: BeamElement>(spec: &ModelSpec) {
         let mut system = VariantSystem::<K>::new(spec).unwrap();
-        assert!(lanes::StrainLanes::used::<K>(system.disabled));
+        assert_eq!(system.strain.path(), strain::StrainPath::Lanes);
         let n = system.unknowns();
         let q = state(n, 0.3).iter().map(|x| 100.0 * x).collect::<Vec<_>>();
         let (mut r, mut matrix) = (vec![0.0; n], system.new_matrix());
@@ -826,17 +703,17 @@ mod tests {
         system.add_nonlinear(&q, &mut r_alone, None);
         let (mut r_one, mut matrix_one) = (vec![0.0; n], system.new_matrix());
         let mut r_alone_one = vec![0.0; n];
-        let (nd, nc) = (K::NDOF, K::STRAIN_COEFFICIENTS);
+        let (nd, nc) = (K::NDOF, K::Strain::STRAIN_COEFFICIENTS);
         for e in 0..system.inputs.len() {
             let mut c = vec![0.0; nc];
-            K::prepare_strain(&system.inputs[e], &mut c);
+            K::Strain::prepare_strain(&system.inputs[e], &mut c);
             let dofs = system.mesh.dofs(e);
             let q_e: Vec<f64> = dofs.iter().map(|d| d.map_or(0.0, |g| q[g])).collect();
             let (mut r_e, mut k_e) = (vec![0.0; nd], vec![0.0; nd * nd]);
-            K::strain_nonlinear_prepared(&system.inputs[e], &c, &q_e, &mut r_e, &mut k_e);
+            K::Strain::strain_nonlinear_prepared(&system.inputs[e], &c, &q_e, &mut r_e, &mut k_e);
             matrix_one.add_scaled_block(dofs, 0.7, &k_e);
             let mut rr_e = vec![0.0; nd];
-            K::strain_nonlinear_residual_prepared(&system.inputs[e], &c, &q_e, &mut rr_e);
+            K::Strain::strain_nonlinear_residual_prepared(&system.inputs[e], &c, &q_e, &mut rr_e);
             for (i, d) in dofs.iter().enumerate() {
                 if let Some(g) = d {
                     r_one[*g] += r_e[i];

@@ -2,18 +2,16 @@
 //! and twist, the forces at the root, the energies and their balance, the
 //! deformed axis.
 
-use super::{
-    PointValues, RootForces, VariantSystem, at_point, strain_energy, strain_nonlinear_residual,
-};
+use super::{PointValues, RootForces, VariantSystem, at_point};
 use crate::system::EnergyBalance;
-use flexbeam_generated::{ALL_COUPLINGS, BeamElement, Field};
+use flexbeam_generated::{BeamElement, Field, StrainModel};
 
 impl<K: BeamElement> VariantSystem<K> {
     pub fn strain_energy(&mut self, q: &[f64]) -> f64 {
         let mut v = 0.0;
         for e in 0..self.inputs.len() {
             self.gather(e, q);
-            v += strain_energy::<K>(self.disabled, &self.inputs[e], &self.q_e);
+            v += self.strain.energy(&self.inputs[e], &self.q_e);
         }
         v
     }
@@ -30,12 +28,13 @@ impl<K: BeamElement> VariantSystem<K> {
             input.flow = Default::default();
         }
         K::residual(&input, &self.q_e, &self.qd_e, &self.qdd_e, &mut self.r_e);
-        if self.disabled != 0 {
+        if self.strain.enabled().is_some() {
             // The whole energy's nonlinear residual out, the kept parts' in.
             let whole = &mut self.f_e;
             whole.fill(0.0);
-            K::strain_nonlinear_residual(&input, &self.q_e, whole);
-            strain_nonlinear_residual::<K>(self.disabled, &input, &self.q_e, &mut self.r_e);
+            K::Strain::strain_nonlinear_residual(&input, &self.q_e, whole);
+            self.strain
+                .nonlinear_residual(&input, &self.q_e, &mut self.r_e);
             self.r_e.iter_mut().zip(&*whole).for_each(|(r, w)| *r -= w);
         }
         // Point loads on the first element act on its clamped unknowns too:
@@ -161,16 +160,11 @@ impl<K: BeamElement> VariantSystem<K> {
             }
             let input = &self.inputs[e];
             sum.kinetic += K::kinetic_energy(input, &self.q_e, &qd);
-            sum.strain += strain_energy::<K>(self.disabled, input, &self.q_e);
+            sum.strain += self.strain.energy(input, &self.q_e);
             let mut flow = K::energy_flow(input, &self.q_e, &qd, &qdd);
-            if self.disabled != 0 {
+            if let Some(enabled) = self.strain.enabled() {
                 let mut strain = [0.0; 2];
-                K::strain_energy_flow_coupled(
-                    input,
-                    &self.q_e,
-                    ALL_COUPLINGS & !self.disabled,
-                    &mut strain,
-                );
+                K::Strain::strain_energy_flow_coupled(input, &self.q_e, enabled, &mut strain);
                 (flow.drive_strain, flow.strain_inflow) = (strain[0], strain[1]);
             }
             sum.drive_inertia += flow.drive_inertia;

@@ -1026,7 +1026,7 @@ mod tests {
                 K::kinetic_energy(&e, &q, &qd),
                 G::kinetic_energy(&e, &q, &qd)
             );
-            let v = K::strain_energy(&e, &q);
+            let v = <K as BeamElement>::Strain::strain_energy(&e, &q);
             assert!((v - ExactCubicAxialStrain::element().strain_energy(&e, &q)).abs() == 0.0);
             let h = 1e-6;
             for j in 0..n {

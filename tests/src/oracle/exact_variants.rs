@@ -27,7 +27,7 @@ use super::exact::{ExactElement, MAX_NDOF};
 use super::quadrature::{QuadratureElement, point_mass_inertia};
 use flexbeam_generated::{
     BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Flow, Kinematics,
-    PointInputs, PointMassEnergy, XyCubicAxialSecondOrderO4, XyPlainSecondOrderO4,
+    PointInputs, PointMassEnergy, StrainModel, XyCubicAxialSecondOrderO4, XyPlainSecondOrderO4,
     XzCubicAxialSecondOrderO4, XzPlainSecondOrderO4,
 };
 use std::sync::OnceLock;
@@ -323,19 +323,36 @@ macro_rules! exact_variant {
             }
         }
 
+        impl StrainModel for $name {
+            // No generated family: the exact measures are the limit both
+            // families approximate, small-strain the closer one; ORDER marks
+            // the variant as exact.
+            const KINEMATICS: Kinematics = Kinematics::SmallStrain;
+            const ORDER: u8 = EXACT_ORDER;
+            const KINEMATIC_ORDER: u8 = EXACT_ORDER;
+            fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]) {
+                Self::model().strain_nonlinear(e, q, r, k)
+            }
+            fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) {
+                Self::model().strain_nonlinear_residual(e, q, r)
+            }
+            fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 {
+                Self::model().strain().strain_energy(e, q)
+            }
+            fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
+                let (drive, inflow) = Self::model().strain().strain_energy_flow(e, q);
+                out[0] += drive;
+                out[1] += inflow;
+            }
+        }
+
         impl BeamElement for $name {
             const NDOF: usize = <$meta as BeamElement>::NDOF;
             const DOFS: &'static [Dof] = <$meta as BeamElement>::DOFS;
             const FIELDS: Fields = $fields;
             const POINT_MASS_FIELDS: &'static [Field] = <$meta as BeamElement>::POINT_MASS_FIELDS;
             const ELEMENT: ElementKind = $element;
-            const ORDER: u8 = EXACT_ORDER;
-            // No generated family: the exact measures are the limit both
-            // families approximate, small-strain the closer one; ORDER marks
-            // the variant as exact.
-            const KINEMATICS: Kinematics = Kinematics::SmallStrain;
-            const KINEMATIC_ORDER: u8 = EXACT_ORDER;
-            const NONLINEAR: bool = true;
+            type Strain = Self;
 
             // The interpolation is the generated element's.
             fn shape_functions(xi: f64, l: f64, n: &mut [f64], n_x: &mut [f64]) {
@@ -347,20 +364,11 @@ macro_rules! exact_variant {
             fn stiffness(e: &ElementInputs, k: &mut [f64]) {
                 Self::model().stiffness(e, k)
             }
-            fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]) {
-                Self::model().strain_nonlinear(e, q, r, k)
-            }
             fn reference_motion(e: &ElementInputs, g: &mut [f64], k: &mut [f64], f: &mut [f64]) {
                 Self::model().reference_motion(e, g, k, f)
             }
             fn flow(e: &ElementInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
                 Self::model().flow(e, c, k, f)
-            }
-            fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) {
-                Self::model().strain_nonlinear_residual(e, q, r)
-            }
-            fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 {
-                Self::model().strain().strain_energy(e, q)
             }
             fn kinetic_energy(e: &ElementInputs, q: &[f64], q_dot: &[f64]) -> f64 {
                 Self::model().inertia.kinetic_energy(e, q, q_dot)
@@ -501,7 +509,7 @@ mod tests {
             K::reference_motion(&e, &mut c, &mut k, &mut f);
             K::flow(&e, &mut c, &mut k, &mut f);
             let mut parts = vec![0.0; n];
-            K::strain_nonlinear_residual(&e, &q, &mut parts);
+            K::Strain::strain_nonlinear_residual(&e, &q, &mut parts);
             add_linear_residual(n, &m, &c, &k, &f, &q, &qd, &qdd, &mut parts);
             assert!(max_diff(&r, &parts) <= 1e-12 * max_abs(&r), "decomposition");
 

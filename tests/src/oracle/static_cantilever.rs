@@ -5,6 +5,7 @@
 //! Besides the element contract it takes only the runtime's clamp rule
 //! (`Dof::clamped` of the variant); it must not grow into a second runtime.
 
+use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{BeamElement, ElementInputs, Section};
 
 /// Solves `a x = b` by Gaussian elimination with partial pivoting (dense,
@@ -103,7 +104,7 @@ impl StaticCantilever {
                     re[i] += ke[i * K::NDOF + j] * qe[j];
                 }
             }
-            K::strain_nonlinear(&e, &qe, &mut re, &mut ke);
+            K::Strain::strain_nonlinear(&e, &qe, &mut re, &mut ke);
             for i in 0..K::NDOF {
                 let Some(gi) = global(i) else { continue };
                 r[gi] += re[i];
