@@ -39,8 +39,10 @@ impl std::fmt::Display for Variant {
         }
     }
 }
-/// Every generated variant.
-pub const CATALOGUE: &[Variant] = &[
+/// Every generated variant, of the families this build compiles and
+/// of those it does not ([`is_built`]); [`CATALOGUE`] holds the ones
+/// built.
+pub const GENERATED: &[Variant] = &[
     Variant {
         name: "XyPlainSmallStrainO2",
         fields: Fields::Xy,
@@ -474,9 +476,93 @@ pub const CATALOGUE: &[Variant] = &[
         coupling_groups: 0,
     },
 ];
+/// Every generated variant of the families this build compiles (the
+/// `planar` and `spatial` features): the ones `with_variant!`
+/// dispatches to.
+pub const CATALOGUE: &[Variant] = &BUILT;
+/// [`GENERATED`] of the families built, in its order.
+const BUILT: [Variant; built_count()] = {
+    let mut out = [GENERATED[0]; built_count()];
+    let (mut i, mut n) = (0, 0);
+    while i < GENERATED.len() {
+        if is_built(GENERATED[i].fields) {
+            out[n] = GENERATED[i];
+            n += 1;
+        }
+        i += 1;
+    }
+    out
+};
+/// How many variants of [`GENERATED`] are built.
+const fn built_count() -> usize {
+    let (mut i, mut n) = (0, 0);
+    while i < GENERATED.len() {
+        if is_built(GENERATED[i].fields) {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
+}
+/// The cargo feature of flexbeam-generated that compiles the kernels
+/// of `fields` (flexbeam forwards it): `planar` for the x-y and x-z
+/// fields, `spatial` for the x-y-z ones.
+pub const fn feature_of(fields: Fields) -> &'static str {
+    match fields {
+        Fields::Xy => "planar",
+        Fields::Xz => "planar",
+        Fields::Xyz => "spatial",
+    }
+}
+/// Whether this build compiles the kernels of `fields` (whether the
+/// feature [`feature_of`] names is on).
+pub const fn is_built(fields: Fields) -> bool {
+    match fields {
+        Fields::Xy => cfg!(feature = "planar"),
+        Fields::Xz => cfg!(feature = "planar"),
+        Fields::Xyz => cfg!(feature = "spatial"),
+    }
+}
+/// A dispatch arm of the planar kernels: built (the `planar` feature is on).
+#[cfg(feature = "planar")]
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __planar_arm {
+    ($arm:block) => {
+        $arm
+    };
+}
+/// A dispatch arm of the planar kernels: not built (the `planar` feature is off).
+#[cfg(not(feature = "planar"))]
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __planar_arm {
+    ($arm:block) => {
+        ::core::option::Option::None
+    };
+}
+/// A dispatch arm of the spatial kernels: built (the `spatial` feature is on).
+#[cfg(feature = "spatial")]
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __spatial_arm {
+    ($arm:block) => {
+        $arm
+    };
+}
+/// A dispatch arm of the spatial kernels: not built (the `spatial` feature is off).
+#[cfg(not(feature = "spatial"))]
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __spatial_arm {
+    ($arm:block) => {
+        ::core::option::Option::None
+    };
+}
 /// Runs `$body` with `$t` bound to the variant type for `(fields,
 /// element, kinematics, order)` at the measures' default rotation
-/// order, monomorphized; `None` if no such variant exists.
+/// order, monomorphized; `None` if no such variant exists or its
+/// family is not built ([`is_built`]).
 #[macro_export]
 macro_rules! with_variant {
     (
@@ -484,126 +570,153 @@ macro_rules! with_variant {
         $body:expr
     ) => {
         match ($fields, $element, $kinematics, $order) { ($crate::Fields::Xy,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2) => { type $t =
-        $crate::xy_plain::XyPlainSmallStrainO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xy, $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain,
-        3) => { type $t = $crate::xy_plain::XyPlainSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 4) => { type $t =
-        $crate::xy_plain::XyPlainSmallStrainO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xy, $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain,
-        6) => { type $t = $crate::xy_plain::XyPlainSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2) => { type $t =
-        $crate::xy_plain::XyPlainSecondOrderO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xy, $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder,
-        3) => { type $t = $crate::xy_plain::XyPlainSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 4) => { type $t =
-        $crate::xy_plain::XyPlainSecondOrderO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xy, $crate::ElementKind::CubicAxial,
-        $crate::Kinematics::SmallStrain, 2) => { type $t =
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSmallStrainO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 4) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 6) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 3) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 4) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2) =>
+        $crate::__planar_arm!({ type $t =
         $crate::xy_cubic_axial::XyCubicAxialSmallStrainO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3) => { type $t
-        = $crate::xy_cubic_axial::XyCubicAxialSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 4) => { type $t
-        = $crate::xy_cubic_axial::XyCubicAxialSmallStrainO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 6) => { type $t
-        = $crate::xy_cubic_axial::XyCubicAxialSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2) => { type $t
-        = $crate::xy_cubic_axial::XyCubicAxialSecondOrderO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 3) => { type $t
-        = $crate::xy_cubic_axial::XyCubicAxialSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 4) => { type $t
-        = $crate::xy_cubic_axial::XyCubicAxialSecondOrderO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2) => { type $t =
-        $crate::xz_plain::XzPlainSmallStrainO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xz, $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain,
-        3) => { type $t = $crate::xz_plain::XzPlainSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 4) => { type $t =
-        $crate::xz_plain::XzPlainSmallStrainO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xz, $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain,
-        6) => { type $t = $crate::xz_plain::XzPlainSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2) => { type $t =
-        $crate::xz_plain::XzPlainSecondOrderO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xz, $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder,
-        3) => { type $t = $crate::xz_plain::XzPlainSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 4) => { type $t =
-        $crate::xz_plain::XzPlainSecondOrderO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xz, $crate::ElementKind::CubicAxial,
-        $crate::Kinematics::SmallStrain, 2) => { type $t =
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 4) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 6) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 3) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 4) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSmallStrainO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 4) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 6) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 3) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 4) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2) =>
+        $crate::__planar_arm!({ type $t =
         $crate::xz_cubic_axial::XzCubicAxialSmallStrainO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3) => { type $t
-        = $crate::xz_cubic_axial::XzCubicAxialSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 4) => { type $t
-        = $crate::xz_cubic_axial::XzCubicAxialSmallStrainO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 6) => { type $t
-        = $crate::xz_cubic_axial::XzCubicAxialSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2) => { type $t
-        = $crate::xz_cubic_axial::XzCubicAxialSecondOrderO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 3) => { type $t
-        = $crate::xz_cubic_axial::XzCubicAxialSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 4) => { type $t
-        = $crate::xz_cubic_axial::XzCubicAxialSecondOrderO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SmallStrain, 3) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainO3; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SmallStrain, 4) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SmallStrain, 6) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainO6; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SecondOrder, 2) => { type $t =
-        $crate::xyz_plain::XyzPlainSecondOrderO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SecondOrder, 3) => { type $t =
-        $crate::xyz_plain::XyzPlainSecondOrderO3; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SecondOrder, 4) => { type $t =
-        $crate::xyz_plain::XyzPlainSecondOrderO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::CubicAxial,
-        $crate::Kinematics::SmallStrain, 2) => { type $t =
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 4) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 6) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 3) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 4) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 4) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 6) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 3) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 4) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2) =>
+        $crate::__spatial_arm!({ type $t =
         $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3) => { type $t
-        = $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 4) => { type $t
-        = $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 6) => { type $t
-        = $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2) => { type $t
-        = $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 3) => { type $t
-        = $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 4) => { type $t
-        = $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO4;
-        ::core::option::Option::Some($body) } _ => ::core::option::Option::None, }
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 4) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 6) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 3) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 4) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO4;
+        ::core::option::Option::Some($body) }), _ => ::core::option::Option::None, }
     };
 }
 /// [`with_variant!`] at a rotation order `$p` (the measures'
@@ -616,143 +729,173 @@ macro_rules! with_variant_at {
         $body:expr
     ) => {
         match ($fields, $element, $kinematics, $p, $order) { ($crate::Fields::Xy,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 2) => { type $t =
-        $crate::xy_plain::XyPlainSmallStrainO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xy, $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain,
-        3, 3) => { type $t = $crate::xy_plain::XyPlainSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 4) => { type $t =
-        $crate::xy_plain::XyPlainSmallStrainO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xy, $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain,
-        3, 6) => { type $t = $crate::xy_plain::XyPlainSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 2) => { type $t =
-        $crate::xy_plain::XyPlainSecondOrderO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xy, $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder,
-        2, 3) => { type $t = $crate::xy_plain::XyPlainSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 4) => { type $t =
-        $crate::xy_plain::XyPlainSecondOrderO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xy, $crate::ElementKind::CubicAxial,
-        $crate::Kinematics::SmallStrain, 3, 2) => { type $t =
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 2) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSmallStrainO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 3) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 4) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 6) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 2) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 3) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 4) =>
+        $crate::__planar_arm!({ type $t = $crate::xy_plain::XyPlainSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 2) =>
+        $crate::__planar_arm!({ type $t =
         $crate::xy_cubic_axial::XyCubicAxialSmallStrainO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 3) => { type
-        $t = $crate::xy_cubic_axial::XyCubicAxialSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 4) => { type
-        $t = $crate::xy_cubic_axial::XyCubicAxialSmallStrainO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 6) => { type
-        $t = $crate::xy_cubic_axial::XyCubicAxialSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 2) => { type
-        $t = $crate::xy_cubic_axial::XyCubicAxialSecondOrderO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 3) => { type
-        $t = $crate::xy_cubic_axial::XyCubicAxialSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xy,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 4) => { type
-        $t = $crate::xy_cubic_axial::XyCubicAxialSecondOrderO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 2) => { type $t =
-        $crate::xz_plain::XzPlainSmallStrainO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xz, $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain,
-        3, 3) => { type $t = $crate::xz_plain::XzPlainSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 4) => { type $t =
-        $crate::xz_plain::XzPlainSmallStrainO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xz, $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain,
-        3, 6) => { type $t = $crate::xz_plain::XzPlainSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 2) => { type $t =
-        $crate::xz_plain::XzPlainSecondOrderO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xz, $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder,
-        2, 3) => { type $t = $crate::xz_plain::XzPlainSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 4) => { type $t =
-        $crate::xz_plain::XzPlainSecondOrderO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xz, $crate::ElementKind::CubicAxial,
-        $crate::Kinematics::SmallStrain, 3, 2) => { type $t =
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 3) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 4) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 6) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 2) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 3) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xy,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 4) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xy_cubic_axial::XyCubicAxialSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 2) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSmallStrainO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 3) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 4) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 6) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 2) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 3) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 4) =>
+        $crate::__planar_arm!({ type $t = $crate::xz_plain::XzPlainSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 2) =>
+        $crate::__planar_arm!({ type $t =
         $crate::xz_cubic_axial::XzCubicAxialSmallStrainO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 3) => { type
-        $t = $crate::xz_cubic_axial::XzCubicAxialSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 4) => { type
-        $t = $crate::xz_cubic_axial::XzCubicAxialSmallStrainO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 6) => { type
-        $t = $crate::xz_cubic_axial::XzCubicAxialSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 2) => { type
-        $t = $crate::xz_cubic_axial::XzCubicAxialSecondOrderO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 3) => { type
-        $t = $crate::xz_cubic_axial::XzCubicAxialSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 4) => { type
-        $t = $crate::xz_cubic_axial::XzCubicAxialSecondOrderO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 2) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SmallStrain, 3, 3) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainO3; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SmallStrain, 3, 4) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SmallStrain, 3, 6) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainO6; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SecondOrder, 2, 2) => { type $t =
-        $crate::xyz_plain::XyzPlainSecondOrderO2; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SecondOrder, 2, 3) => { type $t =
-        $crate::xyz_plain::XyzPlainSecondOrderO3; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SecondOrder, 2, 4) => { type $t =
-        $crate::xyz_plain::XyzPlainSecondOrderO4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SmallStrain, 2, 3) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainP2O3; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SmallStrain, 2, 4) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainP2O4; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::Plain,
-        $crate::Kinematics::SmallStrain, 2, 6) => { type $t =
-        $crate::xyz_plain::XyzPlainSmallStrainP2O6; ::core::option::Option::Some($body) }
-        ($crate::Fields::Xyz, $crate::ElementKind::CubicAxial,
-        $crate::Kinematics::SmallStrain, 3, 2) => { type $t =
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 3) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 4) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 6) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 2) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 3) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 4) =>
+        $crate::__planar_arm!({ type $t =
+        $crate::xz_cubic_axial::XzCubicAxialSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 2) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 3) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 4) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 6) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 2) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 3) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 4) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2, 3) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainP2O3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2, 4) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainP2O4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2, 6) =>
+        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainP2O6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 2) =>
+        $crate::__spatial_arm!({ type $t =
         $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 3) => { type
-        $t = $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 4) => { type
-        $t = $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 6) => { type
-        $t = $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO6;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 2) => { type
-        $t = $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO2;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 3) => { type
-        $t = $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 4) => { type
-        $t = $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2, 3) => { type
-        $t = $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainP2O3;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2, 4) => { type
-        $t = $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainP2O4;
-        ::core::option::Option::Some($body) } ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2, 6) => { type
-        $t = $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainP2O6;
-        ::core::option::Option::Some($body) } _ => ::core::option::Option::None, }
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 3) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 4) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 6) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 2) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO2;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 3) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 4) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2, 3) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainP2O3;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2, 4) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainP2O4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2, 6) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainP2O6;
+        ::core::option::Option::Some($body) }), _ => ::core::option::Option::None, }
     };
 }

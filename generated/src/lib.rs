@@ -7,117 +7,195 @@
 //! The element contract the kernels implement (flexbeam-kernel, written by
 //! hand) is re-exported whole: `flexbeam_generated::BeamElement` is
 //! `flexbeam_kernel::BeamElement`.
+//!
+//! Two cargo features, both on by default, choose the kernel families
+//! compiled: `planar` (the x-y and x-z fields) and `spatial` (x-y-z);
+//! [`CATALOGUE`] and `with_variant!` hold the variants built, [`GENERATED`]
+//! all of them; [`is_built`] and [`feature_of`] say which family a build
+//! has and what builds it.
+#[cfg(not(any(feature = "planar", feature = "spatial")))]
+compile_error!(
+    "flexbeam-generated without kernels: enable its `planar` or `spatial` feature (or both, the default)"
+);
 #[rustfmt::skip]
 pub mod catalogue;
 #[rustfmt::skip]
 pub mod point_mass;
 /// Strain kernels of the plain element, shared by both planes, both measure families.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod strain_plain;
 /// Strain kernels of the plain element with the small-strain measures (p = 3), shared by both planes.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod strain_plain_small_strain;
 /// Strain kernels of the plain element with the second-order measures (p = 2), shared by both planes.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod strain_plain_second_order;
 /// Strain kernels of the plain element, of the spatial beam, both measure families.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod strain_xyz_plain;
 /// Strain kernels of the plain element with the small-strain measures (p = 3), of the spatial beam.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod strain_xyz_plain_small_strain;
 /// Strain kernels of the plain element with the second-order measures (p = 2), of the spatial beam.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod strain_xyz_plain_second_order;
 /// Strain kernels of the plain element with the small-strain measures (p = 2), of the spatial beam.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod strain_xyz_plain_small_strain_p2;
 /// Strain kernels of the cubic-axial element, shared by both planes, both measure families.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod strain_cubic_axial;
 /// Strain kernels of the cubic-axial element with the small-strain measures (p = 3), shared by both planes.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod strain_cubic_axial_small_strain;
 /// Strain kernels of the cubic-axial element with the second-order measures (p = 2), shared by both planes.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod strain_cubic_axial_second_order;
 /// Strain kernels of the cubic-axial element, of the spatial beam, both measure families.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod strain_xyz_cubic_axial;
 /// Strain kernels of the cubic-axial element with the small-strain measures (p = 3), of the spatial beam.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod strain_xyz_cubic_axial_small_strain;
 /// Strain kernels of the cubic-axial element with the second-order measures (p = 2), of the spatial beam.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod strain_xyz_cubic_axial_second_order;
 /// Strain kernels of the cubic-axial element with the small-strain measures (p = 2), of the spatial beam.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod strain_xyz_cubic_axial_small_strain_p2;
 /// xy fields, plain element.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod xy_plain;
 /// xy fields, cubic-axial element.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod xy_cubic_axial;
 /// xz fields, plain element.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod xz_plain;
 /// xz fields, cubic-axial element.
+#[cfg(feature = "planar")]
 #[rustfmt::skip]
 pub mod xz_cubic_axial;
 /// xyz fields, plain element.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod xyz_plain;
 /// xyz fields, cubic-axial element.
+#[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod xyz_cubic_axial;
-pub use catalogue::{CATALOGUE, Variant};
+pub use catalogue::{CATALOGUE, GENERATED, Variant, feature_of, is_built};
 pub use flexbeam_kernel::*;
+#[cfg(feature = "planar")]
 pub use xy_cubic_axial::XyCubicAxialSecondOrderO2;
+#[cfg(feature = "planar")]
 pub use xy_cubic_axial::XyCubicAxialSecondOrderO3;
+#[cfg(feature = "planar")]
 pub use xy_cubic_axial::XyCubicAxialSecondOrderO4;
+#[cfg(feature = "planar")]
 pub use xy_cubic_axial::XyCubicAxialSmallStrainO2;
+#[cfg(feature = "planar")]
 pub use xy_cubic_axial::XyCubicAxialSmallStrainO3;
+#[cfg(feature = "planar")]
 pub use xy_cubic_axial::XyCubicAxialSmallStrainO4;
+#[cfg(feature = "planar")]
 pub use xy_cubic_axial::XyCubicAxialSmallStrainO6;
+#[cfg(feature = "planar")]
 pub use xy_plain::XyPlainSecondOrderO2;
+#[cfg(feature = "planar")]
 pub use xy_plain::XyPlainSecondOrderO3;
+#[cfg(feature = "planar")]
 pub use xy_plain::XyPlainSecondOrderO4;
+#[cfg(feature = "planar")]
 pub use xy_plain::XyPlainSmallStrainO2;
+#[cfg(feature = "planar")]
 pub use xy_plain::XyPlainSmallStrainO3;
+#[cfg(feature = "planar")]
 pub use xy_plain::XyPlainSmallStrainO4;
+#[cfg(feature = "planar")]
 pub use xy_plain::XyPlainSmallStrainO6;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSecondOrderO2;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSecondOrderO3;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSecondOrderO4;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainO2;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainO3;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainO4;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainO6;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainP2O3;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainP2O4;
+#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainP2O6;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSecondOrderO2;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSecondOrderO3;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSecondOrderO4;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainO2;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainO3;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainO4;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainO6;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainP2O3;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainP2O4;
+#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainP2O6;
+#[cfg(feature = "planar")]
 pub use xz_cubic_axial::XzCubicAxialSecondOrderO2;
+#[cfg(feature = "planar")]
 pub use xz_cubic_axial::XzCubicAxialSecondOrderO3;
+#[cfg(feature = "planar")]
 pub use xz_cubic_axial::XzCubicAxialSecondOrderO4;
+#[cfg(feature = "planar")]
 pub use xz_cubic_axial::XzCubicAxialSmallStrainO2;
+#[cfg(feature = "planar")]
 pub use xz_cubic_axial::XzCubicAxialSmallStrainO3;
+#[cfg(feature = "planar")]
 pub use xz_cubic_axial::XzCubicAxialSmallStrainO4;
+#[cfg(feature = "planar")]
 pub use xz_cubic_axial::XzCubicAxialSmallStrainO6;
+#[cfg(feature = "planar")]
 pub use xz_plain::XzPlainSecondOrderO2;
+#[cfg(feature = "planar")]
 pub use xz_plain::XzPlainSecondOrderO3;
+#[cfg(feature = "planar")]
 pub use xz_plain::XzPlainSecondOrderO4;
+#[cfg(feature = "planar")]
 pub use xz_plain::XzPlainSmallStrainO2;
+#[cfg(feature = "planar")]
 pub use xz_plain::XzPlainSmallStrainO3;
+#[cfg(feature = "planar")]
 pub use xz_plain::XzPlainSmallStrainO4;
+#[cfg(feature = "planar")]
 pub use xz_plain::XzPlainSmallStrainO6;

@@ -45,6 +45,9 @@ pub enum InspectError {
         /// What is allowed.
         allowed: String,
     },
+    /// The variant asked for is generated but not in this build.
+    #[error(transparent)]
+    NotBuilt(#[from] crate::system::NotBuilt),
     /// No generated variant for the request.
     #[error(
         "no generated element for fields {fields}, element {element}, kinematics {kinematics}, order {order}; \
@@ -306,7 +309,7 @@ pub fn inspect_with(
         kinematics,
         order,
     };
-    let name = flexbeam_generated::CATALOGUE
+    let variant = flexbeam_generated::GENERATED
         .iter()
         .find(|v| {
             v.fields == fields
@@ -315,8 +318,9 @@ pub fn inspect_with(
                 && v.rotation_order == p
                 && v.order == order
         })
-        .map(|v| v.to_string())
         .ok_or_else(no_variant)?;
+    crate::system::NotBuilt::check(variant)?;
+    let name = variant.to_string();
     with_variant_at!(fields, element, kinematics, p, order, K => evaluate::<K>(input, &name, rotary_inertia))
         .ok_or_else(no_variant)?
 }

@@ -48,6 +48,7 @@ impl From<SetupError> for ModalError {
     fn from(e: SetupError) -> Self {
         match e {
             SetupError::Reference(e) => ModalError::Reference(e),
+            SetupError::NotBuilt(e) => ModalError::NotBuilt(e),
             SetupError::NoVariant { .. } => ModalError::NoVariant,
         }
     }
@@ -79,6 +80,9 @@ pub enum ModalError {
         /// Spin, rad/s.
         omega: f64,
     },
+    /// The model's variant is generated but not in this build.
+    #[error(transparent)]
+    NotBuilt(crate::system::NotBuilt),
     /// No generated variant.
     #[error("no generated variant for the model")]
     NoVariant,

@@ -11,7 +11,7 @@
 //! This module checks no ranges: the scene reader does.
 
 use crate::motion::MotionProfile;
-use flexbeam_generated::{CATALOGUE, ElementKind, Fields, Kinematics, Section, Variant};
+use flexbeam_generated::{ElementKind, Fields, GENERATED, Kinematics, Section, Variant};
 use std::fmt;
 use std::str::FromStr;
 
@@ -552,9 +552,10 @@ impl ModelSpec {
 
     /// The generated variant of the model's fields, interpolation,
     /// measures and order; `None` when none is generated (the scene reader
-    /// admits only generated combinations).
+    /// admits only generated combinations). It may be of a kernel family
+    /// this build leaves out ([`flexbeam_generated::is_built`]).
     pub fn variant(&self) -> Option<&'static Variant> {
-        CATALOGUE.iter().find(|v| {
+        GENERATED.iter().find(|v| {
             v.fields == self.fields
                 && v.element == self.element
                 && v.kinematics == self.kinematics

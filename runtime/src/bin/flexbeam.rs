@@ -552,7 +552,7 @@ fn check_element_flags(
     let Some(p) = rotation_order else {
         return Ok(());
     };
-    let mut available: Vec<u8> = flexbeam_generated::CATALOGUE
+    let mut available: Vec<u8> = flexbeam_generated::GENERATED
         .iter()
         .filter(|v| {
             v.fields == fields

@@ -14,8 +14,8 @@ use crate::model::{
 };
 use crate::motion::{Interpolation, MotionProfile, Profile, ProfileError};
 use flexbeam_generated::{
-    ALL_COUPLINGS, AXIAL_BENDING, Axis, BENDING_BENDING, BENDING_TORSION, CATALOGUE, ElementKind,
-    Fields, Kinematics, Section,
+    ALL_COUPLINGS, AXIAL_BENDING, Axis, BENDING_BENDING, BENDING_TORSION, ElementKind, Fields,
+    GENERATED, Kinematics, Section,
 };
 use serde::Deserialize;
 use std::str::FromStr;
@@ -653,7 +653,7 @@ impl Scene {
             return Ok(None);
         };
         let key = "model.rotation_order";
-        let orders: Vec<u8> = CATALOGUE
+        let orders: Vec<u8> = GENERATED
             .iter()
             .filter(|v| v.fields == fields && v.kinematics == kinematics)
             .map(|v| v.rotation_order)

@@ -274,6 +274,10 @@ pub enum SetupError {
     /// The reference motion cannot be built.
     #[error(transparent)]
     Reference(#[from] ReferenceError),
+    /// The model's variant is generated but its kernel family is not in
+    /// this build.
+    #[error(transparent)]
+    NotBuilt(#[from] NotBuilt),
     /// No generated variant for the model.
     #[error(
         "no generated variant for fields {fields}, element {element}, kinematics {kinematics}, order {order}"
@@ -290,9 +294,49 @@ pub enum SetupError {
     },
 }
 
+/// A generated variant whose kernel family this build does not compile:
+/// the cargo feature `planar` or `spatial` of flexbeam (both on by default)
+/// is off.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "the variant {variant} ({name}) is not in this build: the `{feature}` feature of flexbeam builds its kernels and this build leaves it out (build with `--features {feature}`, or with the default features)"
+)]
+pub struct NotBuilt {
+    /// The variant as it prints (`xyz cubic-axial small-strain order 4`).
+    pub variant: String,
+    /// The variant's type name (`XyzCubicAxialSmallStrainO4`).
+    pub name: &'static str,
+    /// The cargo feature that builds its kernels: `planar` or `spatial`.
+    pub feature: &'static str,
+}
+
+impl NotBuilt {
+    /// `Err` naming the variant and its feature when its family is not
+    /// built, `Ok` when it is.
+    ///
+    /// # Errors
+    /// [`NotBuilt`] when [`flexbeam_generated::is_built`] is false for the
+    /// variant's fields.
+    pub fn check(variant: &flexbeam_generated::Variant) -> Result<(), Self> {
+        if flexbeam_generated::is_built(variant.fields) {
+            return Ok(());
+        }
+        Err(NotBuilt {
+            variant: variant.to_string(),
+            name: variant.name,
+            feature: flexbeam_generated::feature_of(variant.fields),
+        })
+    }
+}
+
 impl SetupError {
-    /// [`SetupError::NoVariant`] for the model.
+    /// The error of a model with no variant to dispatch to:
+    /// [`SetupError::NotBuilt`] when its variant is generated but not
+    /// built, else [`SetupError::NoVariant`].
     pub fn no_variant(spec: &ModelSpec) -> Self {
+        if let Some(Err(e)) = spec.variant().map(NotBuilt::check) {
+            return SetupError::NotBuilt(e);
+        }
         SetupError::NoVariant {
             fields: spec.fields,
             element: spec.element,

@@ -28,7 +28,7 @@ mod probe;
 mod strain;
 mod time_rate;
 
-pub use beam::{Beam, BeamSystem, Builder, SetupError};
+pub use beam::{Beam, BeamSystem, Builder, NotBuilt, SetupError};
 pub use hub::TangentCoefficients;
 pub use time_rate::MotionRateScratch;
 
