@@ -11,8 +11,11 @@ use std::hint::black_box;
 
 use flexbeam_generated::{
     ALL_COUPLINGS, AXIAL_BENDING, BENDING_BENDING, BENDING_TORSION, BeamElement, ElementInputs,
-    Motion, XyCubicAxialSecondOrderO4, XyCubicAxialSmallStrainO4, XyzCubicAxialSecondOrderO4,
-    XyzCubicAxialSmallStrainO4, XyzPlainSmallStrainO4,
+    Motion, XyCubicAxialSecondOrderO4, XyCubicAxialSmallStrainO4,
+};
+#[cfg(feature = "spatial")]
+use flexbeam_generated::{
+    XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainO4, XyzPlainSmallStrainO4,
 };
 use flexbeam_tests::support::kane_section;
 
@@ -65,7 +68,11 @@ fn main() {
     println!("|---|---|---|---|---|---|---|");
     row::<XyCubicAxialSmallStrainO4>("xy cubic-axial small-strain");
     row::<XyCubicAxialSecondOrderO4>("xy cubic-axial second-order");
-    row::<XyzCubicAxialSmallStrainO4>("xyz cubic-axial small-strain");
-    row::<XyzCubicAxialSecondOrderO4>("xyz cubic-axial second-order");
-    row::<XyzPlainSmallStrainO4>("xyz plain small-strain");
+    // The spatial rows when the spatial kernels are built.
+    #[cfg(feature = "spatial")]
+    {
+        row::<XyzCubicAxialSmallStrainO4>("xyz cubic-axial small-strain");
+        row::<XyzCubicAxialSecondOrderO4>("xyz cubic-axial second-order");
+        row::<XyzPlainSmallStrainO4>("xyz plain small-strain");
+    }
 }

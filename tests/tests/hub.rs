@@ -293,6 +293,7 @@ fn the_published_links_vibrate_at_their_printed_frequencies() {
 /// changes of the total energy and of the angular momentum about the axis
 /// over 1 s,
 /// relative to their initial values, at step `dt` (trapezoidal rule).
+#[cfg(feature = "spatial")]
 fn spatial_free_run<K: flexbeam_generated::BeamElement>(
     kinematics: flexbeam_generated::Kinematics,
     order: u8,
@@ -368,6 +369,7 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
 /// The spatial beam, both measure families, with the sections' and the
 /// payload's rotary inertia, on a free hub: energy and angular momentum
 /// about the axis conserved to the integrator's accuracy.
+#[cfg(feature = "spatial")]
 #[test]
 fn a_free_spatial_beam_on_a_hub_conserves_energy_and_angular_momentum() {
     use flexbeam_generated::{Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainO6};

@@ -10,9 +10,15 @@
 //! and to the clamped-guided one (`tan βL + tanh βL = 0`) as J → ∞.
 
 use flexbeam::modal::{ModeKind, modes_about};
-use flexbeam::system::{Assembly, BeamSystem};
-use flexbeam_generated::{Axis, BeamElement, Fields, PointInputs, XyzCubicAxialSmallStrainO6};
-use flexbeam_tests::support::{Rng, unit_beam};
+use flexbeam_generated::{Axis, Fields};
+use flexbeam_tests::support::unit_beam;
+// What the tests of the payload on the spatial fields use.
+#[cfg(feature = "spatial")]
+use {
+    flexbeam::system::{Assembly, BeamSystem},
+    flexbeam_generated::{BeamElement, PointInputs, XyzCubicAxialSmallStrainO6},
+    flexbeam_tests::support::Rng,
+};
 
 /// The angular frequencies of the modes of `kind`, lowest first.
 fn frequencies(r: &flexbeam::modal::ModalResult, kind: ModeKind) -> Vec<f64> {
@@ -44,6 +50,7 @@ fn root(f: impl Fn(f64) -> f64, from: f64) -> f64 {
 
 /// The payload kernels' mass matrix at rest is the textbook one: `J_z` on
 /// the slope v', `J_y` on w', `J_x` on the twist.
+#[cfg(feature = "spatial")]
 #[test]
 fn the_payload_mass_is_its_principal_moments_on_the_tip_rotations() {
     type K = XyzCubicAxialSmallStrainO6;
@@ -65,6 +72,7 @@ fn the_payload_mass_is_its_principal_moments_on_the_tip_rotations() {
 
 /// The twist of a clamped shaft with a disk at its tip: the first three
 /// torsion frequencies for `J_x/(ρI_p L)` = 0.1, 1, 10.
+#[cfg(feature = "spatial")]
 #[test]
 fn a_shaft_with_a_tip_disk_has_the_textbook_torsion_frequencies() {
     let mut m = unit_beam(Fields::Xyz, 2, 16);
@@ -140,6 +148,7 @@ fn a_cantilever_with_a_tip_rotary_inertia_has_the_exact_frequencies() {
 
 /// The payload's kinetic energy kernel is `½ q̇ᵀ M q̇` of its mass kernel
 /// in the assembled system (joint at rest, fixed length).
+#[cfg(feature = "spatial")]
 #[test]
 fn the_payload_kinetic_energy_is_the_mass_form() {
     let mut m = unit_beam(Fields::Xyz, 6, 4);

@@ -14,9 +14,11 @@ use flexbeam::scene::{self, SceneError};
 use flexbeam::simulate::{Outcome, Record, Simulation};
 use flexbeam::solve::{State, Step};
 use flexbeam::system::{BeamSystem, EnergyBalance, LinearParts};
+#[cfg(feature = "spatial")]
+use flexbeam_generated::XyzCubicAxialSmallStrainO2;
 use flexbeam_generated::{
     BeamElement, Field, XyCubicAxialSecondOrderO2, XyCubicAxialSecondOrderO4,
-    XyCubicAxialSmallStrainO6, XyzCubicAxialSmallStrainO2,
+    XyCubicAxialSmallStrainO6,
 };
 use flexbeam_tests::support::{
     cantilever_model, global_unknowns, history_error, load_scene, max_abs_tip_v, run_records,
@@ -646,6 +648,7 @@ fn energy_balance_of_a_deploying_arm_closes_to_the_integrator_accuracy() {
 }
 
 /// What a spatial energy-balance run measured.
+#[cfg(feature = "spatial")]
 #[derive(Debug)]
 struct SpatialBalanceRun {
     /// Largest |ΔE − ∫P dt| over the run, J.
@@ -666,6 +669,7 @@ struct SpatialBalanceRun {
 /// [`energy_balance_run`]), P from the run's own kernels and, on the same
 /// states, from a beam whose sections have no rotary inertia (its flow
 /// kernels are the translational parts alone).
+#[cfg(feature = "spatial")]
 fn spatial_balance_run<K: BeamElement>(
     spec: &ModelSpec,
     speed: [f64; 3],
@@ -751,6 +755,7 @@ fn spatial_balance_run<K: BeamElement>(
 /// parts (codegen `rotary_flow_density`): the balance closes at the
 /// integrator's second order; without those parts (the energy flow before
 /// they were generated) it stalls at their work.
+#[cfg(feature = "spatial")]
 #[test]
 fn energy_balance_of_a_deploying_spatial_arm_includes_the_rotary_inertia() {
     let mut spec = load_scene(

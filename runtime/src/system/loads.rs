@@ -519,7 +519,8 @@ impl PlacedLoad {
     }
 }
 
-#[cfg(test)]
+// The tangents of the spatial loads, on a spatial variant.
+#[cfg(all(test, feature = "spatial"))]
 mod tests {
     use super::*;
     use flexbeam_generated::XyzCubicAxialSmallStrainO4 as K;

@@ -15,6 +15,8 @@
 //!   generated strain kernels, for load-deflection paths.
 
 pub mod exact;
+// The spatial exact model is built on the generated spatial elements.
+#[cfg(feature = "spatial")]
 pub mod exact_spatial;
 pub mod exact_variants;
 pub mod quadrature;
