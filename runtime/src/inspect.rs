@@ -337,6 +337,7 @@ mod tests {
     /// moments; `--rotary-inertia` adds the bending part to the mass. At
     /// rest its mass on the twist of a plain element is the consistent
     /// mass of a linear rod, ρ(I_y + I_z) l/6 · [2 1; 1 2].
+    #[cfg(feature = "spatial")]
     #[test]
     fn the_spatial_element_reads_the_twist_constants() {
         let mut v = base();

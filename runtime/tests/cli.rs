@@ -415,6 +415,7 @@ fn static_solves_the_load_path_and_writes_it() {
 /// small tip force in both bending planes deflects as the Euler-Bernoulli
 /// cantilever in each, `F L³/(3EI)` (to the small nonlinearity of the
 /// load), and `static.json` names the twist.
+#[cfg(feature = "spatial")]
 #[test]
 fn static_of_a_spatial_scene_writes_both_planes_and_the_twist() {
     let out = temp_dir("cli-static-spatial");
@@ -593,6 +594,7 @@ fn modes_of_the_robot_arm_report_its_transfer_zeros() {
 
 /// No internal type names in a message: the variants' and the enums' Rust
 /// names.
+#[cfg(feature = "spatial")]
 fn assert_no_type_names(message: &str) {
     for name in [
         "CubicAxial",
@@ -909,6 +911,7 @@ fn a_closed_stdout_does_not_panic() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+#[cfg(feature = "spatial")]
 #[test]
 fn element_errors_blame_the_flag_or_key_at_fault() {
     let dir = temp_dir("cli-element-blame");
@@ -1037,6 +1040,7 @@ fn modes_refuse_a_count_beyond_the_unknowns() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+#[cfg(feature = "spatial")]
 #[test]
 fn modes_say_what_they_do_not_model() {
     let out = temp_dir("cli-modes-notes");

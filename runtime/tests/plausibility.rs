@@ -94,6 +94,7 @@ fn critical_spin(warning: &str) -> f64 {
     rest.split(' ').next().unwrap().parse().expect("a number")
 }
 
+#[cfg(feature = "spatial")]
 #[test]
 fn the_linear_model_spun_above_its_first_in_plane_frequency_is_warned_of() {
     // The Kane beam: EI = 1.4e4 N m², ρA = 1.2 kg/m, L = 10 m; the first
@@ -311,6 +312,7 @@ fn a_planar_beam_spun_about_its_own_axis_buckles_at_every_order() {
 /// blade (flap ω₁ = 30.93 rad/s, lag ω₁ = 309.3 rad/s, EI_z = 100 EI_y)
 /// spun about its own axis is warned of inside the band between them or
 /// when a spin-up passes through it, not below it nor wholly above it.
+#[cfg(feature = "spatial")]
 #[test]
 fn a_spatial_beam_spun_about_its_own_axis_is_unstable_between_its_frequencies() {
     let (e, rho, a) = (7.0e10, 2700.0, 3.6e-4);

@@ -40,6 +40,7 @@ use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 /// Cases of the default suite.
+#[cfg(feature = "spatial")]
 const DEFAULT_CASES: u32 = 500;
 /// Step attempts of a run before it is interrupted.
 const MAX_ATTEMPTS: usize = 40;
@@ -786,6 +787,8 @@ fn campaign(cases: u32, name: &str) -> BTreeMap<Verdict, usize> {
     counts.into_inner().unwrap()
 }
 
+// The seeds are every shipped scene, the spatial ones among them.
+#[cfg(feature = "spatial")]
 #[test]
 fn mutated_scenes_and_tables_are_refused_with_a_location_or_run() {
     let counts = campaign(DEFAULT_CASES, "fuzz");

@@ -13,7 +13,7 @@
 
 use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{
-    BeamElement, CATALOGUE, ElementInputs, Flow, Lanes, Motion, Variant, with_variant,
+    BeamElement, ElementInputs, Flow, GENERATED, Lanes, Motion, Variant, with_variant,
 };
 use flexbeam_tests::oracle::quadrature::QuadratureElement;
 use flexbeam_tests::support::{Rng, max_abs, max_diff, random_inputs};
@@ -56,11 +56,11 @@ fn quadrature(v: &Variant, e: &ElementInputs, q: &[f64], qd: &[f64], qdd: &[f64]
 /// tests/tests/spatial_kernels.rs).
 fn each_variant(mut check: impl FnMut(&Variant, &mut Rng)) {
     assert_eq!(
-        CATALOGUE.len(),
+        GENERATED.len(),
         48,
         "3 field sets × 2 elements × (4 small-strain + 3 second-order orders), and the spatial small-strain orders 3, 4, 6 at p = 2"
     );
-    let planar = CATALOGUE.iter().filter(|v| !v.fields.is_spatial());
+    let planar = GENERATED.iter().filter(|v| !v.fields.is_spatial());
     assert_eq!(planar.clone().count(), 28);
     for (k, v) in planar.enumerate() {
         let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (k as u64 + 1));

@@ -5,7 +5,9 @@ use flexbeam::model::{InitialState, ModelSpec};
 use flexbeam::range_watch::RunWarningKind;
 use flexbeam::simulate::Outcome;
 use flexbeam_generated::{ElementKind, Kinematics};
-use flexbeam_tests::support::{kane_spin_up, load_scene, simulate_records, workspace_root};
+use flexbeam_tests::support::{kane_spin_up, simulate_records};
+#[cfg(feature = "spatial")]
+use flexbeam_tests::support::{load_scene, workspace_root};
 
 /// Kane's beam (EI = 1.4e4 N m², L = 10 m) in static equilibrium under a
 /// dead tip force of PL²/EI = 2 (280 N): the inextensible elastica puts
@@ -109,6 +111,8 @@ fn too_few_steps_per_period_of_the_lowest_mode_warn() {
 }
 
 /// Every shipped scene runs to its end without a model-range warning.
+// Every shipped scene, the spatial ones among them.
+#[cfg(feature = "spatial")]
 #[test]
 fn the_shipped_scenes_raise_no_run_warning() {
     let mut names: Vec<String> = std::fs::read_dir(workspace_root().join("scenes"))

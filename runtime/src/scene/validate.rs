@@ -15,7 +15,7 @@ use crate::model::{
 use crate::motion::{Interpolation, MotionProfile, Profile, ProfileError};
 use flexbeam_generated::{
     ALL_COUPLINGS, AXIAL_BENDING, Axis, BENDING_BENDING, BENDING_TORSION, ElementKind, Fields,
-    GENERATED, Kinematics, Section,
+    GENERATED, Kinematics, Section, is_built,
 };
 use serde::Deserialize;
 use std::str::FromStr;
@@ -109,9 +109,11 @@ impl Scene {
         model.couplings = self.couplings(&model)?;
         model.hub = self.hub(&model)?;
         // A spatial scene that stays in a plane runs the planar kernels
-        // (the same result, FORMULATION.md section 2a) unless told not to.
+        // (the same result, FORMULATION.md section 2a) unless told not to
+        // or the build has none (a build of the spatial feature alone).
         if self.raw.model.reduce_planar != Some(false)
             && let Some(plane) = model.planar_reduction()
+            && is_built(plane)
         {
             // In a plane every rotation order gives the planar measures.
             model.fields = plane;

@@ -778,7 +778,8 @@ impl HubScratch {
     }
 }
 
-#[cfg(test)]
+// Among the scenes of the test a spatial one (spinning-blade).
+#[cfg(all(test, feature = "spatial"))]
 mod tests {
     use super::*;
     use crate::model::ModelSpec;

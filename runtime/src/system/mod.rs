@@ -764,6 +764,7 @@ mod tests {
 
     /// A bent, moving state: every unknown of order `amplitude`, the rates
     /// of order `rate`, different in each unknown.
+    #[cfg(feature = "spatial")]
     fn bent(n: usize, amplitude: f64, rate: f64) -> (Vec<f64>, Vec<f64>) {
         let q = (0..n)
             .map(|i| amplitude * (0.7 + 0.41 * i as f64).sin())
@@ -774,6 +775,7 @@ mod tests {
         (q, q_dot)
     }
 
+    #[cfg(feature = "spatial")]
     fn mass_form_matches_the_general_kernel<K: BeamElement>(spec: &ModelSpec, t: f64) {
         let mut system = VariantSystem::<K>::new(spec).unwrap();
         system.set_time(t);
@@ -801,6 +803,8 @@ mod tests {
     /// transport terms without sliding (FORMULATION.md section 4). The
     /// planar spin-up with a tip mass and payload, and the spatial pitched
     /// blade with its sections' rotary inertia, both mid spin-up.
+    // Among the scenes a spatial one (spinning-blade).
+    #[cfg(feature = "spatial")]
     #[test]
     fn kinetic_energy_from_the_masses_is_the_general_kernels_on_a_turning_joint() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
