@@ -4,11 +4,11 @@
 //! unknowns, lateral fields and point-mass unknowns are the generator's.
 
 use flexbeam_codegen::catalogue::{variant_name, variants};
-use flexbeam_codegen::element::{self as generator, point_mass_fields};
+use flexbeam_codegen::element::{self as generator, payload_unknowns, point_mass_fields};
 use flexbeam_codegen::kinematics::{self as measures, ModelOrder};
 use flexbeam_codegen::symbols::{EIY, EIZ};
 use flexbeam_generated as generated;
-use flexbeam_generated::{BeamElement, with_variant, with_variant_at};
+use flexbeam_generated::{BeamElement, PointKernel, with_variant, with_variant_at};
 
 fn field(f: generator::Field) -> generated::Field {
     let found = generated::Field::ALL
@@ -159,11 +159,20 @@ fn check_variant<K: BeamElement>(v: &flexbeam_codegen::catalogue::VariantSpec) {
         );
     }
     assert_eq!(K::LATERAL, K::FIELDS.lateral());
-    let point: Vec<generated::Field> = point_mass_fields(spec.fields)
+    let point: Vec<(generated::Field, u8)> = point_mass_fields(spec.fields)
         .into_iter()
-        .map(field)
+        .map(|f| (field(f), 0))
         .collect();
-    assert_eq!(K::POINT_MASS_FIELDS, point.as_slice());
+    assert_eq!(K::TipMass::UNKNOWNS, point.as_slice());
+    // A payload's rotation reads the tip's nodal slopes: cubic-axial only.
+    let payload: Vec<(generated::Field, u8)> = match spec.element {
+        generator::ElementKind::CubicAxial => payload_unknowns(spec.fields)
+            .into_iter()
+            .map(|(f, d)| (field(f), d))
+            .collect(),
+        generator::ElementKind::Plain => Vec::new(),
+    };
+    assert_eq!(K::Payload::UNKNOWNS, payload.as_slice());
 }
 
 #[test]

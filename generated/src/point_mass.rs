@@ -10,7 +10,7 @@
     clippy::excessive_precision,
     unused_variables
 )]
-use flexbeam_kernel::PointInputs;
+use flexbeam_kernel::{Field, PointInputs, PointKernel, PointMassEnergy};
 /// Adds the mass matrix of a point mass on the unknowns [u, v].
 pub fn xy_mass(p: &PointInputs, m: &mut [f64]) {
     assert_eq!(m.len(), 4, "m must hold 4 entries");
@@ -3499,4 +3499,311 @@ pub fn xyz_payload_joint_moment_value(
         + (omega_x_j_x - omega_x_j_y - omega_x_j_z) * qd2 + (j_x - j_y + j_z) * qd2_qd3
         + (-omega_y_j_x + omega_y_j_y - omega_y_j_z) * qd3 + j_z * qdd1;
     h[2] += sum_5 + sum_6;
+}
+/// A point mass at the tip of a xy element: the kernels `xy_*` above.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct XyTipMass;
+impl PointKernel for XyTipMass {
+    const UNKNOWNS: &'static [(Field, u8)] = &[(Field::U, 0), (Field::V, 0)];
+    fn mass_matrix(p: &PointInputs, m: &mut [f64]) {
+        xy_mass(p, m)
+    }
+    fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        xy_reference_motion(p, c, k, f)
+    }
+    fn flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        xy_flow(p, c, k, f)
+    }
+    fn kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 {
+        xy_kinetic_energy(p, q, q_dot)
+    }
+    fn energy(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+    ) -> PointMassEnergy {
+        let mut out = [0.0; 2];
+        xy_energy(p, q, q_dot, q_ddot, &mut out);
+        PointMassEnergy {
+            kinetic: out[0],
+            drive_inertia: out[1],
+        }
+    }
+    fn joint_moment(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+        h_q: &mut [f64],
+        h_q_dot: &mut [f64],
+        h_q_ddot: &mut [f64],
+        h_motion: &mut [f64],
+    ) {
+        xy_joint_moment(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
+    }
+    fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
+        xy_motion_gradient(p, q, q_dot, out)
+    }
+    fn joint_moment_value(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+    ) {
+        xy_joint_moment_value(p, q, q_dot, q_ddot, h)
+    }
+}
+/// A payload's rotary inertia at the tip of a xy element: the kernels `xy_payload_*` above.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct XyPayload;
+impl PointKernel for XyPayload {
+    const UNKNOWNS: &'static [(Field, u8)] = &[(Field::U, 1), (Field::V, 1)];
+    fn mass_matrix(p: &PointInputs, m: &mut [f64]) {
+        xy_payload_mass(p, m)
+    }
+    fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        xy_payload_reference_motion(p, c, k, f)
+    }
+    fn kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 {
+        xy_payload_kinetic_energy(p, q, q_dot)
+    }
+    fn joint_moment(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+        h_q: &mut [f64],
+        h_q_dot: &mut [f64],
+        h_q_ddot: &mut [f64],
+        h_motion: &mut [f64],
+    ) {
+        xy_payload_joint_moment(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
+    }
+    fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
+        xy_payload_motion_gradient(p, q, q_dot, out)
+    }
+    fn joint_moment_value(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+    ) {
+        xy_payload_joint_moment_value(p, q, q_dot, q_ddot, h)
+    }
+}
+/// A point mass at the tip of a xz element: the kernels `xz_*` above.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct XzTipMass;
+impl PointKernel for XzTipMass {
+    const UNKNOWNS: &'static [(Field, u8)] = &[(Field::U, 0), (Field::W, 0)];
+    fn mass_matrix(p: &PointInputs, m: &mut [f64]) {
+        xz_mass(p, m)
+    }
+    fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        xz_reference_motion(p, c, k, f)
+    }
+    fn flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        xz_flow(p, c, k, f)
+    }
+    fn kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 {
+        xz_kinetic_energy(p, q, q_dot)
+    }
+    fn energy(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+    ) -> PointMassEnergy {
+        let mut out = [0.0; 2];
+        xz_energy(p, q, q_dot, q_ddot, &mut out);
+        PointMassEnergy {
+            kinetic: out[0],
+            drive_inertia: out[1],
+        }
+    }
+    fn joint_moment(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+        h_q: &mut [f64],
+        h_q_dot: &mut [f64],
+        h_q_ddot: &mut [f64],
+        h_motion: &mut [f64],
+    ) {
+        xz_joint_moment(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
+    }
+    fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
+        xz_motion_gradient(p, q, q_dot, out)
+    }
+    fn joint_moment_value(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+    ) {
+        xz_joint_moment_value(p, q, q_dot, q_ddot, h)
+    }
+}
+/// A payload's rotary inertia at the tip of a xz element: the kernels `xz_payload_*` above.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct XzPayload;
+impl PointKernel for XzPayload {
+    const UNKNOWNS: &'static [(Field, u8)] = &[(Field::U, 1), (Field::W, 1)];
+    fn mass_matrix(p: &PointInputs, m: &mut [f64]) {
+        xz_payload_mass(p, m)
+    }
+    fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        xz_payload_reference_motion(p, c, k, f)
+    }
+    fn kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 {
+        xz_payload_kinetic_energy(p, q, q_dot)
+    }
+    fn joint_moment(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+        h_q: &mut [f64],
+        h_q_dot: &mut [f64],
+        h_q_ddot: &mut [f64],
+        h_motion: &mut [f64],
+    ) {
+        xz_payload_joint_moment(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
+    }
+    fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
+        xz_payload_motion_gradient(p, q, q_dot, out)
+    }
+    fn joint_moment_value(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+    ) {
+        xz_payload_joint_moment_value(p, q, q_dot, q_ddot, h)
+    }
+}
+/// A point mass at the tip of a xyz element: the kernels `xyz_*` above.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct XyzTipMass;
+impl PointKernel for XyzTipMass {
+    const UNKNOWNS: &'static [(Field, u8)] = &[
+        (Field::U, 0),
+        (Field::V, 0),
+        (Field::W, 0),
+    ];
+    fn mass_matrix(p: &PointInputs, m: &mut [f64]) {
+        xyz_mass(p, m)
+    }
+    fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        xyz_reference_motion(p, c, k, f)
+    }
+    fn flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        xyz_flow(p, c, k, f)
+    }
+    fn kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 {
+        xyz_kinetic_energy(p, q, q_dot)
+    }
+    fn energy(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+    ) -> PointMassEnergy {
+        let mut out = [0.0; 2];
+        xyz_energy(p, q, q_dot, q_ddot, &mut out);
+        PointMassEnergy {
+            kinetic: out[0],
+            drive_inertia: out[1],
+        }
+    }
+    fn joint_moment(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+        h_q: &mut [f64],
+        h_q_dot: &mut [f64],
+        h_q_ddot: &mut [f64],
+        h_motion: &mut [f64],
+    ) {
+        xyz_joint_moment(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
+    }
+    fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
+        xyz_motion_gradient(p, q, q_dot, out)
+    }
+    fn joint_moment_value(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+    ) {
+        xyz_joint_moment_value(p, q, q_dot, q_ddot, h)
+    }
+}
+/// A payload's rotary inertia at the tip of a xyz element: the kernels `xyz_payload_*` above.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct XyzPayload;
+impl PointKernel for XyzPayload {
+    const UNKNOWNS: &'static [(Field, u8)] = &[
+        (Field::U, 1),
+        (Field::V, 1),
+        (Field::W, 1),
+        (Field::Phi, 0),
+    ];
+    fn mass_matrix(p: &PointInputs, m: &mut [f64]) {
+        xyz_payload_mass(p, m)
+    }
+    fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        xyz_payload_reference_motion(p, c, k, f)
+    }
+    fn kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 {
+        xyz_payload_kinetic_energy(p, q, q_dot)
+    }
+    fn joint_moment(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+        h_q: &mut [f64],
+        h_q_dot: &mut [f64],
+        h_q_ddot: &mut [f64],
+        h_motion: &mut [f64],
+    ) {
+        xyz_payload_joint_moment(
+            p,
+            q,
+            q_dot,
+            q_ddot,
+            h,
+            h_q,
+            h_q_dot,
+            h_q_ddot,
+            h_motion,
+        )
+    }
+    fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
+        xyz_payload_motion_gradient(p, q, q_dot, out)
+    }
+    fn joint_moment_value(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+    ) {
+        xyz_payload_joint_moment_value(p, q, q_dot, q_ddot, h)
+    }
 }

@@ -9,7 +9,7 @@
 )]
 use flexbeam_kernel::{
     BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics,
-    Lanes, PointInputs, PointMassEnergy, StrainModel, add_linear_residual,
+    Lanes, StrainModel, add_linear_residual,
 };
 use std::marker::PhantomData;
 /// Adds the mass matrix M = ∂r/∂q̈ (row-major).
@@ -9519,132 +9519,8 @@ impl<S: StrainModel> BeamElement for XzCubicAxial<S> {
     const FIELDS: Fields = Fields::Xz;
     const ELEMENT: ElementKind = ElementKind::CubicAxial;
     type Strain = S;
-    const POINT_MASS_FIELDS: &'static [Field] = &[Field::U, Field::W];
-    fn point_mass_matrix(p: &PointInputs, m: &mut [f64]) {
-        crate::point_mass::xz_mass(p, m)
-    }
-    fn point_mass_reference_motion(
-        p: &PointInputs,
-        c: &mut [f64],
-        k: &mut [f64],
-        f: &mut [f64],
-    ) {
-        crate::point_mass::xz_reference_motion(p, c, k, f)
-    }
-    fn point_mass_flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
-        crate::point_mass::xz_flow(p, c, k, f)
-    }
-    fn point_mass_kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 {
-        crate::point_mass::xz_kinetic_energy(p, q, q_dot)
-    }
-    fn point_mass_joint_moment(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        q_ddot: &[f64],
-        h: &mut [f64],
-        h_q: &mut [f64],
-        h_q_dot: &mut [f64],
-        h_q_ddot: &mut [f64],
-        h_motion: &mut [f64],
-    ) {
-        crate::point_mass::xz_joint_moment(
-            p,
-            q,
-            q_dot,
-            q_ddot,
-            h,
-            h_q,
-            h_q_dot,
-            h_q_ddot,
-            h_motion,
-        )
-    }
-    fn point_mass_motion_gradient(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        out: &mut [f64],
-    ) {
-        crate::point_mass::xz_motion_gradient(p, q, q_dot, out)
-    }
-    fn point_mass_joint_moment_value(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        q_ddot: &[f64],
-        h: &mut [f64],
-    ) {
-        crate::point_mass::xz_joint_moment_value(p, q, q_dot, q_ddot, h)
-    }
-    fn point_mass_energy(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        q_ddot: &[f64],
-    ) -> PointMassEnergy {
-        let mut out = [0.0; 2];
-        crate::point_mass::xz_energy(p, q, q_dot, q_ddot, &mut out);
-        PointMassEnergy {
-            kinetic: out[0],
-            drive_inertia: out[1],
-        }
-    }
-    const PAYLOAD_UNKNOWNS: &'static [(Field, u8)] = &[(Field::U, 1), (Field::W, 1)];
-    fn payload_mass_matrix(p: &PointInputs, m: &mut [f64]) {
-        crate::point_mass::xz_payload_mass(p, m)
-    }
-    fn payload_reference_motion(
-        p: &PointInputs,
-        c: &mut [f64],
-        k: &mut [f64],
-        f: &mut [f64],
-    ) {
-        crate::point_mass::xz_payload_reference_motion(p, c, k, f)
-    }
-    fn payload_kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 {
-        crate::point_mass::xz_payload_kinetic_energy(p, q, q_dot)
-    }
-    fn payload_joint_moment(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        q_ddot: &[f64],
-        h: &mut [f64],
-        h_q: &mut [f64],
-        h_q_dot: &mut [f64],
-        h_q_ddot: &mut [f64],
-        h_motion: &mut [f64],
-    ) {
-        crate::point_mass::xz_payload_joint_moment(
-            p,
-            q,
-            q_dot,
-            q_ddot,
-            h,
-            h_q,
-            h_q_dot,
-            h_q_ddot,
-            h_motion,
-        )
-    }
-    fn payload_motion_gradient(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        out: &mut [f64],
-    ) {
-        crate::point_mass::xz_payload_motion_gradient(p, q, q_dot, out)
-    }
-    fn payload_joint_moment_value(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        q_ddot: &[f64],
-        h: &mut [f64],
-    ) {
-        crate::point_mass::xz_payload_joint_moment_value(p, q, q_dot, q_ddot, h)
-    }
+    type TipMass = crate::point_mass::XzTipMass;
+    type Payload = crate::point_mass::XzPayload;
     fn shape_functions(xi: f64, l: f64, n: &mut [f64], n_x: &mut [f64]) {
         crate::strain_cubic_axial::shape_functions(xi, l, n, n_x)
     }

@@ -306,14 +306,19 @@ pub trait BeamElement: 'static {
     const FIELDS: Fields;
     /// The lateral (bending) fields.
     const LATERAL: &'static [Field] = Self::FIELDS.lateral();
-    /// The unknowns of the point-mass kernels: the values (derivative 0) of
-    /// these fields at the point's node, in this order.
-    const POINT_MASS_FIELDS: &'static [Field];
     /// Interpolation.
     const ELEMENT: ElementKind;
     /// The strain model: measures, model order and strain kernels (every
     /// strain kernel of the variant is this type's).
     type Strain: StrainModel;
+    /// The kernels of a point mass at the tip (`ElementInputs`' tip mass,
+    /// [`PointInputs`]): on the values of the element's displacement fields
+    /// at the node.
+    type TipMass: PointKernel;
+    /// The kernels of a payload's rotary inertia at the tip, on the tip's
+    /// nodal slopes (and twist); [`NoPoint`] for a variant that carries
+    /// none (the plain element, whose axial slope is not a nodal unknown).
+    type Payload: PointKernel;
     /// The strain measures (the strain model's).
     const KINEMATICS: Kinematics = <Self::Strain as StrainModel>::KINEMATICS;
     /// Model order N: the strain energy truncated at total degree N in the
@@ -353,39 +358,6 @@ pub trait BeamElement: 'static {
 
     /// The energy flowing into the element at a state (see [`EnergyFlow`]).
     fn energy_flow(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> EnergyFlow;
-
-    /// Adds the mass matrix of a point mass at a node, on the unknowns of
-    /// [`BeamElement::POINT_MASS_FIELDS`].
-    fn point_mass_matrix(p: &PointInputs, m: &mut [f64]);
-    /// Adds the fixed-place reference-motion terms of a point mass: `c` (of
-    /// q̇), `k` (of q), load `f` (`r ∋ −f`).
-    fn point_mass_reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]);
-    /// Adds the terms of a point mass at a moving place (`x_dot`, `x_ddot`).
-    fn point_mass_flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]);
-    /// Kinetic energy `½ m|ṗ|²` of a point mass relative to the joint frame.
-    fn point_mass_kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64;
-    /// The energy of a point mass and the drive power on it.
-    fn point_mass_energy(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        q_ddot: &[f64],
-    ) -> PointMassEnergy;
-
-    /// The tip unknowns a payload's rotary inertia reads, `(field,
-    /// derivative)` in kernel order; empty for a variant that carries none
-    /// (the plain element, whose axial slope is not a nodal unknown).
-    const PAYLOAD_UNKNOWNS: &'static [(Field, u8)] = &[];
-    /// Adds the rotary mass matrix of a payload at the tip
-    /// (`p.rotary_inertia`), on [`BeamElement::PAYLOAD_UNKNOWNS`].
-    fn payload_mass_matrix(_p: &PointInputs, _m: &mut [f64]) {}
-    /// Adds the reference-motion terms of a payload's rotary inertia: `c`
-    /// (of q̇), `k` (of q), load `f` (`r ∋ −f`).
-    fn payload_reference_motion(_p: &PointInputs, _c: &mut [f64], _k: &mut [f64], _f: &mut [f64]) {}
-    /// Rotational kinetic energy of a payload relative to the joint frame.
-    fn payload_kinetic_energy(_p: &PointInputs, _q: &[f64], _q_dot: &[f64]) -> f64 {
-        0.0
-    }
 
     /// Adds the moment about the joint origin of the element's inertia and
     /// gravity forces, in joint components, `h` = H = ∫ρA p × (a − g) dx +
@@ -451,55 +423,6 @@ pub trait BeamElement: 'static {
     /// to the motion inputs, `out` = ∂r/∂(ω, ω̇, a_G, g) (NDOF × 12,
     /// row-major): the hub's column, through ω and ω̇ (docs/hub.md).
     fn motion_gradient(e: &ElementInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]);
-    /// [`Self::joint_moment`] of a point mass, on
-    /// [`BeamElement::POINT_MASS_FIELDS`].
-    fn point_mass_joint_moment(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        q_ddot: &[f64],
-        h: &mut [f64],
-        h_q: &mut [f64],
-        h_q_dot: &mut [f64],
-        h_q_ddot: &mut [f64],
-        h_motion: &mut [f64],
-    );
-    /// [`Self::motion_gradient`] of a point mass.
-    fn point_mass_motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]);
-    /// [`Self::joint_moment_value`] of a point mass.
-    fn point_mass_joint_moment_value(
-        p: &PointInputs,
-        q: &[f64],
-        q_dot: &[f64],
-        q_ddot: &[f64],
-        h: &mut [f64],
-    );
-    /// [`Self::joint_moment`] of a payload's rotary inertia, on
-    /// [`BeamElement::PAYLOAD_UNKNOWNS`] (nothing for a variant without).
-    fn payload_joint_moment(
-        _p: &PointInputs,
-        _q: &[f64],
-        _q_dot: &[f64],
-        _q_ddot: &[f64],
-        _h: &mut [f64],
-        _h_q: &mut [f64],
-        _h_q_dot: &mut [f64],
-        _h_q_ddot: &mut [f64],
-        _h_motion: &mut [f64],
-    ) {
-    }
-    /// [`Self::motion_gradient`] of a payload's rotary inertia.
-    fn payload_motion_gradient(_p: &PointInputs, _q: &[f64], _q_dot: &[f64], _out: &mut [f64]) {}
-    /// [`Self::joint_moment_value`] of a payload's rotary inertia.
-    fn payload_joint_moment_value(
-        _p: &PointInputs,
-        _q: &[f64],
-        _q_dot: &[f64],
-        _q_ddot: &[f64],
-        _h: &mut [f64],
-    ) {
-    }
-
     /// Adds the whole residual `r(q, q̇, q̈)`.
     fn residual(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], r: &mut [f64]);
 
@@ -524,6 +447,88 @@ pub trait BeamElement: 'static {
         d_q_dot: &mut [f64],
         mass: &mut [f64],
     );
+}
+
+/// The kernels of a body at a node: a point mass (its inertia, gravity
+/// and the terms of a moving place) or a payload's rotary inertia.
+/// Implemented only by generated code (and the test oracles).
+pub trait PointKernel: 'static {
+    /// The node unknowns the kernels read, `(field, derivative)` in kernel
+    /// order (empty: no body, [`NoPoint`]).
+    const UNKNOWNS: &'static [(Field, u8)];
+    /// Adds the mass matrix on [`Self::UNKNOWNS`].
+    fn mass_matrix(p: &PointInputs, m: &mut [f64]);
+    /// Adds the fixed-place reference-motion terms: `c` (of q̇), `k` (of
+    /// q), load `f` (`r ∋ −f`).
+    fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]);
+    /// Adds the terms of a body at a moving place (`x_dot`, `x_ddot`);
+    /// nothing for one the sliding does not move (a payload's rotation
+    /// reads the tip's slopes).
+    fn flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+        let _ = (p, c, k, f);
+    }
+    /// Kinetic energy relative to the joint frame.
+    fn kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64;
+    /// The kinetic energy and the drive power on the body (none unless
+    /// the sliding moves it).
+    fn energy(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> PointMassEnergy {
+        let _ = q_ddot;
+        PointMassEnergy {
+            kinetic: Self::kinetic_energy(p, q, q_dot),
+            drive_inertia: 0.0,
+        }
+    }
+    /// [`BeamElement::joint_moment`] of the body.
+    #[allow(clippy::too_many_arguments)]
+    fn joint_moment(
+        p: &PointInputs,
+        q: &[f64],
+        q_dot: &[f64],
+        q_ddot: &[f64],
+        h: &mut [f64],
+        h_q: &mut [f64],
+        h_q_dot: &mut [f64],
+        h_q_ddot: &mut [f64],
+        h_motion: &mut [f64],
+    );
+    /// [`BeamElement::motion_gradient`] of the body.
+    fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]);
+    /// [`BeamElement::joint_moment_value`] of the body.
+    fn joint_moment_value(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]);
+}
+
+/// No body: the payload of a variant that carries none.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct NoPoint;
+
+impl PointKernel for NoPoint {
+    const UNKNOWNS: &'static [(Field, u8)] = &[];
+    fn mass_matrix(_p: &PointInputs, _m: &mut [f64]) {}
+    fn reference_motion(_p: &PointInputs, _c: &mut [f64], _k: &mut [f64], _f: &mut [f64]) {}
+    fn kinetic_energy(_p: &PointInputs, _q: &[f64], _q_dot: &[f64]) -> f64 {
+        0.0
+    }
+    fn joint_moment(
+        _p: &PointInputs,
+        _q: &[f64],
+        _q_dot: &[f64],
+        _q_ddot: &[f64],
+        _h: &mut [f64],
+        _h_q: &mut [f64],
+        _h_q_dot: &mut [f64],
+        _h_q_ddot: &mut [f64],
+        _h_motion: &mut [f64],
+    ) {
+    }
+    fn motion_gradient(_p: &PointInputs, _q: &[f64], _q_dot: &[f64], _out: &mut [f64]) {}
+    fn joint_moment_value(
+        _p: &PointInputs,
+        _q: &[f64],
+        _q_dot: &[f64],
+        _q_ddot: &[f64],
+        _h: &mut [f64],
+    ) {
+    }
 }
 
 /// The strain part of a variant: its measures, model order and strain

@@ -11,7 +11,9 @@
 
 use flexbeam::modal::{ModeKind, modes_about};
 use flexbeam::system::{Assembly, BeamSystem};
-use flexbeam_generated::{Axis, BeamElement, Fields, PointInputs, XyzCubicAxialSmallStrainO6};
+use flexbeam_generated::{
+    Axis, BeamElement, Fields, PointInputs, PointKernel, XyzCubicAxialSmallStrainO6,
+};
 use flexbeam_tests::support::{Rng, unit_beam};
 
 /// The angular frequencies of the modes of `kind`, lowest first.
@@ -46,14 +48,14 @@ fn root(f: impl Fn(f64) -> f64, from: f64) -> f64 {
 /// the slope v', `J_y` on w', `J_x` on the twist.
 #[test]
 fn the_payload_mass_is_its_principal_moments_on_the_tip_rotations() {
-    type K = XyzCubicAxialSmallStrainO6;
+    type K = <XyzCubicAxialSmallStrainO6 as BeamElement>::Payload;
     let p = PointInputs {
         rotary_inertia: [0.3, 0.5, 0.7],
         ..PointInputs::default()
     };
-    let n = K::PAYLOAD_UNKNOWNS.len();
+    let n = K::UNKNOWNS.len();
     let mut m = vec![0.0; n * n];
-    K::payload_mass_matrix(&p, &mut m);
+    K::mass_matrix(&p, &mut m);
     let expect = [0.0, 0.7, 0.5, 0.3];
     for i in 0..n {
         for j in 0..n {

@@ -9,13 +9,11 @@ use super::kernel::{
     Kernel, StateKernel, ident, joint_coupling_kernels, kernel, parameter_source, state_kernel,
     symmetric_output,
 };
-use super::point_mass::kernel_path;
+use super::point_mass::point_type_name;
 use super::strain::{strain_wrappers, variant_strain_fn};
 use super::{GenerateError, NOTICE, element_path, field_path, fields_path, kinematics_path};
 use crate::catalogue::{element_type_name, strain_model_name, variant_name, variants_of};
-use crate::element::{
-    ElementSpec, EnergyEquations, InertiaEquations, payload_unknowns, point_mass_fields,
-};
+use crate::element::{ElementSpec, EnergyEquations, InertiaEquations};
 use crate::emit::{Output, format_file};
 use crate::kinematics::ModelOrder;
 use proc_macro2::{Literal, TokenStream};
@@ -39,62 +37,18 @@ pub(crate) fn element_module(
             quote!(Dof { name: #name, field: #field, derivative: #derivative, clamped: #clamped, shared: #shared })
         })
         .collect();
-    let point_fields = point_mass_fields(s.fields).into_iter().map(field_path);
-    let point = |part: &str| kernel_path(s.fields, part);
-    let (point_mass, point_reference, point_flow, point_energy, point_kinetic) = (
-        point("mass"),
-        point("reference_motion"),
-        point("flow"),
-        point("energy"),
-        point("kinetic_energy"),
-    );
-    let (point_joint, point_gradient, point_value) = (
-        point("joint_moment"),
-        point("motion_gradient"),
-        point("joint_moment_value"),
-    );
-    let point_items = quote! {
-        const POINT_MASS_FIELDS: &'static [Field] = &[#(#point_fields),*];
-        fn point_mass_matrix(p: &PointInputs, m: &mut [f64]) { #point_mass(p, m) }
-        fn point_mass_reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) { #point_reference(p, c, k, f) }
-        fn point_mass_flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) { #point_flow(p, c, k, f) }
-        fn point_mass_kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 { #point_kinetic(p, q, q_dot) }
-        fn point_mass_joint_moment(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) { #point_joint(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion) }
-        fn point_mass_motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) { #point_gradient(p, q, q_dot, out) }
-        fn point_mass_joint_moment_value(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) { #point_value(p, q, q_dot, q_ddot, h) }
-        fn point_mass_energy(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> PointMassEnergy {
-            let mut out = [0.0; 2];
-            #point_energy(p, q, q_dot, q_ddot, &mut out);
-            PointMassEnergy { kinetic: out[0], drive_inertia: out[1] }
-        }
-    };
+    let tip_mass = ident(&point_type_name(s.fields, "TipMass"));
     // A payload's rotation reads the tip's nodal slopes: cubic-axial only.
-    let payload_items = if s.element == crate::element::ElementKind::CubicAxial {
-        let unknowns = payload_unknowns(s.fields).into_iter().map(|(f, d)| {
-            let (field, d) = (field_path(f), Literal::u8_unsuffixed(d));
-            quote!((#field, #d))
-        });
-        let (mass, reference, kinetic, joint, gradient, value) = (
-            point("payload_mass"),
-            point("payload_reference_motion"),
-            point("payload_kinetic_energy"),
-            point("payload_joint_moment"),
-            point("payload_motion_gradient"),
-            point("payload_joint_moment_value"),
-        );
-        quote! {
-            const PAYLOAD_UNKNOWNS: &'static [(Field, u8)] = &[#(#unknowns),*];
-            fn payload_mass_matrix(p: &PointInputs, m: &mut [f64]) { #mass(p, m) }
-            fn payload_reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) { #reference(p, c, k, f) }
-            fn payload_kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 { #kinetic(p, q, q_dot) }
-            fn payload_joint_moment(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) { #joint(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion) }
-            fn payload_motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) { #gradient(p, q, q_dot, out) }
-            fn payload_joint_moment_value(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) { #value(p, q, q_dot, q_ddot, h) }
-        }
+    let payload = if s.element == crate::element::ElementKind::CubicAxial {
+        let payload = ident(&point_type_name(s.fields, "Payload"));
+        quote!(crate::point_mass::#payload)
     } else {
-        quote!()
+        quote!(flexbeam_kernel::NoPoint)
     };
-    let point_items = quote! { #point_items #payload_items };
+    let point_items = quote! {
+        type TipMass = crate::point_mass::#tip_mass;
+        type Payload = #payload;
+    };
     let describe = format!(
         "{} fields, {} element: per node [{}], {} unknowns",
         s.fields.name(),
@@ -381,7 +335,7 @@ pub(crate) fn element_module(
     let tokens = quote! {
         #![doc = #module_doc]
         #![allow(clippy::too_many_lines, clippy::too_many_arguments, clippy::unreadable_literal, clippy::excessive_precision, unused_variables)]
-        use flexbeam_kernel::{BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics, #lanes PointInputs, PointMassEnergy, StrainModel, add_linear_residual};
+        use flexbeam_kernel::{BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Kinematics, #lanes StrainModel, add_linear_residual};
         use std::marker::PhantomData;
         #(#items)*
     };

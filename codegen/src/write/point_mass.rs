@@ -11,14 +11,6 @@ use crate::emit::{Output, format_file};
 use proc_macro2::TokenStream;
 use quote::quote;
 
-/// The path of a plane's point-mass kernel `part` (`mass`,
-/// `reference_motion`, `flow`, `energy`, `kinetic_energy`) in the generated
-/// crate, e.g. `crate::point_mass::xy_mass`.
-pub(crate) fn kernel_path(fields: Fields, part: &str) -> TokenStream {
-    let name = ident(&format!("{}_{part}", fields.name()));
-    quote!(crate::point_mass::#name)
-}
-
 /// The unknowns of a plane's point-mass kernels, for their docs: `u, v`.
 fn unknowns(fields: Fields) -> String {
     let names: Vec<&str> = point_mass_fields(fields).iter().map(|f| f.name()).collect();
@@ -122,16 +114,103 @@ pub(crate) fn point_mass_module() -> Result<String, GenerateError> {
     for fields in Fields::ALL {
         payload_kernels(fields, &mut items);
     }
+    for fields in Fields::ALL {
+        items.push(point_kernel_types(fields));
+    }
     let tokens = quote! {
         #![doc = " Point-mass kernels (a payload at a node): the inertia and gravity of a"]
         #![doc = " mass at an axial place, on the node's unknowns [u, lateral], with the same"]
         #![doc = " absolute acceleration as the beam's particles; and a payload's rotary"]
         #![doc = " inertia on the tip section's rotation (`<plane>_payload_*`)."]
         #![allow(clippy::too_many_lines, clippy::too_many_arguments, clippy::unreadable_literal, clippy::excessive_precision, unused_variables)]
-        use flexbeam_kernel::PointInputs;
+        use flexbeam_kernel::{Field, PointInputs, PointKernel, PointMassEnergy};
         #(#items)*
     };
     format_file(NOTICE, tokens).map_err(|e| GenerateError::Syntax(e.to_string()))
+}
+
+/// The name of a plane's point-kernel type `<Plane><what>`, e.g.
+/// `XyTipMass`.
+pub(crate) fn point_type_name(fields: Fields, what: &str) -> String {
+    let plane = fields.name();
+    let mut name = plane[..1].to_uppercase();
+    name.push_str(&plane[1..]);
+    name.push_str(what);
+    name
+}
+
+/// A plane's two `PointKernel` types: `<Plane>TipMass` (a point mass at
+/// the tip, on the node's displacement values) and `<Plane>Payload` (a
+/// payload's rotary inertia, on the tip's slopes and twist), each calling
+/// the plane's kernels above.
+fn point_kernel_types(fields: Fields) -> TokenStream {
+    let prefix = fields.name();
+    let k = |part: &str| ident(&format!("{prefix}_{part}"));
+    let tip = ident(&point_type_name(fields, "TipMass"));
+    let payload = ident(&point_type_name(fields, "Payload"));
+    let tip_unknowns = point_mass_fields(fields).into_iter().map(|f| {
+        let f = super::field_path(f);
+        quote!((#f, 0))
+    });
+    let payload_unknowns = payload_unknowns(fields).into_iter().map(|(f, d)| {
+        let (f, d) = (super::field_path(f), proc_macro2::Literal::u8_unsuffixed(d));
+        quote!((#f, #d))
+    });
+    let tip_doc =
+        format!(" A point mass at the tip of a {prefix} element: the kernels `{prefix}_*` above.");
+    let payload_doc = format!(
+        " A payload's rotary inertia at the tip of a {prefix} element: the kernels `{prefix}_payload_*` above."
+    );
+    let (mass, reference, flow, kinetic, energy, joint, gradient, value) = (
+        k("mass"),
+        k("reference_motion"),
+        k("flow"),
+        k("kinetic_energy"),
+        k("energy"),
+        k("joint_moment"),
+        k("motion_gradient"),
+        k("joint_moment_value"),
+    );
+    let (p_mass, p_reference, p_kinetic, p_joint, p_gradient, p_value) = (
+        k("payload_mass"),
+        k("payload_reference_motion"),
+        k("payload_kinetic_energy"),
+        k("payload_joint_moment"),
+        k("payload_motion_gradient"),
+        k("payload_joint_moment_value"),
+    );
+    quote! {
+        #[doc = #tip_doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct #tip;
+        impl PointKernel for #tip {
+            const UNKNOWNS: &'static [(Field, u8)] = &[#(#tip_unknowns),*];
+            fn mass_matrix(p: &PointInputs, m: &mut [f64]) { #mass(p, m) }
+            fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) { #reference(p, c, k, f) }
+            fn flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) { #flow(p, c, k, f) }
+            fn kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 { #kinetic(p, q, q_dot) }
+            fn energy(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> PointMassEnergy {
+                let mut out = [0.0; 2];
+                #energy(p, q, q_dot, q_ddot, &mut out);
+                PointMassEnergy { kinetic: out[0], drive_inertia: out[1] }
+            }
+            fn joint_moment(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) { #joint(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion) }
+            fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) { #gradient(p, q, q_dot, out) }
+            fn joint_moment_value(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) { #value(p, q, q_dot, q_ddot, h) }
+        }
+        #[doc = #payload_doc]
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct #payload;
+        impl PointKernel for #payload {
+            const UNKNOWNS: &'static [(Field, u8)] = &[#(#payload_unknowns),*];
+            fn mass_matrix(p: &PointInputs, m: &mut [f64]) { #p_mass(p, m) }
+            fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) { #p_reference(p, c, k, f) }
+            fn kinetic_energy(p: &PointInputs, q: &[f64], q_dot: &[f64]) -> f64 { #p_kinetic(p, q, q_dot) }
+            fn joint_moment(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) { #p_joint(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion) }
+            fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) { #p_gradient(p, q, q_dot, out) }
+            fn joint_moment_value(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) { #p_value(p, q, q_dot, q_ddot, h) }
+        }
+    }
 }
 
 /// The unknowns of a plane's payload kernels, for their docs: `u_x, v_x`.

@@ -17,6 +17,7 @@
 //! mass and the payload, `M_loads` the moment of the dead loads.
 
 use super::VariantSystem;
+use super::point::TipBody;
 use crate::model::HubSpec;
 use crate::solve::banded::BandedMatrix;
 use flexbeam_generated::{BeamElement, ElementInputs, Flow, Motion};
@@ -359,21 +360,13 @@ impl<K: BeamElement> VariantSystem<K> {
             hub_row += contribution.0;
             hub_diagonal += contribution.1;
         }
-        for payload in [false, true] {
-            let present = if payload {
-                self.has_payload()
-            } else {
-                self.tip_mass > 0.0
-            };
-            if !present {
+        for body in TipBody::BOTH {
+            if !self.has_body(body) {
                 continue;
             }
             let p = self.tip_inputs();
-            let dofs = if payload {
-                &self.payload_point
-            } else {
-                &self.tip_point
-            };
+            let kernels = body.kernels::<K>();
+            let dofs = body.dofs(&self.tip_point, &self.payload_point);
             let np = dofs.len();
             let s = &mut self.hub_scratch;
             s.clear(np);
@@ -391,38 +384,22 @@ impl<K: BeamElement> VariantSystem<K> {
             k.fill(0.0);
             f.fill(0.0);
             let (pq, pv, pa) = (&s.point_q[..np], &s.q_dot[..np], &s.q_ddot[..np]);
-            if payload {
-                K::payload_reference_motion(&p, c, k, f);
-                K::payload_motion_gradient(&p, pq, pv, &mut s.gradient[..np * 12]);
-                K::payload_joint_moment(
-                    &p,
-                    pq,
-                    pv,
-                    pa,
-                    &mut s.h,
-                    &mut s.h_q[..3 * np],
-                    &mut s.h_q_dot[..3 * np],
-                    &mut s.h_q_ddot[..3 * np],
-                    &mut s.h_motion,
-                );
-            } else {
-                K::point_mass_reference_motion(&p, c, k, f);
-                if flow {
-                    K::point_mass_flow(&p, c, k, f);
-                }
-                K::point_mass_motion_gradient(&p, pq, pv, &mut s.gradient[..np * 12]);
-                K::point_mass_joint_moment(
-                    &p,
-                    pq,
-                    pv,
-                    pa,
-                    &mut s.h,
-                    &mut s.h_q[..3 * np],
-                    &mut s.h_q_dot[..3 * np],
-                    &mut s.h_q_ddot[..3 * np],
-                    &mut s.h_motion,
-                );
+            (kernels.reference_motion)(&p, c, k, f);
+            if flow {
+                (kernels.flow)(&p, c, k, f);
             }
+            (kernels.motion_gradient)(&p, pq, pv, &mut s.gradient[..np * 12]);
+            (kernels.joint_moment)(
+                &p,
+                pq,
+                pv,
+                pa,
+                &mut s.h,
+                &mut s.h_q[..3 * np],
+                &mut s.h_q_dot[..3 * np],
+                &mut s.h_q_ddot[..3 * np],
+                &mut s.h_motion,
+            );
             let contribution = add_coupling(
                 &self.hub,
                 e_axis,
@@ -479,9 +456,9 @@ impl<K: BeamElement> VariantSystem<K> {
             self.element_joint_moment(e, q, q_dot, q_ddot, true);
             (0..3).for_each(|k| total[k] += self.hub_scratch.h[k]);
         }
-        for payload in [false, true] {
+        for body in TipBody::BOTH {
             if self
-                .point_joint_moment(payload, q, q_dot, q_ddot, true)
+                .point_joint_moment(body, q, q_dot, q_ddot, true)
                 .is_some()
             {
                 (0..3).for_each(|k| total[k] += self.hub_scratch.h[k]);
@@ -536,32 +513,23 @@ impl<K: BeamElement> VariantSystem<K> {
         );
     }
 
-    /// The tip mass's (`payload = false`) or the payload's joint moment (and
-    /// unless `value_only` its derivatives) into the hub scratch, its
-    /// unknowns' q, q̇, q̈ gathered there; their count, `None` when the model
-    /// has none.
+    /// A body's joint moment at the tip (and unless `value_only` its
+    /// derivatives) into the hub scratch, its unknowns' q, q̇, q̈ gathered
+    /// there; their count, `None` when the model has none.
     fn point_joint_moment(
         &mut self,
-        payload: bool,
+        body: TipBody,
         q: &[f64],
         q_dot: &[f64],
         q_ddot: &[f64],
         value_only: bool,
     ) -> Option<usize> {
-        let present = if payload {
-            self.has_payload()
-        } else {
-            self.tip_mass > 0.0
-        };
-        if !present {
+        if !self.has_body(body) {
             return None;
         }
         let p = self.tip_inputs();
-        let dofs = if payload {
-            &self.payload_point
-        } else {
-            &self.tip_point
-        };
+        let kernels = body.kernels::<K>();
+        let dofs = body.dofs(&self.tip_point, &self.payload_point);
         let np = dofs.len();
         let s = &mut self.hub_scratch;
         for (i, d) in dofs.iter().enumerate() {
@@ -572,12 +540,7 @@ impl<K: BeamElement> VariantSystem<K> {
         if value_only {
             // The value kernels add into `h` alone.
             s.h = [0.0; 3];
-            let kernel = if payload {
-                K::payload_joint_moment_value
-            } else {
-                K::point_mass_joint_moment_value
-            };
-            kernel(
+            (kernels.joint_moment_value)(
                 &p,
                 &s.point_q[..np],
                 &s.q_dot[..np],
@@ -587,12 +550,7 @@ impl<K: BeamElement> VariantSystem<K> {
             return Some(np);
         }
         s.clear(np);
-        let kernel = if payload {
-            K::payload_joint_moment
-        } else {
-            K::point_mass_joint_moment
-        };
-        kernel(
+        (kernels.joint_moment)(
             &p,
             &s.point_q[..np],
             &s.q_dot[..np],
@@ -626,9 +584,8 @@ impl<K: BeamElement> VariantSystem<K> {
             self.element_joint_moment(e, q, q_dot, &zero_acceleration, false);
             add(&self.hub_scratch, K::NDOF);
         }
-        for payload in [false, true] {
-            if let Some(np) = self.point_joint_moment(payload, q, q_dot, &zero_acceleration, false)
-            {
+        for body in TipBody::BOTH {
+            if let Some(np) = self.point_joint_moment(body, q, q_dot, &zero_acceleration, false) {
                 add(&self.hub_scratch, np);
             }
         }
@@ -819,19 +776,16 @@ mod tests {
             (0..3).for_each(|k| full_total[k] += full[k]);
         }
         let mut points = 0;
-        for payload in [false, true] {
-            let Some(_) = system.point_joint_moment(payload, &q, &q_dot, &q_ddot, false) else {
+        for body in TipBody::BOTH {
+            let Some(_) = system.point_joint_moment(body, &q, &q_dot, &q_ddot, false) else {
                 continue;
             };
             let full = system.hub_scratch.h;
-            system.point_joint_moment(payload, &q, &q_dot, &q_ddot, true);
+            system.point_joint_moment(body, &q, &q_dot, &q_ddot, true);
             let value = system.hub_scratch.h;
             assert!(full.iter().any(|h| *h != 0.0));
             scale = scale.max(full.iter().fold(0.0, |m, h| m.max(h.abs())));
-            assert!(
-                close(value, full, scale),
-                "payload {payload}: {value:?} vs {full:?}"
-            );
+            assert!(close(value, full, scale), "{body:?}: {value:?} vs {full:?}");
             (0..3).for_each(|k| full_total[k] += full[k]);
             points += 1;
         }

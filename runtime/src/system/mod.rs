@@ -15,8 +15,8 @@ use crate::model::{DampingSpec, ModelSpec};
 use crate::motion::Sample;
 use crate::reference::{JointMotion, ReferenceError};
 use crate::solve::banded::BandedMatrix;
-use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{BeamElement, Dof, ElementInputs, Field, PointInputs};
+use flexbeam_generated::{PointKernel as _, StrainModel as _};
 use std::marker::PhantomData;
 
 mod beam;
@@ -24,6 +24,7 @@ pub mod frame;
 mod hub;
 mod lanes;
 mod loads;
+mod point;
 mod probe;
 mod strain;
 mod time_rate;
@@ -33,6 +34,7 @@ pub use hub::TangentCoefficients;
 pub use time_rate::MotionRateScratch;
 
 use loads::Loads;
+use point::TipBody;
 
 /// The state-independent matrices and load at one time.
 #[derive(Clone, Debug)]
@@ -137,10 +139,10 @@ pub(crate) struct VariantSystem<K: BeamElement> {
     inputs: Vec<ElementInputs>,
     time: f64,
     /// Global unknowns of the tip mass (the tip's unknowns of
-    /// `K::POINT_MASS_FIELDS`).
+    /// `K::TipMass`).
     tip_point: Vec<Option<usize>>,
     /// Global unknowns of the payload's rotation (the tip's
-    /// `K::PAYLOAD_UNKNOWNS`).
+    /// `K::Payload`).
     payload_point: Vec<Option<usize>>,
     /// The point loads (the tip load and `[[load]]`), placed at the
     /// current time.
@@ -182,9 +184,9 @@ impl<K: BeamElement> VariantSystem<K> {
         let mesh_unknowns = mesh.unknowns();
         let motion = JointMotion::new(&spec.motion)?;
         let n = K::NDOF;
-        let tip_point = K::POINT_MASS_FIELDS
+        let tip_point = K::TipMass::UNKNOWNS
             .iter()
-            .map(|&f| mesh.tip_unknown(f, 0))
+            .map(|&(f, d)| mesh.tip_unknown(f, d))
             .collect();
         let disabled = K::FIELDS.coupling_groups() & !spec.couplings;
         assert_eq!(
@@ -193,13 +195,13 @@ impl<K: BeamElement> VariantSystem<K> {
             "{}: the variant cannot switch off the coupling groups {disabled:#b} (the scene reader admits only those it can)",
             K::FIELDS
         );
-        let payload_point = K::PAYLOAD_UNKNOWNS
+        let payload_point = K::Payload::UNKNOWNS
             .iter()
             .map(|&(f, d)| mesh.tip_unknown(f, d))
             .collect();
         assert!(
-            K::POINT_MASS_FIELDS.len() <= POINT_UNKNOWNS
-                && K::PAYLOAD_UNKNOWNS.len() <= POINT_UNKNOWNS,
+            K::TipMass::UNKNOWNS.len() <= POINT_UNKNOWNS
+                && K::Payload::UNKNOWNS.len() <= POINT_UNKNOWNS,
             "{}: a point reads at most {POINT_UNKNOWNS} unknowns",
             K::FIELDS
         );
@@ -379,6 +381,15 @@ impl<K: BeamElement> VariantSystem<K> {
         self.tip_rotary.iter().any(|j| *j != 0.0)
     }
 
+    /// Whether the body is at the tip: a tip mass > 0, a payload's rotary
+    /// inertia.
+    fn has_body(&self, body: TipBody) -> bool {
+        match body {
+            TipBody::Mass => self.tip_mass > 0.0,
+            TipBody::Payload => self.has_payload(),
+        }
+    }
+
     pub fn is_time_invariant(&self) -> bool {
         self.fixed_length()
             && self.motion.is_constant()
@@ -454,11 +465,10 @@ impl<K: BeamElement> VariantSystem<K> {
             }
             debug_assert_eq!(self.f_e.len(), n);
         }
-        if self.tip_mass > 0.0 {
-            self.assemble_point(parts, what, false);
-        }
-        if self.has_payload() {
-            self.assemble_point(parts, what, true);
+        for body in TipBody::BOTH {
+            if self.has_body(body) {
+                self.assemble_point(parts, what, body);
+            }
         }
         if let Some(hub) = &self.hub {
             let i = hub.index;
@@ -482,18 +492,14 @@ impl<K: BeamElement> VariantSystem<K> {
         self.loads.factor = factor;
     }
 
-    /// Adds the tip mass (`payload = false`) or the payload's rotary inertia
-    /// (`true`): its mass (and mass-proportional damping) with
-    /// [`Assembly::Everything`], always its reference-motion terms, and the
-    /// tip mass's flow terms for a varying length (a payload's rotation reads
-    /// the tip's nodal slopes only: it has none).
-    fn assemble_point(&mut self, parts: &mut LinearParts, what: Assembly, payload: bool) {
+    /// Adds a body at the tip: its mass (and mass-proportional damping)
+    /// with [`Assembly::Everything`], always its reference-motion terms, and
+    /// its flow terms for a varying length (none for a payload's rotation,
+    /// which reads the tip's nodal slopes only).
+    fn assemble_point(&mut self, parts: &mut LinearParts, what: Assembly, body: TipBody) {
         let p = self.tip_inputs();
-        let dofs = if payload {
-            &self.payload_point
-        } else {
-            &self.tip_point
-        };
+        let kernels = body.kernels::<K>();
+        let dofs = body.dofs(&self.tip_point, &self.payload_point);
         let np = dofs.len();
         // The element scratch is at least as large as the point's.
         let (m, c, k, f) = (
@@ -506,11 +512,7 @@ impl<K: BeamElement> VariantSystem<K> {
             buffer.fill(0.0);
         }
         if what == Assembly::Everything {
-            if payload {
-                K::payload_mass_matrix(&p, m);
-            } else {
-                K::point_mass_matrix(&p, m);
-            }
+            (kernels.mass)(&p, m);
             parts.mass.add_block(dofs, m);
             if self.damping.mass != 0.0 {
                 parts.damping.add_scaled_block(dofs, self.damping.mass, m);
@@ -520,13 +522,9 @@ impl<K: BeamElement> VariantSystem<K> {
             // At the hub's joint motion: `add_hub`.
             return;
         }
-        if payload {
-            K::payload_reference_motion(&p, c, k, f);
-        } else {
-            K::point_mass_reference_motion(&p, c, k, f);
-            if !self.mesh.fixed_length() {
-                K::point_mass_flow(&p, c, k, f);
-            }
+        (kernels.reference_motion)(&p, c, k, f);
+        if !self.mesh.fixed_length() {
+            (kernels.flow)(&p, c, k, f);
         }
         parts.gyroscopic.add_block(dofs, c);
         parts.reference_stiffness.add_block(dofs, k);
@@ -612,8 +610,8 @@ impl<K: BeamElement> VariantSystem<K> {
     }
 }
 
-/// Most unknowns a point mass or a payload reads (`K::POINT_MASS_FIELDS`,
-/// `K::PAYLOAD_UNKNOWNS`: at most the three displacements or slopes and the
+/// Most unknowns a point mass or a payload reads (`K::TipMass`,
+/// `K::Payload`: at most the three displacements or slopes and the
 /// twist).
 const POINT_UNKNOWNS: usize = 6;
 

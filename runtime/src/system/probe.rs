@@ -2,7 +2,8 @@
 //! and twist, the forces at the root, the energies and their balance, the
 //! deformed axis.
 
-use super::{PointValues, RootForces, VariantSystem, at_point};
+use super::point::TipBody;
+use super::{RootForces, VariantSystem, at_point};
 use crate::system::EnergyBalance;
 use flexbeam_generated::{BeamElement, Field, StrainModel};
 
@@ -172,17 +173,25 @@ impl<K: BeamElement> VariantSystem<K> {
             sum.kinetic_inflow += flow.kinetic_inflow;
             sum.strain_inflow += flow.strain_inflow;
         }
-        if self.tip_mass > 0.0 {
-            let p = self.tip_inputs();
-            let (tq, tqd, tqdd) = (self.at_tip(q), self.at_tip(q_dot), self.at_tip(q_ddot));
-            let point = K::point_mass_energy(&p, tq.as_slice(), tqd.as_slice(), tqdd.as_slice());
-            sum.kinetic += point.kinetic;
-            sum.drive_inertia += point.drive_inertia;
-        }
-        if self.has_payload() {
-            // The payload's rotation reads the tip's nodal slopes, which the
-            // sliding does not move: no drive power on it.
-            sum.kinetic += self.payload_kinetic_energy(q, q_dot);
+        // The payload's rotation reads the tip's nodal slopes, which the
+        // sliding does not move: no drive power on it.
+        for body in TipBody::BOTH.into_iter().filter(|&b| self.has_body(b)) {
+            let dofs = body.dofs(&self.tip_point, &self.payload_point);
+            let (tq, tqd, tqdd) = (
+                at_point(dofs, q),
+                at_point(dofs, q_dot),
+                at_point(dofs, q_ddot),
+            );
+            let energy = (body.kernels::<K>().energy)(
+                &self.tip_inputs(),
+                tq.as_slice(),
+                tqd.as_slice(),
+                tqdd.as_slice(),
+            );
+            sum.kinetic += energy.kinetic;
+            if body == TipBody::Mass {
+                sum.drive_inertia += energy.drive_inertia;
+            }
         }
         sum
     }
@@ -228,31 +237,15 @@ impl<K: BeamElement> VariantSystem<K> {
                 kinetic += K::kinetic_energy(&self.inputs[e], &self.q_e, &self.qd_e);
             }
         }
-        if self.tip_mass > 0.0 {
-            let p = self.tip_inputs();
-            let (tq, tqd) = (
-                at_point(&self.tip_point, q),
-                at_point(&self.tip_point, q_dot),
+        for body in TipBody::BOTH.into_iter().filter(|&b| self.has_body(b)) {
+            let dofs = body.dofs(&self.tip_point, &self.payload_point);
+            let (tq, tqd) = (at_point(dofs, q), at_point(dofs, q_dot));
+            kinetic += (body.kernels::<K>().kinetic_energy)(
+                &self.tip_inputs(),
+                tq.as_slice(),
+                tqd.as_slice(),
             );
-            kinetic += K::point_mass_kinetic_energy(&p, tq.as_slice(), tqd.as_slice());
-        }
-        if self.has_payload() {
-            kinetic += self.payload_kinetic_energy(q, q_dot);
         }
         kinetic
-    }
-
-    /// The payload's rotational kinetic energy relative to the joint frame.
-    fn payload_kinetic_energy(&self, q: &[f64], q_dot: &[f64]) -> f64 {
-        let (pq, pqd) = (
-            at_point(&self.payload_point, q),
-            at_point(&self.payload_point, q_dot),
-        );
-        K::payload_kinetic_energy(&self.tip_inputs(), pq.as_slice(), pqd.as_slice())
-    }
-
-    /// The tip mass's unknowns of a global vector (0 where clamped).
-    fn at_tip(&self, x: &[f64]) -> PointValues {
-        at_point(&self.tip_point, x)
     }
 }

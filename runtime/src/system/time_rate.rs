@@ -6,6 +6,7 @@
 //! ([`crate::reference::JointMotion::rate_at`]).
 
 use super::VariantSystem;
+use super::point::TipBody;
 use flexbeam_generated::{BeamElement, Motion};
 
 /// The workspace of [`Beam::add_motion_rate`](super::Beam::add_motion_rate), allocated once.
@@ -81,21 +82,13 @@ impl<K: BeamElement> VariantSystem<K> {
             kernel(&self.inputs[e], &self.q_e, &scratch.q_dot[..n], gradient);
             add(self.mesh.dofs(e), gradient, out);
         }
-        for payload in [false, true] {
-            let present = if payload {
-                self.has_payload()
-            } else {
-                self.tip_mass > 0.0
-            };
-            if !present {
+        for body in TipBody::BOTH {
+            if !self.has_body(body) {
                 continue;
             }
             let p = self.tip_inputs();
-            let dofs = if payload {
-                &self.payload_point
-            } else {
-                &self.tip_point
-            };
+            let kernels = body.kernels::<K>();
+            let dofs = body.dofs(&self.tip_point, &self.payload_point);
             let np = dofs.len();
             for (i, d) in dofs.iter().enumerate() {
                 scratch.point_q[i] = d.map_or(0.0, |g| q[g]);
@@ -104,11 +97,7 @@ impl<K: BeamElement> VariantSystem<K> {
             let (pq, pv) = (&scratch.point_q[..np], &scratch.q_dot[..np]);
             let gradient = &mut scratch.gradient[..np * 12];
             gradient.fill(0.0);
-            if payload {
-                K::payload_motion_gradient(&p, pq, pv, gradient);
-            } else {
-                K::point_mass_motion_gradient(&p, pq, pv, gradient);
-            }
+            (kernels.motion_gradient)(&p, pq, pv, gradient);
             add(dofs, gradient, out);
         }
     }

@@ -27,8 +27,8 @@ use super::exact::{ExactElement, MAX_NDOF};
 use super::quadrature::{QuadratureElement, point_mass_inertia};
 use flexbeam_generated::{
     BeamElement, Dof, ElementInputs, ElementKind, EnergyFlow, Field, Fields, Flow, Kinematics,
-    PointInputs, PointMassEnergy, StrainModel, XyCubicAxialSecondOrderO4, XyPlainSecondOrderO4,
-    XzCubicAxialSecondOrderO4, XzPlainSecondOrderO4,
+    NoPoint, PointInputs, PointKernel, PointMassEnergy, StrainModel, XyCubicAxialSecondOrderO4,
+    XyPlainSecondOrderO4, XzCubicAxialSecondOrderO4, XzPlainSecondOrderO4,
 };
 use std::sync::OnceLock;
 
@@ -310,7 +310,7 @@ fn add(to: &mut [f64], from: &[f64]) {
 /// Declares an exact variant: a unit type whose kernels delegate to one
 /// shared [`ExactModel`].
 macro_rules! exact_variant {
-    ($(#[$doc:meta])* $name:ident, $fields:expr, $element:expr, $meta:ty) => {
+    ($(#[$doc:meta])* $name:ident, $tip:ident, $fields:expr, $element:expr, $meta:ty) => {
         $(#[$doc])*
         #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
         pub struct $name;
@@ -320,6 +320,40 @@ macro_rules! exact_variant {
             pub fn model() -> &'static ExactModel {
                 static MODEL: OnceLock<ExactModel> = OnceLock::new();
                 MODEL.get_or_init(|| ExactModel::new($fields, $element))
+            }
+        }
+
+        /// The tip mass of the exact variant: the quadrature oracle's
+        /// inertia, the generated element's joint coupling.
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+        pub struct $tip;
+
+        impl PointKernel for $tip {
+            const UNKNOWNS: &'static [(Field, u8)] =
+                <<$meta as BeamElement>::TipMass as PointKernel>::UNKNOWNS;
+            fn mass_matrix(p: &PointInputs, m: &mut [f64]) {
+                $name::model().point_mass_matrix(p, m)
+            }
+            fn reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+                $name::model().point_mass_reference_motion(p, c, k, f)
+            }
+            fn flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
+                $name::model().point_mass_flow(p, c, k, f)
+            }
+            fn kinetic_energy(p: &PointInputs, _q: &[f64], q_dot: &[f64]) -> f64 {
+                $name::model().point_mass_kinetic_energy(p, q_dot)
+            }
+            fn energy(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> PointMassEnergy {
+                $name::model().point_mass_energy(p, q, q_dot, q_ddot)
+            }
+            fn joint_moment(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) {
+                <<$meta as BeamElement>::TipMass as PointKernel>::joint_moment(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
+            }
+            fn motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
+                <<$meta as BeamElement>::TipMass as PointKernel>::motion_gradient(p, q, q_dot, out)
+            }
+            fn joint_moment_value(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) {
+                <<$meta as BeamElement>::TipMass as PointKernel>::joint_moment_value(p, q, q_dot, q_ddot, h)
             }
         }
 
@@ -350,9 +384,10 @@ macro_rules! exact_variant {
             const NDOF: usize = <$meta as BeamElement>::NDOF;
             const DOFS: &'static [Dof] = <$meta as BeamElement>::DOFS;
             const FIELDS: Fields = $fields;
-            const POINT_MASS_FIELDS: &'static [Field] = <$meta as BeamElement>::POINT_MASS_FIELDS;
             const ELEMENT: ElementKind = $element;
             type Strain = Self;
+            type TipMass = $tip;
+            type Payload = NoPoint;
 
             // The interpolation is the generated element's.
             fn shape_functions(xi: f64, l: f64, n: &mut [f64], n_x: &mut [f64]) {
@@ -376,21 +411,6 @@ macro_rules! exact_variant {
             fn energy_flow(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> EnergyFlow {
                 Self::model().energy_flow(e, q, q_dot, q_ddot)
             }
-            fn point_mass_matrix(p: &PointInputs, m: &mut [f64]) {
-                Self::model().point_mass_matrix(p, m)
-            }
-            fn point_mass_reference_motion(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
-                Self::model().point_mass_reference_motion(p, c, k, f)
-            }
-            fn point_mass_flow(p: &PointInputs, c: &mut [f64], k: &mut [f64], f: &mut [f64]) {
-                Self::model().point_mass_flow(p, c, k, f)
-            }
-            fn point_mass_kinetic_energy(p: &PointInputs, _q: &[f64], q_dot: &[f64]) -> f64 {
-                Self::model().point_mass_kinetic_energy(p, q_dot)
-            }
-            fn point_mass_energy(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> PointMassEnergy {
-                Self::model().point_mass_energy(p, q, q_dot, q_ddot)
-            }
             // The inertia is the generated elements' (the quadrature oracle
             // checks it): the joint coupling is theirs.
             fn joint_moment(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) {
@@ -398,12 +418,6 @@ macro_rules! exact_variant {
             }
             fn motion_gradient(e: &ElementInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
                 <$meta as BeamElement>::motion_gradient(e, q, q_dot, out)
-            }
-            fn point_mass_joint_moment(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64], h_q: &mut [f64], h_q_dot: &mut [f64], h_q_ddot: &mut [f64], h_motion: &mut [f64]) {
-                <$meta as BeamElement>::point_mass_joint_moment(p, q, q_dot, q_ddot, h, h_q, h_q_dot, h_q_ddot, h_motion)
-            }
-            fn point_mass_motion_gradient(p: &PointInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
-                <$meta as BeamElement>::point_mass_motion_gradient(p, q, q_dot, out)
             }
             fn joint_moment_value(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) {
                 <$meta as BeamElement>::joint_moment_value(e, q, q_dot, q_ddot, h)
@@ -416,9 +430,6 @@ macro_rules! exact_variant {
             }
             fn motion_gradient_fixed(e: &ElementInputs, q: &[f64], q_dot: &[f64], out: &mut [f64]) {
                 <$meta as BeamElement>::motion_gradient_fixed(e, q, q_dot, out)
-            }
-            fn point_mass_joint_moment_value(p: &PointInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], h: &mut [f64]) {
-                <$meta as BeamElement>::point_mass_joint_moment_value(p, q, q_dot, q_ddot, h)
             }
             fn residual(e: &ElementInputs, q: &[f64], q_dot: &[f64], q_ddot: &[f64], r: &mut [f64]) {
                 Self::model().residual(e, q, q_dot, q_ddot, r)
@@ -450,6 +461,7 @@ macro_rules! exact_variant {
 exact_variant!(
     /// Exact kinematics, x-y fields (u, v), cubic-axial element.
     ExactXyCubicAxial,
+    ExactXyCubicAxialTipMass,
     Fields::Xy,
     ElementKind::CubicAxial,
     XyCubicAxialSecondOrderO4
@@ -457,6 +469,7 @@ exact_variant!(
 exact_variant!(
     /// Exact kinematics, x-z fields (u, w), cubic-axial element.
     ExactXzCubicAxial,
+    ExactXzCubicAxialTipMass,
     Fields::Xz,
     ElementKind::CubicAxial,
     XzCubicAxialSecondOrderO4
@@ -464,6 +477,7 @@ exact_variant!(
 exact_variant!(
     /// Exact kinematics, x-y fields (u, v), plain element (linear u).
     ExactXyPlain,
+    ExactXyPlainTipMass,
     Fields::Xy,
     ElementKind::Plain,
     XyPlainSecondOrderO4
@@ -471,6 +485,7 @@ exact_variant!(
 exact_variant!(
     /// Exact kinematics, x-z fields (u, w), plain element (linear u).
     ExactXzPlain,
+    ExactXzPlainTipMass,
     Fields::Xz,
     ElementKind::Plain,
     XzPlainSecondOrderO4
@@ -633,15 +648,15 @@ mod tests {
             };
             let (mut a, mut b) = ([[0.0; 4]; 3], [[0.0; 4]; 3]);
             let (mut fa, mut fb) = ([0.0; 2], [0.0; 2]);
-            K::point_mass_matrix(&p, &mut a[0]);
-            G::point_mass_matrix(&p, &mut b[0]);
+            K::TipMass::mass_matrix(&p, &mut a[0]);
+            G::TipMass::mass_matrix(&p, &mut b[0]);
             {
                 let [_, a1, a2] = &mut a;
-                K::point_mass_reference_motion(&p, a1, a2, &mut fa);
-                K::point_mass_flow(&p, a1, a2, &mut fa);
+                K::TipMass::reference_motion(&p, a1, a2, &mut fa);
+                K::TipMass::flow(&p, a1, a2, &mut fa);
                 let [_, b1, b2] = &mut b;
-                G::point_mass_reference_motion(&p, b1, b2, &mut fb);
-                G::point_mass_flow(&p, b1, b2, &mut fb);
+                G::TipMass::reference_motion(&p, b1, b2, &mut fb);
+                G::TipMass::flow(&p, b1, b2, &mut fb);
             }
             for k in 0..3 {
                 assert!(
@@ -652,8 +667,8 @@ mod tests {
             assert!(max_diff(&fa, &fb) <= 1e-12 * (1.0 + max_abs(&fb)));
             let (pq, pqd, pqdd) = (&q[..2], &qd[..2], &qdd[..2]);
             let (ek, eg) = (
-                K::point_mass_energy(&p, pq, pqd, pqdd),
-                G::point_mass_energy(&p, pq, pqd, pqdd),
+                K::TipMass::energy(&p, pq, pqd, pqdd),
+                G::TipMass::energy(&p, pq, pqd, pqdd),
             );
             assert!((ek.kinetic - eg.kinetic).abs() <= 1e-12 * (1.0 + eg.kinetic.abs()));
             assert!(
@@ -661,8 +676,7 @@ mod tests {
                     <= 1e-12 * (1.0 + eg.drive_inertia.abs())
             );
             assert!(
-                (K::point_mass_kinetic_energy(&p, pq, pqd) - ek.kinetic).abs()
-                    <= 1e-15 * ek.kinetic
+                (K::TipMass::kinetic_energy(&p, pq, pqd) - ek.kinetic).abs() <= 1e-15 * ek.kinetic
             );
         }
     }
