@@ -16,7 +16,7 @@ use flexbeam_tests::support::unit_beam;
 #[cfg(feature = "spatial")]
 use {
     flexbeam::system::{Assembly, BeamSystem},
-    flexbeam_generated::{BeamElement, PointInputs, XyzCubicAxialSmallStrainO6},
+    flexbeam_generated::{BeamElement, PointInputs, PointKernel, XyzCubicAxialSmallStrainO6},
     flexbeam_tests::support::Rng,
 };
 
@@ -53,14 +53,14 @@ fn root(f: impl Fn(f64) -> f64, from: f64) -> f64 {
 #[cfg(feature = "spatial")]
 #[test]
 fn the_payload_mass_is_its_principal_moments_on_the_tip_rotations() {
-    type K = XyzCubicAxialSmallStrainO6;
+    type K = <XyzCubicAxialSmallStrainO6 as BeamElement>::Payload;
     let p = PointInputs {
         rotary_inertia: [0.3, 0.5, 0.7],
         ..PointInputs::default()
     };
-    let n = K::PAYLOAD_UNKNOWNS.len();
+    let n = K::UNKNOWNS.len();
     let mut m = vec![0.0; n * n];
-    K::payload_mass_matrix(&p, &mut m);
+    K::mass_matrix(&p, &mut m);
     let expect = [0.0, 0.7, 0.5, 0.3];
     for i in 0..n {
         for j in 0..n {
