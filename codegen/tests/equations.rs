@@ -1,9 +1,13 @@
-//! Snapshot review of the readable equations: every term the generator emits
-//! is rendered into generated/equations/<module>.snap, and those committed
-//! files are this test's insta snapshots (one copy, written by
-//! `cargo xtask regenerate` in insta's format). Any change to the equations
-//! fails here and shows up as a reviewable diff (`cargo insta review`);
-//! with `CI=true` insta writes nothing and the test fails.
+//! The committed generated crate against the generator, from one
+//! generation shared by the tests of this file: every file of generated/
+//! must be exactly what the generator writes now (the check of `cargo xtask
+//! regenerate --check`, so a stale generated/ fails CI), and the readable
+//! equations are reviewed as snapshots: every term the generator emits is
+//! rendered into generated/equations/<module>.snap, and those committed
+//! files are this test's insta snapshots (one copy, written by `cargo xtask
+//! regenerate` in insta's format). Any change to the equations fails here
+//! and shows up as a reviewable diff (`cargo insta review`); with `CI=true`
+//! insta writes nothing and the test fails.
 
 use flexbeam_codegen::GeneratedFile;
 use flexbeam_codegen::write::equations::{SNAPSHOT_SOURCE, snapshot_rendering};
@@ -14,6 +18,20 @@ use std::sync::OnceLock;
 fn generated() -> &'static [GeneratedFile] {
     static FILES: OnceLock<Vec<GeneratedFile>> = OnceLock::new();
     FILES.get_or_init(|| flexbeam_codegen::generate().expect("generation succeeds"))
+}
+
+#[test]
+fn committed_generated_files_match_the_generator() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .unwrap();
+    let files = generated();
+    let stale = flexbeam_codegen::stale_files(root, files);
+    let orphans = flexbeam_codegen::orphan_files(root, files);
+    assert!(
+        stale.is_empty() && orphans.is_empty(),
+        "generated/ is stale, run `cargo xtask regenerate`; differs: {stale:?}, not generated any more: {orphans:?}"
+    );
 }
 
 #[test]

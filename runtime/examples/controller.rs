@@ -127,40 +127,33 @@ fn rust_law(spec: &ModelSpec, law: &Law) -> Result<Slew, String> {
 }
 
 fn main() -> ExitCode {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/robot-arm.toml");
-    let spec = match flexbeam::load_scene(&path, &[]) {
-        Ok(spec) => spec,
+    match run(std::env::args().nth(1).as_deref()) {
+        Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("{}: {e}", path.display());
-            return ExitCode::FAILURE;
+            eprintln!("{e}");
+            ExitCode::FAILURE
         }
-    };
+    }
+}
+
+/// The three slews, the third with the tip-rate gain `gain` (0.5 N s
+/// without one); an error says what failed or what was unexpected.
+fn run(gain: Option<&str>) -> Result<(), String> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/robot-arm.toml");
+    let spec = flexbeam::load_scene(&path, &[]).map_err(|e| format!("{}: {e}", path.display()))?;
     let pd = Law {
         kp: 2.565,
         kd: 1.197,
         tip_rate: 0.0,
     };
-    let tip_rate = std::env::args()
-        .nth(1)
-        .map_or(Ok(0.5), |a| a.parse::<f64>());
-    let Ok(tip_rate) = tip_rate else {
-        eprintln!("the argument is the tip-rate gain, N s: a number");
-        return ExitCode::FAILURE;
-    };
+    let tip_rate = gain
+        .map_or(Ok(0.5), str::parse::<f64>)
+        .map_err(|_| "the argument is the tip-rate gain, N s: a number")?;
     let damped = Law { tip_rate, ..pd };
-    let slews = scene_law(&spec).and_then(|scene| {
-        let here = rust_law(&spec, &pd).map_err(|e| format!("PD computed here: {e}"))?;
-        let damped =
-            rust_law(&spec, &damped).map_err(|e| format!("PD + tip-rate feedback: {e}"))?;
-        Ok((scene, here, damped))
-    });
-    let (scene, pd_here, damped_here) = match slews {
-        Ok(slews) => slews,
-        Err(e) => {
-            eprintln!("{e}");
-            return ExitCode::FAILURE;
-        }
-    };
+    let scene = scene_law(&spec)?;
+    let pd_here = rust_law(&spec, &pd).map_err(|e| format!("PD computed here: {e}"))?;
+    let damped_here =
+        rust_law(&spec, &damped).map_err(|e| format!("PD + tip-rate feedback: {e}"))?;
     let after = 3.0;
     println!("law                         final angle (rad)   tip vibration after {after} s (m)");
     for (name, slew) in [
@@ -188,9 +181,22 @@ fn main() -> ExitCode {
         .iter()
         .all(|s| (s.final_angle - FRAC_PI_2).abs() < 1e-3);
     if agree && arrived {
-        ExitCode::SUCCESS
+        Ok(())
     } else {
-        eprintln!("unexpected: hold agreement {agree}, slews arrived {arrived}");
-        ExitCode::FAILURE
+        Err(format!(
+            "unexpected: hold agreement {agree}, slews arrived {arrived}"
+        ))
+    }
+}
+
+/// `cargo test` runs the example with its default gain.
+#[cfg(test)]
+mod tests {
+    /// The PD law computed here every step agrees with the scene's own
+    /// within 1 % of the tip's peak, and all three slews end at 90° within
+    /// 1 mrad (the reference is a smooth step to π/2).
+    #[test]
+    fn the_controller_closes_the_loop() {
+        super::run(None).unwrap();
     }
 }

@@ -15,29 +15,26 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let path = std::env::args_os().nth(1).map_or_else(
-        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/kane-spin-up.toml"),
-        PathBuf::from,
-    );
-    // The scene file read and checked: a key that is wrong is named here.
-    let spec = match flexbeam::load_scene(&path, &[]) {
-        Ok(spec) => spec,
-        Err(e) => {
-            eprintln!("{}: {e}", path.display());
-            return ExitCode::FAILURE;
-        }
-    };
-    let mut sim = match Simulation::new(&spec) {
-        Ok(sim) => sim,
+    match run(std::env::args_os().nth(1).map(PathBuf::from)) {
+        Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("{e}");
-            return ExitCode::FAILURE;
+            ExitCode::FAILURE
         }
-    };
-    if let Err(e) = sim.initialize(spec.initial) {
-        eprintln!("initial state: {e}");
-        return ExitCode::FAILURE;
     }
+}
+
+/// Runs the scene at `path` (the spin-up without one) and prints what it
+/// gave; an error says what failed.
+fn run(path: Option<PathBuf>) -> Result<(), String> {
+    let path = path.unwrap_or_else(|| {
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../scenes/kane-spin-up.toml")
+    });
+    // The scene file read and checked: a key that is wrong is named here.
+    let spec = flexbeam::load_scene(&path, &[]).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut sim = Simulation::new(&spec).map_err(|e| e.to_string())?;
+    sim.initialize(spec.initial)
+        .map_err(|e| format!("initial state: {e}"))?;
     // Every record of the run, as `flexbeam run` writes them to its CSV.
     let mut lowest = (0.0, f64::INFINITY);
     let mut records = 0;
@@ -67,10 +64,18 @@ fn main() -> ExitCode {
         state.t, tip[0], tip[1], tip[2]
     );
     match outcome {
-        Outcome::Completed => ExitCode::SUCCESS,
-        other => {
-            eprintln!("the run did not complete: {other:?}");
-            ExitCode::FAILURE
-        }
+        Outcome::Completed => Ok(()),
+        other => Err(format!("the run did not complete: {other:?}")),
+    }
+}
+
+/// `cargo test` runs the example on its default scene.
+#[cfg(test)]
+mod tests {
+    /// The spin-up completes; its tip dips to about −0.40 m near 7 s (Kane,
+    /// Ryan & Banerjee 1987, Fig. 3), which the scene's own tests check.
+    #[test]
+    fn the_spin_up_runs_from_rust() {
+        super::run(None).unwrap();
     }
 }

@@ -97,7 +97,9 @@ pub struct StaticResult {
 /// Solves the static equilibrium of `spec` at t = 0 along the load path
 /// λ = 1/steps, 2/steps, …, 1 (`steps` ≥ 1), each equilibrium from the
 /// previous one with load stepping where Newton fails; `observe` receives
-/// each equilibrium as it is found.
+/// each equilibrium as it is found. A planar reduction is undone
+/// ([`ModelSpec::unreduced`]): the equilibrium has every field the scene
+/// names.
 ///
 /// # Errors
 /// If the model cannot be set up.
@@ -106,6 +108,7 @@ pub fn solve_static(
     steps: usize,
     observe: &mut dyn FnMut(&StaticPoint),
 ) -> Result<StaticResult, SetupError> {
+    let spec = &spec.unreduced();
     let variant = SetupError::variant_of(spec)?;
     solve_static_with(BeamSystem::new(spec)?, spec, variant, steps, observe)
 }

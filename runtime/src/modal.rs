@@ -826,7 +826,9 @@ pub fn modes(spec: &ModelSpec, omega: f64, count: usize) -> Result<ModalResult, 
 }
 
 /// The lowest `count` modes of the model spinning at `omega` rad/s about
-/// the joint axis `axis`.
+/// the joint axis `axis`, of every field the scene names (a planar
+/// reduction is undone, [`ModelSpec::unreduced`]: a plane's kernels have
+/// neither the twist nor the bending out of the plane).
 ///
 /// # Errors
 /// If there is no steady state or the model cannot be set up.
@@ -836,7 +838,7 @@ pub fn modes_about(
     omega: f64,
     count: usize,
 ) -> Result<ModalResult, ModalError> {
-    modes_with(BeamSystem::new, spec, axis, omega, count)
+    modes_with(BeamSystem::new, &spec.unreduced(), axis, omega, count)
 }
 
 /// The spin of a scene at t = 0 about z (the default of `flexbeam modes`),
@@ -890,7 +892,7 @@ pub fn campbell_about(
 /// # Errors
 /// If the model cannot be set up.
 pub fn unknowns(spec: &ModelSpec) -> Result<usize, ModalError> {
-    let s = spinning_at(spec, Axis::Z, 0.0, 0.0);
+    let s = spinning_at(&spec.unreduced(), Axis::Z, 0.0, 0.0);
     Ok(BeamSystem::new(&s)?.unknowns())
 }
 
@@ -901,6 +903,7 @@ pub fn unknowns(spec: &ModelSpec) -> Result<usize, ModalError> {
 /// value), and the scene's motion other than the steady spin (replaced by
 /// it).
 pub fn limitations(spec: &ModelSpec, axis: Axis) -> Vec<String> {
+    let spec = &spec.unreduced();
     let k = axis_index(axis);
     let name = axis_name(axis);
     let mut notes = Vec::new();
@@ -1187,5 +1190,5 @@ pub fn state_space_about(
     axis: Axis,
     omega: f64,
 ) -> Result<StateSpace, ModalError> {
-    state_space_with(BeamSystem::new, spec, axis, omega)
+    state_space_with(BeamSystem::new, &spec.unreduced(), axis, omega)
 }

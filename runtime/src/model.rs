@@ -540,9 +540,49 @@ pub struct ModelSpec {
     pub solver: SolverSpec,
     /// Output.
     pub output: OutputSpec,
+    /// The spatial model a planar reduction replaced (`model.reduce_planar`,
+    /// [`ModelSpec::planar_reduction`]): `fields` then names the plane's
+    /// fields and this the scene's own; `None` when nothing was reduced.
+    pub reduced_from: Option<ReducedFrom>,
+}
+
+/// What a planar reduction of a spatial scene replaced: the scene's
+/// fields (`"xyz"`) and rotation order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ReducedFrom {
+    /// The scene's fields.
+    pub fields: Fields,
+    /// The scene's `model.rotation_order`.
+    pub rotation_order: Option<u8>,
 }
 
 impl ModelSpec {
+    /// The model with a planar reduction undone: the scene's spatial fields
+    /// and rotation order again. Modes, Campbell diagrams, the state space
+    /// and statics use it, since a plane's kernels have neither the twist
+    /// nor the bending out of the plane (the modes and the equilibrium's
+    /// components along them); a model that was not reduced is returned
+    /// as it is.
+    pub fn unreduced(&self) -> ModelSpec {
+        let mut model = self.clone();
+        if let Some(from) = model.reduced_from.take() {
+            model.fields = from.fields;
+            model.rotation_order = from.rotation_order;
+        }
+        model
+    }
+
+    /// The note the screen and the summary give of a planar reduction
+    /// (`None` without one).
+    pub fn reduction_note(&self) -> Option<String> {
+        self.reduced_from.map(|from| {
+            format!(
+                "the {} scene stays in the {} plane, so the {} kernels run (the spatial ones give the same result to round-off at several times the cost; `model.reduce_planar = false` keeps them)",
+                from.fields, self.fields, self.fields
+            )
+        })
+    }
+
     /// The strain measures when a scene does not give them: small strain,
     /// large rotation (FORMULATION.md section 2a).
     pub const DEFAULT_KINEMATICS: Kinematics = Kinematics::SmallStrain;

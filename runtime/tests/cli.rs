@@ -462,6 +462,97 @@ fn static_of_a_spatial_scene_writes_both_planes_and_the_twist() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// A spatial scene that stays in a plane: the spin-up with `fields =
+/// "xyz"` (and I_y = 4 I_z, so that the two bending planes' modes are
+/// apart). A run takes the x-y kernels and says so on the screen and in the
+/// summary; its modes and its static equilibrium are those of every field
+/// the scene names, not of the plane's kernels: at rest the first
+/// out-of-plane cantilever mode is (β₁L)² √(E I_y/(ρA L⁴)) with (β₁L)² =
+/// 3.51602, the first torsion mode of the clamped-free shaft
+/// (π/2L) √(GJ/(ρ I_p)) with the polar moment I_p = I_y + I_z, and the
+/// equilibrium has its w and twist (zero under an in-plane load).
+#[cfg(feature = "spatial")]
+#[test]
+fn a_spatial_scene_in_a_plane_runs_planar_kernels_but_has_every_fields_modes() {
+    let dir = temp_dir("cli-planar-spatial");
+    let kane = std::fs::read_to_string(workspace_root().join("scenes/kane-spin-up.toml")).unwrap();
+    let scene = kane.replace("fields = \"xy\"", "fields = \"xyz\"").replace(
+        "Iz = 2.0e-7",
+        "Iz = 2.0e-7\nIy = 8.0e-7\nG = 2.6e10\nJ = 4.0e-7",
+    );
+    let path = dir.join("spatial-kane.toml");
+    std::fs::write(&path, scene).unwrap();
+    let scene = path.to_str().unwrap();
+    let out = dir.join("run");
+    let run = flexbeam_out(&["run", scene, "--set", "solver.t_end=0.5"], &out);
+    let text = stdout(&run);
+    assert!(run.status.success(), "{text}{}", stderr(&run));
+    assert!(
+        text.contains("note: the xyz scene stays in the xy plane, so the xy kernels run")
+            && text.contains("`model.reduce_planar = false`"),
+        "{text}"
+    );
+    let summary = read_summary(&out);
+    assert_eq!(summary["variant"], "xy cubic-axial small-strain order 6");
+    assert!(
+        summary["plan"]["planar_reduction"]
+            .as_str()
+            .is_some_and(|n| n.contains("xy kernels")),
+        "{}",
+        summary["plan"]
+    );
+    let out = dir.join("modes");
+    let modes = flexbeam_out(&["modes", scene, "--count", "14"], &out);
+    assert!(modes.status.success(), "{}", stderr(&modes));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("modes.json")).unwrap()).unwrap();
+    let first = |kind: &str| {
+        json["modes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|m| m["kind"] == kind)
+            .map_or(f64::NAN, |m| m["omega"].as_f64().unwrap())
+    };
+    let bending = |i: f64| 3.51602 * (7.0e10 * i / (1.2 * 1e4)).sqrt();
+    let torsion =
+        std::f64::consts::PI / 20.0 * (2.6e10_f64 * 4.0e-7 / (3000.0 * (8.0e-7 + 2.0e-7))).sqrt();
+    for (kind, exact, tolerance) in [
+        ("in-plane", bending(2.0e-7), 1e-4),
+        ("out-of-plane", bending(8.0e-7), 1e-4),
+        // The twist's cubic interpolation on 12 elements.
+        ("torsion", torsion, 1e-3),
+    ] {
+        let omega = first(kind);
+        assert!(
+            (omega / exact - 1.0).abs() < tolerance,
+            "{kind}: {omega} rad/s, exact {exact}"
+        );
+    }
+    let out = dir.join("static");
+    let statics = flexbeam_out(
+        &["static", scene, "--set", "tip.force=[0.0, -1.0, 0.0]"],
+        &out,
+    );
+    assert!(statics.status.success(), "{}", stderr(&statics));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("static.json")).unwrap()).unwrap();
+    assert_eq!(json["variant"], "xyz cubic-axial small-strain order 6");
+    let tip = &json["tip"];
+    // F L³/(3EI): 1 N on 10 m, EI = 1.4e4 N m², to the small nonlinearity.
+    let v0 = -1000.0 / (3.0 * 1.4e4);
+    assert!(
+        (tip["v"].as_f64().unwrap() / v0 - 1.0).abs() < 1e-3,
+        "{tip}"
+    );
+    assert_eq!(
+        (tip["w"].as_f64(), tip["phi"].as_f64()),
+        (Some(0.0), Some(0.0)),
+        "{tip}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn compare_puts_measure_families_side_by_side_and_refuses_missing_orders() {
     let out = temp_dir("cli-compare");

@@ -288,3 +288,38 @@ fn every_documented_command_checks() {
     assert!(checked >= 10, "{checked} commands");
     assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
+
+/// The README's first command, as a new user types it, runs to its end and
+/// writes what the README says it writes (into a temporary folder in place
+/// of its `--out`; the program is this test build's, not a release build).
+#[test]
+fn the_readmes_first_command_runs_and_writes_its_files() {
+    let readme = std::fs::read_to_string(workspace_root().join("README.md")).unwrap();
+    let (_, first) = sh_commands(&readme).into_iter().next().expect("a command");
+    let words = words(&first);
+    assert_eq!(
+        words[..6],
+        ["cargo", "run", "--release", "-p", "flexbeam", "--"],
+        "{first}"
+    );
+    let mut args = words[6..].to_vec();
+    let at = args.iter().position(|w| w == "--out").expect("--out") + 1;
+    let out = temp_dir("readme-first-command");
+    args[at] = out.display().to_string();
+    let output = common::flexbeam().args(&args).output().unwrap();
+    assert!(
+        output.status.success(),
+        "{first}: {}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    for file in ["timeseries.csv", "summary.json", "tip.png", "tip.svg"] {
+        assert!(
+            readme.contains(&format!("`{file}`")),
+            "the README names {file}"
+        );
+        let size = std::fs::metadata(out.join(file)).map_or(0, |m| m.len());
+        assert!(size > 0, "{file} written");
+    }
+    assert_eq!(common::read_summary(&out)["outcome"]["status"], "completed");
+    let _ = std::fs::remove_dir_all(&out);
+}

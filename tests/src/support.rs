@@ -17,7 +17,7 @@ use flexbeam::scene;
 use flexbeam::simulate::{Outcome, Record, RunOptions, RunResult, Simulation, simulate};
 use flexbeam::system::BeamSystem;
 use flexbeam_generated::{
-    Dof, ElementInputs, ElementKind, Fields, Flow, Kinematics, Motion, Section,
+    Dof, ElementInputs, ElementKind, Fields, Flow, GENERATED, Kinematics, Motion, Section, Variant,
 };
 
 // ---------------------------------------------------------------------------
@@ -76,6 +76,7 @@ pub fn cantilever_model(
         // t = 1 s, a record every 0.01 s.
         solver: SolverSpec::default(),
         output: OutputSpec::default(),
+        reduced_from: None,
     }
 }
 
@@ -255,6 +256,32 @@ impl Rng {
             self.uniform(-a, a),
         ]
     }
+}
+
+/// Calls `check` on every planar variant of the catalogue (the spatial ones
+/// have their own oracle: tests/tests/spatial_kernels.rs), each with a
+/// generator seeded from its place in the catalogue.
+pub fn each_planar_variant(mut check: impl FnMut(&Variant, &mut Rng)) {
+    let planar = GENERATED.iter().filter(|v| !v.fields.is_spatial());
+    for (k, v) in planar.enumerate() {
+        let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (k as u64 + 1));
+        check(v, &mut rng);
+    }
+}
+
+/// The amplitude of the random unknowns at which a planar variant is
+/// compared with the quadrature oracle: 0.3 on elements of length 0.3-2
+/// puts the slopes near 1 — strains of order one, far beyond any measure's
+/// range, which exercises every monomial. The whole small-strain energy
+/// (degree 6) sums thousands of such terms per tangent entry, and both
+/// evaluations then lose up to 3e-11 of the result to round-off (measured:
+/// the difference changed by erratic factors 0.6-94 under doubling of the
+/// state, not by the fixed 2⁵ of a wrong degree-6 term, and was 1e-15 below
+/// an amplitude of 0.1), so its variants are compared at 0.1: slopes up to
+/// about 0.5, rotations of 30°, where every degree-6 term still weighs more
+/// than 1e-3 of the result.
+pub fn state_amplitude(v: &Variant) -> f64 {
+    if v.order == 6 { 0.1 } else { 0.3 }
 }
 
 /// Random, well-scaled element inputs with every motion and flow input

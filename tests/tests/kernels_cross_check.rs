@@ -13,10 +13,12 @@
 
 use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{
-    BeamElement, ElementInputs, Flow, GENERATED, Lanes, Motion, Variant, with_variant,
+    BeamElement, ElementInputs, Flow, GENERATED, Motion, Variant, with_variant,
 };
 use flexbeam_tests::oracle::quadrature::QuadratureElement;
-use flexbeam_tests::support::{Rng, max_abs, max_diff, random_inputs};
+use flexbeam_tests::support::{
+    each_planar_variant, max_abs, max_diff, random_inputs, state_amplitude,
+};
 
 struct Evaluation {
     r: Vec<f64>,
@@ -52,39 +54,23 @@ fn quadrature(v: &Variant, e: &ElementInputs, q: &[f64], qd: &[f64], qdd: &[f64]
     out
 }
 
-/// Every planar variant (the spatial ones have their own oracle:
-/// tests/tests/spatial_kernels.rs).
-fn each_variant(mut check: impl FnMut(&Variant, &mut Rng)) {
+/// The catalogue the tests of this file and tests/tests/lane_kernels.rs
+/// go through.
+#[test]
+fn the_catalogue_has_48_variants_28_of_them_planar() {
     assert_eq!(
         GENERATED.len(),
         48,
         "3 field sets × 2 elements × (4 small-strain + 3 second-order orders), and the spatial small-strain orders 3, 4, 6 at p = 2"
     );
-    let planar = GENERATED.iter().filter(|v| !v.fields.is_spatial());
-    assert_eq!(planar.clone().count(), 28);
-    for (k, v) in planar.enumerate() {
-        let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (k as u64 + 1));
-        check(v, &mut rng);
-    }
-}
-
-/// The amplitude of the random unknowns in the comparison with the
-/// quadrature: 0.3 on elements of length 0.3-2 puts the slopes near 1 —
-/// strains of order one, far beyond any measure's range, which exercises
-/// every monomial. The whole small-strain energy (degree 6) sums thousands
-/// of such terms per tangent entry, and both evaluations then lose up to
-/// 3e-11 of the result to round-off (measured: the difference changed by
-/// erratic factors 0.6-94 under doubling of the state, not by the fixed 2⁵
-/// of a wrong degree-6 term, and was 1e-15 below an amplitude of 0.1), so
-/// its variants are compared at 0.1: slopes up to about 0.5, rotations of
-/// 30°, where every degree-6 term still weighs more than 1e-3 of the result.
-fn state_amplitude(v: &Variant) -> f64 {
-    if v.order == 6 { 0.1 } else { 0.3 }
+    let mut planar = 0;
+    each_planar_variant(|_, _| planar += 1);
+    assert_eq!(planar, 28);
 }
 
 #[test]
 fn generated_kernels_equal_the_run_time_quadrature() {
-    each_variant(|v, rng| {
+    each_planar_variant(|v, rng| {
         let n = with_variant!(v.fields, v.element, v.kinematics, v.order, K => K::NDOF).unwrap();
         for _ in 0..20 {
             let e = random_inputs(rng);
@@ -120,7 +106,7 @@ fn generated_kernels_equal_the_run_time_quadrature() {
 /// in a central difference at h = 1e-6).
 #[test]
 fn generated_tangents_equal_finite_differences_of_the_residual() {
-    each_variant(|v, rng| {
+    each_planar_variant(|v, rng| {
         let n = with_variant!(v.fields, v.element, v.kinematics, v.order, K => K::NDOF).unwrap();
         for _ in 0..5 {
             let e = random_inputs(rng);
@@ -155,7 +141,7 @@ fn generated_tangents_equal_finite_differences_of_the_residual() {
 
 #[test]
 fn strain_tangents_are_symmetric() {
-    each_variant(|v, rng| {
+    each_planar_variant(|v, rng| {
         let n = with_variant!(v.fields, v.element, v.kinematics, v.order, K => K::NDOF).unwrap();
         let e = random_inputs(rng);
         let q = rng.vec(n, 0.3);
@@ -186,7 +172,7 @@ fn strain_tangents_are_symmetric() {
 /// `K + ∂r_nl/∂q`. Every nonlinear planar variant has prepared kernels.
 #[test]
 fn prepared_strain_kernels_equal_the_ordinary_ones_and_the_quadrature() {
-    each_variant(|v, rng| {
+    each_planar_variant(|v, rng| {
         let (n, count) = with_variant!(v.fields, v.element, v.kinematics, v.order, K => (K::NDOF, <K as BeamElement>::Strain::STRAIN_COEFFICIENTS)).unwrap();
         if v.order == 2 {
             return;
@@ -258,92 +244,6 @@ fn prepared_strain_kernels_equal_the_ordinary_ones_and_the_quadrature() {
     });
 }
 
-/// The lane kernels of `L` elements against the one-element prepared
-/// kernel on each: the same operations lane by lane, so equal bit for bit
-/// (any difference, even of round-off, means a lane reads another's input
-/// or the operations differ). Run on fresh outputs and on outputs already
-/// holding values (every kernel adds).
-fn lanes_equal_single<K: BeamElement, const L: usize>(v: &Variant, rng: &mut Rng) {
-    let (n, nc) = (K::NDOF, K::Strain::STRAIN_COEFFICIENTS);
-    let e: [ElementInputs; L] = std::array::from_fn(|_| {
-        let mut e = random_inputs(rng);
-        e.motion = Motion::default();
-        e.flow = Flow::default();
-        e
-    });
-    let c: Vec<Vec<f64>> = e
-        .iter()
-        .map(|e| {
-            let mut c = vec![f64::NAN; nc];
-            K::Strain::prepare_strain(e, &mut c);
-            c
-        })
-        .collect();
-    let q: Vec<Vec<f64>> = (0..L).map(|_| rng.vec(n, state_amplitude(v))).collect();
-    let start: Vec<Vec<f64>> = (0..L).map(|_| rng.vec(n * n, 1.0)).collect();
-    let lanes = |per: &[Vec<f64>], count: usize| -> Vec<Lanes<L>> {
-        (0..count)
-            .map(|i| Lanes(std::array::from_fn(|j| per[j][i])))
-            .collect()
-    };
-    let (cl, ql) = (lanes(&c, nc), lanes(&q, n));
-    let (mut rl, mut kl, mut rrl) = (lanes(&start, n), lanes(&start, n * n), lanes(&start, n));
-    K::Strain::strain_nonlinear_lanes(&e, &cl, &ql, &mut rl, &mut kl);
-    K::Strain::strain_nonlinear_residual_lanes(&e, &cl, &ql, &mut rrl);
-    for j in 0..L {
-        let (mut r, mut k, mut rr) = (
-            start[j][..n].to_vec(),
-            start[j].clone(),
-            start[j][..n].to_vec(),
-        );
-        K::Strain::strain_nonlinear_prepared(&e[j], &c[j], &q[j], &mut r, &mut k);
-        K::Strain::strain_nonlinear_residual_prepared(&e[j], &c[j], &q[j], &mut rr);
-        for (what, lane, single) in [
-            ("residual", &rl, &r),
-            ("tangent", &kl, &k),
-            ("residual alone", &rrl, &rr),
-        ] {
-            for (i, (x, y)) in lane.iter().zip(single).enumerate() {
-                assert!(
-                    x.0[j].to_bits() == y.to_bits(),
-                    "{}: lane {j} of {L}, {what}[{i}] = {:e}, one element {y:e}",
-                    v.name,
-                    x.0[j]
-                );
-            }
-        }
-    }
-}
-
-/// Every nonlinear planar variant has lane kernels, which equal the
-/// one-element prepared kernels on each of 1, 2, 3, 4 and 8 lanes.
-#[test]
-fn lane_strain_kernels_equal_the_one_element_kernels_bit_for_bit() {
-    let mut without = Vec::new();
-    each_variant(|v, rng| {
-        if v.order == 2 {
-            return;
-        }
-        with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
-            if !<K as BeamElement>::Strain::STRAIN_LANES {
-                without.push(v.name);
-            }
-            for _ in 0..3 {
-                lanes_equal_single::<K, 1>(v, rng);
-                lanes_equal_single::<K, 2>(v, rng);
-                lanes_equal_single::<K, 3>(v, rng);
-                lanes_equal_single::<K, 4>(v, rng);
-                lanes_equal_single::<K, 8>(v, rng);
-            }
-        })
-        .unwrap();
-    });
-    assert!(
-        without.is_empty(),
-        "variants without lane kernels: {without:?}"
-    );
-}
-
 /// With every flow input zero (a fixed length on a fixed place) the joint
 /// coupling kernels emitted without the flow terms (`joint_moment_fixed`,
 /// `joint_moment_value_fixed`, `motion_gradient_fixed`) give the general
@@ -352,7 +252,7 @@ fn lane_strain_kernels_equal_the_one_element_kernels_bit_for_bit() {
 /// tests/tests/hub.rs.
 #[test]
 fn joint_kernels_without_flow_terms_equal_the_general_ones_at_a_fixed_length() {
-    each_variant(|v, rng| {
+    each_planar_variant(|v, rng| {
         let mut e = random_inputs(rng);
         e.flow = Flow::default();
         with_variant!(v.fields, v.element, v.kinematics, v.order, K => {
@@ -394,7 +294,7 @@ fn joint_kernels_without_flow_terms_equal_the_general_ones_at_a_fixed_length() {
 /// Its generalized force is −M b̂, b̂ the nodal values of the uniform field.
 #[test]
 fn flow_terms_of_a_mesh_moving_with_its_material_are_a_rigid_axial_motion() {
-    each_variant(|v, rng| {
+    each_planar_variant(|v, rng| {
         let mut e = random_inputs(rng);
         e.flow.l_dot = 0.0;
         e.flow.l_ddot = 0.0;
@@ -434,7 +334,7 @@ fn flow_terms_of_a_mesh_moving_with_its_material_are_a_rigid_axial_motion() {
 
 #[test]
 fn generated_strain_energy_equals_quadrature_and_its_gradient_is_the_residual() {
-    each_variant(|v, rng| {
+    each_planar_variant(|v, rng| {
         let n = with_variant!(v.fields, v.element, v.kinematics, v.order, K => K::NDOF).unwrap();
         let mut e = random_inputs(rng);
         e.motion = Motion::default();
@@ -482,7 +382,7 @@ fn generated_strain_energy_equals_quadrature_and_its_gradient_is_the_residual() 
 /// difference of the emitted strain energy in l.
 #[test]
 fn strain_energy_flow_is_the_strain_energy_rate_at_fixed_unknowns() {
-    each_variant(|v, rng| {
+    each_planar_variant(|v, rng| {
         let n = with_variant!(v.fields, v.element, v.kinematics, v.order, K => K::NDOF).unwrap();
         for _ in 0..5 {
             let e = random_inputs(rng);
@@ -546,7 +446,7 @@ fn point_mass_feels_centrifugal_and_coriolis_forces() {
 /// FORMULATION.md section 3).
 #[test]
 fn shape_functions_reproduce_the_polynomials_of_their_interpolation() {
-    each_variant(|v, rng| {
+    each_planar_variant(|v, rng| {
         let n = with_variant!(v.fields, v.element, v.kinematics, v.order, K => K::NDOF).unwrap();
         let dofs = with_variant!(v.fields, v.element, v.kinematics, v.order, K => K::DOFS).unwrap();
         let (x_a, l) = (rng.uniform(0.0, 3.0), rng.uniform(0.3, 2.0));

@@ -340,6 +340,17 @@ enum Finished {
     Interrupted(u8),
 }
 
+impl Finished {
+    /// `SimulationFailed` if `failed`, else `Completed`.
+    fn failed_if(failed: bool) -> Self {
+        if failed {
+            Finished::SimulationFailed
+        } else {
+            Finished::Completed
+        }
+    }
+}
+
 /// The exit status of a run stopped by SIGINT: 128 + 2.
 const EXIT_SIGINT: u8 = 130;
 /// The exit status of a run stopped by SIGTERM: 128 + 15.
@@ -688,15 +699,13 @@ fn run_sweep(
             runs: results.len(),
         });
     }
-    Ok(if failed > 0 {
+    if failed > 0 {
         tell(&format!(
             "flexbeam: {failed} of {} runs failed",
             results.len()
         ));
-        Finished::SimulationFailed
-    } else {
-        Finished::Completed
-    })
+    }
+    Ok(Finished::failed_if(failed > 0))
 }
 
 fn run(cli: Cli) -> Result<Finished, CommandError> {
@@ -849,11 +858,7 @@ fn compare_command(args: CompareArgs) -> Result<Finished, CommandError> {
         );
         return Ok(Finished::Interrupted(code));
     }
-    Ok(if failed {
-        Finished::SimulationFailed
-    } else {
-        Finished::Completed
-    })
+    Ok(Finished::failed_if(failed))
 }
 
 /// `flexbeam static`.
@@ -872,11 +877,7 @@ fn static_command(args: StaticArgs) -> Result<Finished, CommandError> {
     if !quiet || failed {
         say(&flexbeam::report::static_text(&report))?;
     }
-    Ok(if failed {
-        Finished::SimulationFailed
-    } else {
-        Finished::Completed
-    })
+    Ok(Finished::failed_if(failed))
 }
 
 /// `flexbeam modes`.

@@ -77,6 +77,7 @@ pub fn plan(model: &ModelSpec) -> serde_json::Value {
     );
     json!({
         "fields": model.fields.to_string(),
+        "planar_reduction": model.reduction_note(),
         "kinematics": model.kinematics.to_string(),
         "order": model.order,
         "element": model.element.to_string(),
@@ -367,6 +368,9 @@ pub fn summary_text(report: &RunReport) -> String {
 /// written.
 pub(super) fn warnings_and_files(model: &ModelSpec, out_dir: &Path, files: &[PathBuf]) -> String {
     let mut s = String::new();
+    if let Some(note) = model.reduction_note() {
+        s.push_str(&format!("  note: {note}\n"));
+    }
     for warning in scene::warnings(model) {
         s.push_str(&format!("  warning: {warning}\n"));
     }

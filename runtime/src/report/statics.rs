@@ -44,7 +44,9 @@ pub fn run_static(
     out_dir: &Path,
     steps: usize,
 ) -> Result<StaticReport, RunError> {
-    let model = scene::load(scene_path, overrides)?;
+    // Every field the scene names, a planar reduction undone (as
+    // `solve_static` does): the equilibrium's w and twist are written too.
+    let model = scene::load(scene_path, overrides)?.unreduced();
     output::remove_known_files(out_dir)?;
     let csv = out_dir.join(STATIC_PATH_FILE);
     let mut writer = TimeSeriesWriter::create_at(&csv, &StaticPoint::COLUMNS)?;

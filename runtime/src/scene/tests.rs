@@ -888,14 +888,31 @@ fn spatial_fields_need_the_twist_constants() {
     let text = edit(&text, "Iy = 2.0e-7", "Iy = 2.0e-7\nJ = 4.0e-7");
     // The Kane spin-up stays in the x-y plane: it runs the planar kernels
     // unless told otherwise.
-    assert_eq!(model(&text).unwrap().fields, Fields::Xy);
+    let reduced = model(&text).unwrap();
+    assert_eq!(reduced.fields, Fields::Xy);
+    // It keeps what it replaced, says so, and can be undone.
+    assert_eq!(
+        reduced.reduced_from,
+        Some(crate::model::ReducedFrom {
+            fields: Fields::Xyz,
+            rotation_order: None
+        })
+    );
+    assert!(
+        reduced
+            .reduction_note()
+            .is_some_and(|n| n.contains("`model.reduce_planar = false`")),
+    );
+    let whole = reduced.unreduced();
+    assert_eq!((whole.fields, whole.reduced_from), (Fields::Xyz, None));
     let text = edit(
         &text,
         "element = \"cubic-axial\"",
         "element = \"cubic-axial\"\nreduce_planar = false",
     );
     let m = model(&text).unwrap();
-    assert_eq!(m.fields, Fields::Xyz);
+    assert_eq!((m.fields, m.reduced_from), (Fields::Xyz, None));
+    assert_eq!(m.reduction_note(), None);
     // Gravity along z leaves the plane: spatial kernels whatever the key.
     let out_of_plane = edit(
         &edit(&text, "reduce_planar = false", "reduce_planar = true"),

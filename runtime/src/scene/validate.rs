@@ -10,7 +10,8 @@ use super::error::{SceneError, closest, number};
 use super::schema::{PROFILE_PARAMETERS, RawRotation, RawSegment, allowed};
 use crate::model::{
     DampingSpec, HubControl, HubSpec, IntegratorKind, LoadPlace, LoadSpec, Material, ModelSpec,
-    OutputSpec, ReferenceMotionSpec, RotationSpec, SegmentSpec, SolverSpec, TipLoad, UnknownName,
+    OutputSpec, ReducedFrom, ReferenceMotionSpec, RotationSpec, SegmentSpec, SolverSpec, TipLoad,
+    UnknownName,
 };
 use crate::motion::{Interpolation, MotionProfile, Profile, ProfileError};
 use flexbeam_generated::{
@@ -105,6 +106,7 @@ impl Scene {
             initial,
             solver,
             output,
+            reduced_from: None,
         };
         model.couplings = self.couplings(&model)?;
         model.hub = self.hub(&model)?;
@@ -115,6 +117,10 @@ impl Scene {
             && let Some(plane) = model.planar_reduction()
             && is_built(plane)
         {
+            model.reduced_from = Some(ReducedFrom {
+                fields: model.fields,
+                rotation_order: model.rotation_order,
+            });
             // In a plane every rotation order gives the planar measures.
             model.fields = plane;
             model.rotation_order = None;

@@ -406,14 +406,7 @@ impl Stepper {
     pub fn set_state(&mut self, q: &[f64], q_dot: &[f64]) -> Result<(), StepError> {
         self.state.q.copy_from_slice(q);
         self.state.q_dot.copy_from_slice(q_dot);
-        let result = initial_acceleration(
-            &mut self.system,
-            &mut self.parts,
-            &mut self.state,
-            &mut self.counters,
-        );
-        self.restart_from_state();
-        result
+        self.accelerations_made_consistent()
     }
 
     /// Sets the torque the program applies to the hub from the current time
@@ -560,6 +553,12 @@ impl Stepper {
     /// The accelerations made consistent with an input just changed, and
     /// the integrator restarted from the state.
     fn input_changed(&mut self) -> Result<(), InputError> {
+        Ok(self.accelerations_made_consistent()?)
+    }
+
+    /// Makes the current state's accelerations consistent with its
+    /// positions, rates and inputs, and restarts the integrator from it.
+    fn accelerations_made_consistent(&mut self) -> Result<(), StepError> {
         let result = initial_acceleration(
             &mut self.system,
             &mut self.parts,
@@ -567,7 +566,7 @@ impl Stepper {
             &mut self.counters,
         );
         self.restart_from_state();
-        Ok(result?)
+        result
     }
 
     /// Computes the initial state the model asks for.

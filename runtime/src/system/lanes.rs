@@ -12,8 +12,9 @@ use crate::solve::banded::BandedMatrix;
 use flexbeam_generated::StrainModel as _;
 use flexbeam_generated::{BeamElement, ElementInputs, Lanes};
 
-/// Elements per group.
-pub(super) const WIDTH: usize = 4;
+/// Elements per group: the lane count `L` at which the system runs the
+/// lane kernels.
+pub const WIDTH: usize = 4;
 
 /// The lanes of the element groups and their scratch, allocated once.
 #[derive(Clone, Debug, Default)]

@@ -31,6 +31,7 @@ mod time_rate;
 
 pub use beam::{Beam, BeamSystem, Builder, NotBuilt, SetupError};
 pub use hub::TangentCoefficients;
+pub use lanes::WIDTH as LANE_WIDTH;
 pub use time_rate::MotionRateScratch;
 
 use loads::Loads;
@@ -538,6 +539,14 @@ impl<K: BeamElement> VariantSystem<K> {
     fn gather(&mut self, e: usize, q: &[f64]) {
         for (i, d) in self.mesh.dofs(e).iter().enumerate() {
             self.q_e[i] = d.map_or(0.0, |g| q[g]);
+        }
+    }
+
+    /// Element `e`'s rates into `qd_e` and `qdd_e`.
+    fn gather_rates(&mut self, e: usize, q_dot: &[f64], q_ddot: &[f64]) {
+        for (i, d) in self.mesh.dofs(e).iter().enumerate() {
+            self.qd_e[i] = d.map_or(0.0, |g| q_dot[g]);
+            self.qdd_e[i] = d.map_or(0.0, |g| q_ddot[g]);
         }
     }
 

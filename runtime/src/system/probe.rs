@@ -18,10 +18,7 @@ impl<K: BeamElement> VariantSystem<K> {
     }
 
     pub fn root_forces(&mut self, q: &[f64], q_dot: &[f64], q_ddot: &[f64]) -> RootForces {
-        for (i, d) in self.mesh.dofs(0).iter().enumerate() {
-            self.qd_e[i] = d.map_or(0.0, |g| q_dot[g]);
-            self.qdd_e[i] = d.map_or(0.0, |g| q_ddot[g]);
-        }
+        self.gather_rates(0, q_dot, q_ddot);
         self.gather(0, q);
         self.r_e.fill(0.0);
         let mut input = self.inputs[0];
@@ -150,19 +147,14 @@ impl<K: BeamElement> VariantSystem<K> {
         q_ddot: &[f64],
     ) -> EnergyBalance {
         self.set_time(t);
-        let n = K::NDOF;
-        let (mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n]);
         let mut sum = EnergyBalance::default();
         for e in 0..self.inputs.len() {
             self.gather(e, q);
-            for (i, d) in self.mesh.dofs(e).iter().enumerate() {
-                qd[i] = d.map_or(0.0, |g| q_dot[g]);
-                qdd[i] = d.map_or(0.0, |g| q_ddot[g]);
-            }
+            self.gather_rates(e, q_dot, q_ddot);
             let input = &self.inputs[e];
-            sum.kinetic += K::kinetic_energy(input, &self.q_e, &qd);
+            sum.kinetic += K::kinetic_energy(input, &self.q_e, &self.qd_e);
             sum.strain += self.strain.energy(input, &self.q_e);
-            let mut flow = K::energy_flow(input, &self.q_e, &qd, &qdd);
+            let mut flow = K::energy_flow(input, &self.q_e, &self.qd_e, &self.qdd_e);
             if let Some(enabled) = self.strain.enabled() {
                 let mut strain = [0.0; 2];
                 K::Strain::strain_energy_flow_coupled(input, &self.q_e, enabled, &mut strain);
