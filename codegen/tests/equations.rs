@@ -77,11 +77,14 @@ fn equation_files_are_in_the_snapshot_format_of_this_test() {
     }
 }
 
+/// Every generated file says it is generated. (The generation is
+/// deterministic: `committed_generated_files_match_the_generator` compares
+/// this process's generation with files an earlier process wrote, so
+/// output that depended on hash order or on anything of the run fails it;
+/// the generator runs once per test run.)
 #[test]
-fn generation_is_deterministic() {
-    let a = flexbeam_codegen::generate().expect("generation succeeds");
-    assert_eq!(a, generated());
-    for f in &a {
+fn every_generated_file_carries_the_notice() {
+    for f in generated() {
         let text = snapshot_rendering(&f.contents).unwrap_or(&f.contents);
         assert!(
             text.starts_with(flexbeam_codegen::write::NOTICE)

@@ -184,7 +184,7 @@ pub fn static_text(report: &StaticReport) -> String {
             e.tip[0], e.tip[1], e.tip[2], e.root_axial_force, e.root_bending_moment, e.strain_energy
         )),
         (StaticOutcome::Failed { load_factor, target, reason }, _) => s.push_str(&format!(
-            "  FAILED: no equilibrium at load factor {target} (last equilibrium at {load_factor}): {reason}\n"
+            "  FAILED: no equilibrium found at load factor {target} (last equilibrium at {load_factor}): {reason}\n"
         )),
         (StaticOutcome::Converged, None) => {}
     }
