@@ -561,13 +561,18 @@ impl ModelSpec {
     /// and rotation order again. Modes, Campbell diagrams, the state space
     /// and statics use it, since a plane's kernels have neither the twist
     /// nor the bending out of the plane (the modes and the equilibrium's
-    /// components along them); a model that was not reduced is returned
-    /// as it is.
+    /// components along them). A model that was not reduced is returned as
+    /// it is, and so is one whose spatial kernels are not built (a build of
+    /// the `planar` feature alone), which has the plane's kernels only.
     pub fn unreduced(&self) -> ModelSpec {
         let mut model = self.clone();
-        if let Some(from) = model.reduced_from.take() {
+        if let Some(from) = model
+            .reduced_from
+            .filter(|from| flexbeam_generated::is_built(from.fields))
+        {
             model.fields = from.fields;
             model.rotation_order = from.rotation_order;
+            model.reduced_from = None;
         }
         model
     }

@@ -75,3 +75,22 @@ fn a_spatial_scene_in_a_plane_runs_on_the_planar_kernels() {
         BeamSystem::new(&model).expect("the planar kernels are built");
     }
 }
+
+/// Modes and statics undo a planar reduction where the spatial kernels are
+/// built (every field's modes) and keep it where they are not, so a planar
+/// build still finds the plane's modes of such a scene.
+#[test]
+fn modes_of_a_spatial_scene_in_a_plane_have_every_field_the_build_has() {
+    let scene = Scene::from_str(&spatial_scene(true), Path::new(".")).expect("scene");
+    let model = scene.to_model().expect("model");
+    let expected = if is_built(Fields::Xyz) {
+        Fields::Xyz
+    } else {
+        Fields::Xy
+    };
+    assert_eq!(model.unreduced().fields, expected);
+    if is_built(Fields::Xy) {
+        let modes = flexbeam::modal::modes(&model, 0.0, 2).expect("modes");
+        assert_eq!(modes.modes.len(), 2);
+    }
+}
