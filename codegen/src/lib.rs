@@ -11,6 +11,7 @@ pub mod catalogue;
 pub mod element;
 pub mod emit;
 pub mod kinematics;
+pub mod pointwise;
 pub mod poly;
 pub mod render;
 pub mod series;

@@ -198,7 +198,10 @@ fn every_variant_has_the_generators_unknowns_and_measures() {
         // `with_variant!` is the default rotation order's dispatch.
         let default =
             with_variant!(fields, element, kinematics, v.order.number(), K => K::KINEMATIC_ORDER);
-        assert_eq!(default, Some(kinematics.default_rotation_order()));
+        assert_eq!(
+            default,
+            Some(kinematics.default_rotation_order_of(fields, v.order.number()))
+        );
         let entry = generated::CATALOGUE[count];
         assert_eq!(entry.name, variant_name(&v));
         assert_eq!(
@@ -210,6 +213,27 @@ fn every_variant_has_the_generators_unknowns_and_measures() {
                 entry.order
             ),
             (fields, element, kinematics, p, v.order.number())
+        );
+        count += 1;
+    }
+    // Then the spatial variants exact in rotation (not in the polynomial
+    // catalogue: their strain kernels are Gauss sums of point kernels).
+    for entry in &generated::CATALOGUE[count..] {
+        assert_eq!(
+            (
+                entry.fields,
+                entry.kinematics,
+                entry.rotation_order,
+                entry.order
+            ),
+            (
+                generated::Fields::Xyz,
+                generated::Kinematics::SmallStrain,
+                generated::EXACT_ROTATION,
+                6
+            ),
+            "{}",
+            entry.name
         );
         count += 1;
     }

@@ -59,7 +59,10 @@ fn generated_equations_are_reviewed() {
             count += 1;
         }
     });
-    assert_eq!(count, 6, "one equations file per element module");
+    assert_eq!(
+        count, 7,
+        "one equations file per element module, and the measures exact in rotation"
+    );
 }
 
 /// The equation files are written as insta writes an accepted snapshot of

@@ -16,7 +16,8 @@ pub struct Variant {
     /// Strain measures.
     pub kinematics: Kinematics,
     /// The kinematic order p the measures are derived at (the
-    /// rotation order of the spatial small-strain measures).
+    /// rotation order of the spatial small-strain measures;
+    /// `EXACT_ROTATION`, 0, for the measures exact in rotation).
     pub rotation_order: u8,
     /// Model order N.
     pub order: u8,
@@ -26,10 +27,17 @@ pub struct Variant {
 }
 impl std::fmt::Display for Variant {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if self.rotation_order == self.kinematics.default_rotation_order() {
+        if self.rotation_order
+            == self.kinematics.default_rotation_order_of(self.fields, self.order)
+        {
             write!(
                 f, "{} {} {} order {}", self.fields, self.element, self.kinematics, self
                 .order
+            )
+        } else if self.rotation_order == flexbeam_kernel::EXACT_ROTATION {
+            write!(
+                f, "{} {} {} exact in rotation order {}", self.fields, self.element, self
+                .kinematics, self.order
             )
         } else {
             write!(
@@ -475,6 +483,24 @@ pub const GENERATED: &[Variant] = &[
         order: 6,
         coupling_groups: 0,
     },
+    Variant {
+        name: "XyzPlainSmallStrainExactO6",
+        fields: Fields::Xyz,
+        element: ElementKind::Plain,
+        kinematics: Kinematics::SmallStrain,
+        rotation_order: 0,
+        order: 6,
+        coupling_groups: 0,
+    },
+    Variant {
+        name: "XyzCubicAxialSmallStrainExactO6",
+        fields: Fields::Xyz,
+        element: ElementKind::CubicAxial,
+        kinematics: Kinematics::SmallStrain,
+        rotation_order: 0,
+        order: 6,
+        coupling_groups: 0,
+    },
 ];
 /// Every generated variant of the families this build compiles (the
 /// `planar` and `spatial` features): the ones `with_variant!`
@@ -677,9 +703,6 @@ macro_rules! with_variant {
         $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 4) =>
         $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO4;
         ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 6) =>
-        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO6;
-        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
         $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2) =>
         $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSecondOrderO2;
         ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
@@ -701,10 +724,6 @@ macro_rules! with_variant {
         $crate::__spatial_arm!({ type $t =
         $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO4;
         ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 6) =>
-        $crate::__spatial_arm!({ type $t =
-        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO6;
-        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
         $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2) =>
         $crate::__spatial_arm!({ type $t =
         $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO2;
@@ -716,6 +735,14 @@ macro_rules! with_variant {
         $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 4) =>
         $crate::__spatial_arm!({ type $t =
         $crate::xyz_cubic_axial::XyzCubicAxialSecondOrderO4;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 6) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_exact_rotation::XyzPlainSmallStrainExactO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 6) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_exact_rotation::XyzCubicAxialSmallStrainExactO6;
         ::core::option::Option::Some($body) }), _ => ::core::option::Option::None, }
     };
 }
@@ -896,6 +923,14 @@ macro_rules! with_variant_at {
         $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2, 6) =>
         $crate::__spatial_arm!({ type $t =
         $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainP2O6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 0, 6) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_exact_rotation::XyzPlainSmallStrainExactO6;
+        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
+        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 0, 6) =>
+        $crate::__spatial_arm!({ type $t =
+        $crate::xyz_exact_rotation::XyzCubicAxialSmallStrainExactO6;
         ::core::option::Option::Some($body) }), _ => ::core::option::Option::None, }
     };
 }

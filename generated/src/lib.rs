@@ -101,6 +101,10 @@ pub mod xyz_plain;
 #[cfg(feature = "spatial")]
 #[rustfmt::skip]
 pub mod xyz_cubic_axial;
+/// xyz fields: the strain models exact in rotation (Gauss sums of generated point kernels).
+#[cfg(feature = "spatial")]
+#[rustfmt::skip]
+pub mod xyz_exact_rotation;
 pub use catalogue::{CATALOGUE, GENERATED, Variant, feature_of, is_built};
 pub use flexbeam_kernel::*;
 #[cfg(feature = "planar")]
@@ -151,6 +155,10 @@ pub use xyz_cubic_axial::XyzCubicAxialSmallStrainP2O3;
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainP2O4;
 #[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainP2O6;
+#[cfg(feature = "spatial")]
+pub use xyz_exact_rotation::XyzCubicAxialSmallStrainExactO6;
+#[cfg(feature = "spatial")]
+pub use xyz_exact_rotation::XyzPlainSmallStrainExactO6;
 #[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSecondOrderO2;
 #[cfg(feature = "spatial")]

@@ -659,6 +659,11 @@ pub trait StrainModel: 'static {
     }
 }
 
+/// The rotation order of measures taken whole, exact in rotation: no series
+/// in the rotation out of the plane (the spatial small-strain variants
+/// `…SmallStrainExactO6`, docs/spatial.md).
+pub const EXACT_ROTATION: u8 = 0;
+
 /// Coupling group of the strain energy: its terms in u and a lateral field
 /// (the geometric stiffening of bending by the axial strain).
 pub const AXIAL_BENDING: u8 = 1;

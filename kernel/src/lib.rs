@@ -5,6 +5,8 @@
 //!   [`Section`], [`Motion`], [`Flow`], …), the trait each generated variant
 //!   implements ([`BeamElement`], [`StrainModel`]) and the enums that name a
 //!   variant ([`Fields`], [`ElementKind`], [`Kinematics`], [`Field`]);
+//! - [`quadrature`]: the Gauss sums of a strain-energy density that is not
+//!   a polynomial (the spatial beam exact in rotation);
 //! - [`lanes`]: [`Lanes`], one value per element of a batch, that the lane
 //!   kernels compute in;
 //! - `names`: the names of those enums in scenes and on the command line,
@@ -19,6 +21,7 @@
 pub mod interface;
 pub mod lanes;
 mod names;
+pub mod quadrature;
 
 pub use interface::*;
 pub use lanes::Lanes;

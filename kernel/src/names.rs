@@ -9,7 +9,7 @@
 //! fails when the two disagree, so a change on one side is made on both.
 
 use crate::interface::{
-    ALL_COUPLINGS, AXIAL_BENDING, Axis, ElementKind, Field, Fields, Kinematics,
+    ALL_COUPLINGS, AXIAL_BENDING, Axis, EXACT_ROTATION, ElementKind, Field, Fields, Kinematics,
 };
 
 impl Fields {
@@ -107,6 +107,23 @@ impl Kinematics {
         match self {
             Kinematics::SmallStrain => 3,
             Kinematics::SecondOrder => 2,
+        }
+    }
+
+    /// The rotation order a variant of `fields` at model order `order` has
+    /// unless a scene asks for another: [`EXACT_ROTATION`] for the spatial
+    /// small-strain whole energy (the measures exact in rotation, the
+    /// default spatial beam), [`Self::default_rotation_order`] otherwise
+    /// (the series' truncations, the planar measures, which are exact in
+    /// rotation at their own p).
+    pub const fn default_rotation_order_of(self, fields: Fields, order: u8) -> u8 {
+        if matches!(self, Kinematics::SmallStrain)
+            && matches!(fields, Fields::Xyz)
+            && order == self.whole_energy_order()
+        {
+            EXACT_ROTATION
+        } else {
+            self.default_rotation_order()
         }
     }
 }

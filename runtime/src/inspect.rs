@@ -302,7 +302,7 @@ pub fn inspect_with(
     rotary_inertia: bool,
     input: &Value,
 ) -> Result<Value, InspectError> {
-    let p = rotation_order.unwrap_or(kinematics.default_rotation_order());
+    let p = rotation_order.unwrap_or(kinematics.default_rotation_order_of(fields, order));
     let no_variant = || InspectError::NoVariant {
         fields,
         element,

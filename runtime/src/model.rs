@@ -610,10 +610,14 @@ impl ModelSpec {
     }
 
     /// The kinematic order p of the measures: `rotation_order`, or the
-    /// family's default.
+    /// default of the family at the model's fields and order
+    /// ([`Kinematics::default_rotation_order_of`]: exact in rotation for the
+    /// spatial small-strain whole energy).
     pub fn measures_order(&self) -> u8 {
-        self.rotation_order
-            .unwrap_or(self.kinematics.default_rotation_order())
+        self.rotation_order.unwrap_or(
+            self.kinematics
+                .default_rotation_order_of(self.fields, self.order),
+        )
     }
 
     /// The plane a spatial model's problem stays in, if it does: the x-y

@@ -24,8 +24,8 @@
 use flexbeam::equilibrium::{StaticOutcome, solve_static_of};
 use flexbeam::model::{LoadPlace, LoadSpec, ModelSpec};
 use flexbeam_generated::{
-    BeamElement, Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainO4,
-    XyzCubicAxialSmallStrainO6, XyzCubicAxialSmallStrainP2O6,
+    BeamElement, Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainExactO6,
+    XyzCubicAxialSmallStrainO4, XyzCubicAxialSmallStrainO6, XyzCubicAxialSmallStrainP2O6,
 };
 use flexbeam_tests::oracle::exact_spatial::ExactXyzCubicAxial;
 use flexbeam_tests::support::unit_spatial_beam;
@@ -191,11 +191,12 @@ fn published(case: &Published) -> Vec<[f64; 2]> {
 /// Every model against the published deflections and the exact
 /// kinematics; returns (exact vs published, the default p = 3 vs exact,
 /// p = 2 vs exact).
-fn compare(case: &Published) -> [f64; 3] {
+fn compare(case: &Published) -> [f64; 4] {
     const SS: Kinematics = Kinematics::SmallStrain;
     let reference = published(case);
     let scale = case.flapwise[6];
     let exact32 = deflections::<ExactXyzCubicAxial>(SS, 6, 32, case).expect("exact kinematics");
+    let exact16 = deflections::<ExactXyzCubicAxial>(SS, 6, 16, case).expect("exact kinematics");
     let rows = [
         (
             "small-strain O6, p = 3",
@@ -204,6 +205,10 @@ fn compare(case: &Published) -> [f64; 3] {
         (
             "small-strain O6, p = 2",
             deflections::<XyzCubicAxialSmallStrainP2O6>(SS, 6, 16, case),
+        ),
+        (
+            "small-strain O6, exact in rotation (default)",
+            deflections::<XyzCubicAxialSmallStrainExactO6>(SS, 6, 16, case),
         ),
         (
             "small-strain O4",
@@ -245,10 +250,19 @@ fn compare(case: &Published) -> [f64; 3] {
             }
         }
     }
+    // The default's model error on its own mesh.
+    let default_model = match &rows[2].1 {
+        Ok(d) => largest_difference(d, &exact16, scale),
+        Err(_) => f64::INFINITY,
+    };
+    eprintln!(
+        "  exact in rotation (default) vs exact kinematics, both 16 elements: {default_model:.2e}"
+    );
     [
         largest_difference(&exact32, &reference, scale),
         errors[0],
         errors[1],
+        default_model,
     ]
 }
 
@@ -260,7 +274,11 @@ fn compare(case: &Published) -> [f64; 3] {
 fn the_princeton_beam_deflects_as_published() {
     let two = compare(&F2);
     let three = compare(&F3);
-    for (published, p3, p2) in [(two[0], two[1], two[2]), (three[0], three[1], three[2])] {
+    for [published, p3, p2, exact_rotation] in [two, three] {
+        // The default, exact in rotation, against the exact kinematics on
+        // the same 16 elements (its model error; against 32 elements it
+        // differs by 7.3e-6 and 1.4e-5, the 16-element mesh's error).
+        assert!(exact_rotation < 1e-6, "{exact_rotation:e}");
         // Shear (not in Euler-Bernoulli) and the torsion constant (the
         // published one is not printed) explain 3.7e-4 (F2) and 7.8e-4 (F3)
         // measured; GJ 10 % off moves them to 1.6e-3 / 3.4e-3, so a wrong

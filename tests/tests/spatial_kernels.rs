@@ -127,9 +127,13 @@ fn ndof(v: Id) -> usize {
 }
 
 fn spatial_variants() -> Vec<&'static Variant> {
+    // The variants exact in rotation are not polynomials; their strain
+    // kernels have their own oracle (tests/tests/exact_rotation.rs).
     let v: Vec<_> = CATALOGUE
         .iter()
-        .filter(|v| v.fields == Fields::Xyz)
+        .filter(|v| {
+            v.fields == Fields::Xyz && v.rotation_order != flexbeam_generated::EXACT_ROTATION
+        })
         .collect();
     assert_eq!(
         v.len(),

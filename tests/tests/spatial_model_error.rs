@@ -19,8 +19,8 @@ use flexbeam::equilibrium::{StaticOutcome, solve_static_of};
 use flexbeam::model::{ModelSpec, RotationSpec};
 use flexbeam::simulate::{Outcome, Record, Simulation};
 use flexbeam_generated::{
-    BeamElement, Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainO4,
-    XyzCubicAxialSmallStrainO6, XyzCubicAxialSmallStrainP2O6,
+    BeamElement, Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainExactO6,
+    XyzCubicAxialSmallStrainO4, XyzCubicAxialSmallStrainO6, XyzCubicAxialSmallStrainP2O6,
 };
 use flexbeam_tests::oracle::exact_spatial::ExactXyzCubicAxial;
 use flexbeam_tests::support::{run_records, unit_spatial_beam};
@@ -123,6 +123,19 @@ struct StaticCase {
 fn static_comparison(case: &StaticCase) {
     let ss = Kinematics::SmallStrain;
     let (exact, rotation) = static_tip::<ExactXyzCubicAxial>(case, ss, 6, ELEMENTS);
+    // The default, exact in rotation: against the exact kinematics on the
+    // same mesh (its model error) and against itself refined.
+    let (er, _) = static_tip::<XyzCubicAxialSmallStrainExactO6>(case, ss, 6, ELEMENTS);
+    let (er_fine, _) = static_tip::<XyzCubicAxialSmallStrainExactO6>(case, ss, 6, REFINED);
+    let (er_model, er_disc) = (difference(&er, &exact), difference(&er, &er_fine));
+    eprintln!(
+        "static {}: exact in rotation (the default): model |Δ{QUANTITIES:?}| = {}, 16 vs 32 {}",
+        case.name,
+        sci(&er_model),
+        sci(&er_disc)
+    );
+    assert!(er_model.iter().all(|d| *d < 1e-6), "{er_model:?}");
+    assert!(er_disc.iter().all(|d| *d < case.bounds[3]), "{er_disc:?}");
     let (o6, _) = static_tip::<XyzCubicAxialSmallStrainO6>(case, ss, 6, ELEMENTS);
     let (o4, _) = static_tip::<XyzCubicAxialSmallStrainO4>(case, ss, 4, ELEMENTS);
     let (so4, _) =
@@ -320,6 +333,16 @@ fn history_errors(rows: &[Record], reference: &[Record]) -> [f64; 4] {
 #[test]
 fn yaw_and_pitch_maneuver_under_gravity() {
     let exact = maneuver_records::<ExactXyzCubicAxial>(Kinematics::SmallStrain, 6, ELEMENTS);
+    let er =
+        maneuver_records::<XyzCubicAxialSmallStrainExactO6>(Kinematics::SmallStrain, 6, ELEMENTS);
+    let er_fine =
+        maneuver_records::<XyzCubicAxialSmallStrainExactO6>(Kinematics::SmallStrain, 6, REFINED);
+    let (er_model, er_disc) = (history_errors(&er, &exact), history_errors(&er, &er_fine));
+    eprintln!(
+        "maneuver: exact in rotation (the default): model {}, 16 vs 32 {}",
+        sci(&er_model),
+        sci(&er_disc)
+    );
     let o6 = maneuver_records::<XyzCubicAxialSmallStrainO6>(Kinematics::SmallStrain, 6, ELEMENTS);
     let o4 = maneuver_records::<XyzCubicAxialSmallStrainO4>(Kinematics::SmallStrain, 4, ELEMENTS);
     let so4 = maneuver_records::<XyzCubicAxialSecondOrderO4>(Kinematics::SecondOrder, 4, ELEMENTS);
@@ -366,6 +389,17 @@ fn yaw_and_pitch_maneuver_under_gravity() {
     // (discretization); twist errors 0.103, 0.078, 0.297, 4.8e-4 rad.
     assert!(rotation > 1.2, "{rotation}");
     let largest = |c: &[f64; 4]| c[0].max(c[1]).max(c[2]);
+    // The default, exact in rotation. Measured: 1.9e-5 of the peak of the
+    // exact kinematics (v; u 1.2e-5, w 1.4e-5) and 1.0e-6 rad of twist, the
+    // same with 8 Gauss points (the small-strain measures against the
+    // engineering strain of the exact kinematics, not the quadrature):
+    // 2,500 times below the series at p = 3, beside a discretization error
+    // of 2.5e-3.
+    assert!(
+        largest(&er_model) < 3e-5 && er_model[3] < 2e-6,
+        "{er_model:?}"
+    );
+    assert!(largest(&er_disc) < 4e-3, "{er_disc:?}");
     assert!(largest(&columns[0]) < 7e-2, "{:?}", columns[0]);
     // p = 2 of the same family: ten times further (measured 0.46).
     assert!(

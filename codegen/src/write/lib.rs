@@ -153,7 +153,12 @@ pub(crate) fn lib_file(specs: &[ElementSpec]) -> Result<(String, String), Genera
                 type $t = $crate::#m::#ty;
                 ::core::option::Option::Some($body)
             }));
-            if v.measures.is_default() {
+            // The spatial small-strain whole energy's default is the
+            // variant exact in rotation (below); its series stays at p.
+            let replaced = s.fields.is_spatial()
+                && v.measures.kinematics == crate::kinematics::Kinematics::SmallStrain
+                && v.order == crate::kinematics::ModelOrder::Sixth;
+            if v.measures.is_default() && !replaced {
                 arms.push(quote! {
                     ($crate::#fields, $crate::#kind, $crate::#kinematics, #o) => #block,
                 });
@@ -169,6 +174,33 @@ pub(crate) fn lib_file(specs: &[ElementSpec]) -> Result<(String, String), Genera
                 });
             catalogue.push(quote! {
                 Variant { name: #name, fields: #fields, element: #kind, kinematics: #kinematics, rotation_order: #p, order: #o, coupling_groups: #groups }
+            });
+        }
+    }
+    if specs.iter().any(|s| s.fields.is_spatial()) {
+        let m = ident(super::exact::MODULE);
+        let cfg = family_cfg(Fields::Xyz);
+        let doc = " xyz fields: the strain models exact in rotation (Gauss sums of generated point kernels).";
+        mods.push(quote!(#[doc = #doc] #cfg #skip pub mod #m;));
+        let fields = fields_path(Fields::Xyz);
+        let kinematics = kinematics_path(crate::kinematics::Kinematics::SmallStrain);
+        let arm = arm_macro(feature_of(Fields::Xyz));
+        for (kind, _, _, _, name) in super::exact::VARIANTS {
+            let kind_path = ident(kind);
+            let ty = ident(name);
+            uses.push((format!("{m}::{ty}"), quote!(#cfg pub use #m::#ty;)));
+            let block = quote!($crate::#arm!({
+                type $t = $crate::#m::#ty;
+                ::core::option::Option::Some($body)
+            }));
+            arms.push(quote! {
+                ($crate::#fields, $crate::ElementKind::#kind_path, $crate::#kinematics, 6) => #block,
+            });
+            arms_at.push(quote! {
+                ($crate::#fields, $crate::ElementKind::#kind_path, $crate::#kinematics, 0, 6) => #block,
+            });
+            catalogue.push(quote! {
+                Variant { name: #name, fields: #fields, element: ElementKind::#kind_path, kinematics: #kinematics, rotation_order: 0, order: 6, coupling_groups: 0 }
             });
         }
     }
@@ -232,7 +264,8 @@ pub(crate) fn lib_file(specs: &[ElementSpec]) -> Result<(String, String), Genera
             /// Strain measures.
             pub kinematics: Kinematics,
             /// The kinematic order p the measures are derived at (the
-            /// rotation order of the spatial small-strain measures).
+            /// rotation order of the spatial small-strain measures;
+            /// `EXACT_ROTATION`, 0, for the measures exact in rotation).
             pub rotation_order: u8,
             /// Model order N.
             pub order: u8,
@@ -243,8 +276,10 @@ pub(crate) fn lib_file(specs: &[ElementSpec]) -> Result<(String, String), Genera
 
         impl std::fmt::Display for Variant {
             fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-                if self.rotation_order == self.kinematics.default_rotation_order() {
+                if self.rotation_order == self.kinematics.default_rotation_order_of(self.fields, self.order) {
                     write!(f, "{} {} {} order {}", self.fields, self.element, self.kinematics, self.order)
+                } else if self.rotation_order == flexbeam_kernel::EXACT_ROTATION {
+                    write!(f, "{} {} {} exact in rotation order {}", self.fields, self.element, self.kinematics, self.order)
                 } else {
                     write!(f, "{} {} {} p = {} order {}", self.fields, self.element, self.kinematics, self.rotation_order, self.order)
                 }

@@ -8,6 +8,7 @@
 
 pub mod element;
 pub mod equations;
+pub mod exact;
 pub mod flops;
 pub mod kernel;
 pub mod lanes;
@@ -168,6 +169,15 @@ pub fn generate() -> Result<Vec<GeneratedFile>, GenerateError> {
             contents: equations::snapshot_file(&equations::equations(strain, &inertia, &energy)),
         });
     }
+    let (exact_module, exact_counts) = exact::module()?;
+    files.push(GeneratedFile {
+        path: format!("generated/src/{}.rs", exact::MODULE),
+        contents: exact_module,
+    });
+    files.push(GeneratedFile {
+        path: format!("generated/equations/{}.snap", exact::MODULE),
+        contents: equations::snapshot_file(&exact::equations(&exact_counts)),
+    });
     files.push(GeneratedFile {
         path: "generated/FLOPS.md".into(),
         contents: flops::flops_file(&files),

@@ -16,7 +16,7 @@ pub const SCHEMA: &[(&str, &str)] = &[
     ("model.reduce_planar", "true or false"),
     (
         "model.rotation_order",
-        "2 or 3 (with \"xyz\" and \"small-strain\" only)",
+        "\"exact\" (order 6, the default there), 2 or 3 (with \"xyz\" and \"small-strain\" only)",
     ),
     (
         "model.couplings",
@@ -248,6 +248,15 @@ pub(super) struct RawLoad {
     pub(super) scale: Option<toml::Value>,
 }
 
+/// `model.rotation_order`: a number (the series' order p) or a name
+/// (`"exact"`).
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+pub(super) enum RawRotationOrder {
+    Number(i64),
+    Name(String),
+}
+
 #[derive(Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawModel {
@@ -257,7 +266,7 @@ pub(super) struct RawModel {
     pub(super) element: Option<String>,
     pub(super) rotary_inertia: Option<bool>,
     pub(super) reduce_planar: Option<bool>,
-    pub(super) rotation_order: Option<i64>,
+    pub(super) rotation_order: Option<RawRotationOrder>,
     pub(super) couplings: Option<RawCouplings>,
 }
 

@@ -7,7 +7,7 @@
 use super::Scene;
 use super::document::backticked;
 use super::error::{SceneError, closest, number};
-use super::schema::{PROFILE_PARAMETERS, RawRotation, RawSegment, allowed};
+use super::schema::{PROFILE_PARAMETERS, RawRotation, RawRotationOrder, RawSegment, allowed};
 use crate::model::{
     DampingSpec, HubControl, HubSpec, IntegratorKind, LoadPlace, LoadSpec, Material, ModelSpec,
     OutputSpec, ReducedFrom, ReferenceMotionSpec, RotationSpec, SegmentSpec, SolverSpec, TipLoad,
@@ -15,8 +15,8 @@ use crate::model::{
 };
 use crate::motion::{Interpolation, MotionProfile, Profile, ProfileError};
 use flexbeam_generated::{
-    ALL_COUPLINGS, AXIAL_BENDING, Axis, BENDING_BENDING, BENDING_TORSION, ElementKind, Fields,
-    GENERATED, Kinematics, Section, is_built,
+    ALL_COUPLINGS, AXIAL_BENDING, Axis, BENDING_BENDING, BENDING_TORSION, EXACT_ROTATION,
+    ElementKind, Fields, GENERATED, Kinematics, Section, is_built,
 };
 use serde::Deserialize;
 use std::str::FromStr;
@@ -68,7 +68,7 @@ impl Scene {
         };
         let solver = self.solver()?;
         let rotary_inertia = self.rotary_inertia(fields)?;
-        let rotation_order = self.rotation_order(fields, kinematics)?;
+        let rotation_order = self.rotation_order(fields, kinematics, order)?;
         let segments = self.segments(fields, rotary_inertia, solver.t_end)?;
         let motion = self.motion()?;
         let none = DampingSpec::default();
@@ -650,41 +650,64 @@ impl Scene {
         })
     }
 
-    /// `model.rotation_order`: the rotation order p of the spatial
-    /// small-strain measures, 2 or 3 (the default); `None` when not given.
+    /// `model.rotation_order`: the rotation order of the spatial
+    /// small-strain measures, `"exact"` (no series: the default at the whole
+    /// energy, order 6) or the series' order p, 2 or 3 (the default at
+    /// orders 3 and 4); `None` when not given.
     fn rotation_order(
         &self,
         fields: Fields,
         kinematics: Kinematics,
+        order: u8,
     ) -> Result<Option<u8>, SceneError> {
-        let Some(p) = self.raw.model.rotation_order else {
+        let Some(raw) = &self.raw.model.rotation_order else {
             return Ok(None);
         };
         let key = "model.rotation_order";
-        let orders: Vec<u8> = GENERATED
+        let of_family: std::collections::BTreeSet<u8> = GENERATED
             .iter()
             .filter(|v| v.fields == fields && v.kinematics == kinematics)
             .map(|v| v.rotation_order)
-            .collect::<std::collections::BTreeSet<_>>()
-            .into_iter()
             .collect();
-        match u8::try_from(p) {
-            Ok(p) if orders.contains(&p) && orders.len() > 1 => Ok(Some(p)),
-            _ if orders.len() > 1 => Err(self.invalid(
-                key,
-                format!(
-                    "one of {} for the {} measures of the {} fields",
-                    orders.iter().map(u8::to_string).collect::<Vec<_>>().join(", "),
-                    kinematics,
-                    fields
-                ),
-            )),
-            _ => Err(self.invalid(
+        if of_family.len() < 2 {
+            return Err(self.invalid(
                 key,
                 format!(
                     "not given: only the spatial small-strain measures (model.fields = \"xyz\", \
                      model.kinematics = \"small-strain\") have a choice of rotation order, not the {} measures of the {} fields",
                     kinematics, fields
+                ),
+            ));
+        }
+        let at_order: Vec<u8> = GENERATED
+            .iter()
+            .filter(|v| v.fields == fields && v.kinematics == kinematics && v.order == order)
+            .map(|v| v.rotation_order)
+            .collect::<std::collections::BTreeSet<_>>()
+            .into_iter()
+            .collect();
+        let name = |p: u8| {
+            if p == EXACT_ROTATION {
+                "\"exact\"".to_owned()
+            } else {
+                p.to_string()
+            }
+        };
+        let wanted = match raw {
+            RawRotationOrder::Name(n) if n == "exact" => Some(EXACT_ROTATION),
+            RawRotationOrder::Number(p) => u8::try_from(*p).ok().filter(|&p| p != EXACT_ROTATION),
+            RawRotationOrder::Name(_) => None,
+        };
+        match wanted {
+            Some(p) if at_order.contains(&p) => Ok(Some(p)),
+            _ => Err(self.invalid(
+                key,
+                format!(
+                    "one of {} for the {} measures of the {} fields at model order {order} \
+                     (\"exact\": the measures exact in rotation, whole energy only; 2, 3: the series in the rotation)",
+                    at_order.iter().map(|&p| name(p)).collect::<Vec<_>>().join(", "),
+                    kinematics,
+                    fields
                 ),
             )),
         }

@@ -250,10 +250,52 @@ pub fn exact_measures<T: Scalar>(m: &[T; QUANTITIES]) -> [T; 4] {
     [eps, dphi + kx, co * ky + s * kz, co * kz - s * ky]
 }
 
-/// The energy density `e = ½EA ε² + ½GJ κ_x² + ½EI_y κ_y² + ½EI_z κ_z²` of
-/// the exact measures.
-pub fn exact_density<T: Scalar>(section: &Section, m: &[T; QUANTITIES]) -> T {
-    let [eps, kx, ky, kz] = exact_measures(m);
+/// The small-strain measures exact in rotation `[E, κ_x, κ_y, κ_z]` of the
+/// generated default spatial variants (docs/spatial.md, "Measures exact in
+/// rotation"), typed in here from their definition: Green's strain
+/// `E = ½(|r'|² − 1)` and the curvature of the section frame with its
+/// factor `1/|r'|² = 1/(1 + 2E)` expanded to first order in E, the
+/// correction taken with the leading part of the numerator, as the planar
+/// small-strain measures do: `κ^R = ρ²κ^R_exact − 2E (−½n_x, −w'', v'')`.
+pub fn small_strain_measures<T: Scalar>(m: &[T; QUANTITIES]) -> [T; 4] {
+    let [du, ddu, dv, ddv, dw, ddw, phi, dphi] = *m;
+    let one = T::constant(1.0);
+    let half = T::constant(0.5);
+    let a = one + du;
+    let green = du + half * (du * du + dv * dv + dw * dw);
+    let rho = (a * a + dv * dv + dw * dw).sqrt();
+    let nx = dv * ddw - dw * ddv;
+    let ny = dw * ddu - a * ddw;
+    let nz = a * ddv - dv * ddu;
+    // ρ² κ^R_exact of `exact_measures`, its factor 1/ρ² left out.
+    let c = nx / (rho + a);
+    let kx = -(c * rho) + green * nx;
+    let two_e = T::constant(2.0) * green;
+    let ky = ny - dv * c + two_e * ddw;
+    let kz = nz - dw * c - two_e * ddv;
+    let (s, co) = (phi.sin(), phi.cos());
+    [green, dphi + kx, co * ky + s * kz, co * kz - s * ky]
+}
+
+/// Which measures an [`ExactSpatialElement`] integrates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SpatialMeasures {
+    /// [`exact_measures`]: the geometrically exact beam.
+    Exact,
+    /// [`small_strain_measures`]: the generated default spatial variants.
+    SmallStrain,
+}
+
+/// The density of `measures`.
+pub fn density_of<T: Scalar>(
+    measures: SpatialMeasures,
+    section: &Section,
+    m: &[T; QUANTITIES],
+) -> T {
+    let [eps, kx, ky, kz] = match measures {
+        SpatialMeasures::Exact => exact_measures(m),
+        SpatialMeasures::SmallStrain => small_strain_measures(m),
+    };
     let k = T::constant;
     k(0.5)
         * (k(section.ea) * eps * eps
@@ -262,10 +304,21 @@ pub fn exact_density<T: Scalar>(section: &Section, m: &[T; QUANTITIES]) -> T {
             + k(section.eiz) * kz * kz)
 }
 
+/// The energy density `e = ½EA ε² + ½GJ κ_x² + ½EI_y κ_y² + ½EI_z κ_z²` of
+/// the exact measures.
+pub fn exact_density<T: Scalar>(section: &Section, m: &[T; QUANTITIES]) -> T {
+    density_of(SpatialMeasures::Exact, section, m)
+}
+
 /// The density with its gradient and Hessian in m.
 pub fn exact_density_jet(section: &Section, m: &[f64; QUANTITIES]) -> Jet8 {
+    density_jet(SpatialMeasures::Exact, section, m)
+}
+
+/// The density of `measures` with its gradient and Hessian in m.
+pub fn density_jet(measures: SpatialMeasures, section: &Section, m: &[f64; QUANTITIES]) -> Jet8 {
     let vars: [Ad; QUANTITIES] = std::array::from_fn(|k| Ad::variable(m[k], k));
-    exact_density(section, &vars).0
+    density_of(measures, section, &vars).0
 }
 
 // ---------------------------------------------------------------------------
@@ -367,6 +420,7 @@ pub type Rows = [[f64; MAX_NDOF]; QUANTITIES];
 pub struct ExactSpatialElement {
     element: ElementKind,
     rule: Vec<(f64, f64)>,
+    measures: SpatialMeasures,
 }
 
 impl ExactSpatialElement {
@@ -380,7 +434,13 @@ impl ExactSpatialElement {
         ExactSpatialElement {
             element,
             rule: gauss_legendre(points.max(1)),
+            measures: SpatialMeasures::Exact,
         }
+    }
+
+    /// The element integrating `measures` instead of the exact ones.
+    pub fn with_measures(self, measures: SpatialMeasures) -> Self {
+        ExactSpatialElement { measures, ..self }
     }
 
     /// Interpolation.
@@ -427,7 +487,13 @@ impl ExactSpatialElement {
         let v: f64 = self
             .rule
             .iter()
-            .map(|&(xi, w)| w * exact_density(&e.section, &self.field_quantities(e.l, xi, q)))
+            .map(|&(xi, w)| {
+                w * density_of(
+                    self.measures,
+                    &e.section,
+                    &self.field_quantities(e.l, xi, q),
+                )
+            })
             .sum();
         v * e.l
     }
@@ -465,7 +531,7 @@ impl ExactSpatialElement {
         let (l, fl) = (e.l, &e.flow);
         let mut power = 0.0;
         for &(xi, w) in &self.rule {
-            let d = exact_density_jet(&e.section, &self.field_quantities(l, xi, q));
+            let d = density_jet(self.measures, &e.section, &self.field_quantities(l, xi, q));
             let xi_t = -(fl.x_a_dot + xi * fl.l_dot) / l;
             let mut rate = [0.0; QUANTITIES];
             for (j, u) in self.unknowns().iter().enumerate() {
@@ -481,7 +547,7 @@ impl ExactSpatialElement {
             }
             power += w * l * (0..QUANTITIES).map(|k| d.g[k] * rate[k]).sum::<f64>();
         }
-        let at = |xi: f64| exact_density(&e.section, &self.field_quantities(l, xi, q));
+        let at = |xi: f64| density_of(self.measures, &e.section, &self.field_quantities(l, xi, q));
         let inflow = at(0.0) * (fl.v - fl.x_a_dot) - at(1.0) * (fl.v - fl.x_a_dot - fl.l_dot);
         (power, inflow)
     }
@@ -519,7 +585,7 @@ impl ExactSpatialElement {
         debug_assert_eq!(q.len(), n);
         for &(xi, w) in &self.rule {
             let b = self.rows(e.l, xi);
-            let d = exact_density_jet(&e.section, &apply(&b, q));
+            let d = density_jet(self.measures, &e.section, &apply(&b, q));
             let wl = w * e.l;
             if let Some(r) = r.as_deref_mut() {
                 for i in 0..n {
