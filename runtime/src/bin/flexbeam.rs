@@ -207,9 +207,10 @@ struct ElementArgs {
     /// polar part (spatial fields).
     #[arg(long)]
     rotary_inertia: bool,
-    /// Rotation order p of the spatial small-strain measures, 2 or 3
-    /// (default: the family's, 3).
-    #[arg(long, value_parser = order_number)]
+    /// Rotation order of the spatial small-strain measures: exact (no
+    /// series, order 6 only) or the series' p, 2 or 3 (default: exact at
+    /// order 6, 3 at orders 3 and 4).
+    #[arg(long, value_parser = rotation_order_value)]
     rotation_order: Option<u8>,
     /// Strain measures: small-strain (section 2a of the formulation) or
     /// second-order (the seed's).
@@ -479,6 +480,27 @@ fn order_number(text: &str) -> Result<u8, String> {
     })
 }
 
+/// `--rotation-order`: `exact` or a number.
+fn rotation_order_value(text: &str) -> Result<u8, String> {
+    match text.trim() {
+        "exact" => Ok(flexbeam_generated::EXACT_ROTATION),
+        t => t
+            .parse::<u8>()
+            .ok()
+            .filter(|&p| p != flexbeam_generated::EXACT_ROTATION)
+            .ok_or_else(|| "not a rotation order; exact, 2 or 3".to_owned()),
+    }
+}
+
+/// A rotation order as a scene or a flag names it.
+fn rotation_order_name(p: u8) -> String {
+    if p == flexbeam_generated::EXACT_ROTATION {
+        "exact".to_owned()
+    } else {
+        p.to_string()
+    }
+}
+
 /// The orders of `compare --orders`, each argument a list separated by
 /// commas and/or spaces (`2,3,4`, `"2 3 4"`, `--orders 2 --orders 3`).
 fn parse_orders(arguments: &[String]) -> Result<Option<Vec<u8>>, CommandError> {
@@ -587,12 +609,21 @@ fn check_element_flags(
         format!(
             "--fields {fields} --kinematics {kinematics} --order {order} is generated at \
              rotation order {} only",
-            listed(&available)
+            {
+                let names: Vec<String> =
+                    available.iter().map(|&p| rotation_order_name(p)).collect();
+                match names.split_last() {
+                    Some((last, rest)) if !rest.is_empty() => {
+                        format!("{} or {last}", rest.join(", "))
+                    }
+                    _ => names.concat(),
+                }
+            }
         )
     };
     Err(CommandError::Flag {
         flag: "--rotation-order",
-        value: p.to_string(),
+        value: rotation_order_name(p),
         problem,
     })
 }

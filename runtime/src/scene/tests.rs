@@ -961,6 +961,49 @@ fn spatial_fields_need_the_twist_constants() {
         "reduce_planar = false\nrotation_order = 4",
     );
     assert_contains(&error(&p4), &["`model.rotation_order` = 4", "one of 2, 3"]);
+    // At the whole energy the default is exact in rotation (`"exact"` says
+    // so); 3 and 2 keep the series; "exact" is not a truncation order.
+    let whole = text.replacen("order = 4 ", "order = 6 ", 1);
+    let m6 = model(&whole).unwrap();
+    assert_eq!(m6.measures_order(), flexbeam_generated::EXACT_ROTATION);
+    assert_eq!(
+        m6.variant().unwrap().name,
+        "XyzCubicAxialSmallStrainExactO6"
+    );
+    let rotation = |text: &str, value: &str| {
+        edit(
+            text,
+            "reduce_planar = false",
+            &format!("reduce_planar = false\nrotation_order = {value}"),
+        )
+    };
+    let named = model(&rotation(&whole, "\"exact\"")).unwrap();
+    assert_eq!(
+        named.variant().unwrap().name,
+        "XyzCubicAxialSmallStrainExactO6"
+    );
+    let series = model(&rotation(&whole, "3")).unwrap();
+    assert_eq!(series.variant().unwrap().name, "XyzCubicAxialSmallStrainO6");
+    assert_contains(
+        &error(&rotation(&text, "\"exact\"")),
+        &[
+            "`model.rotation_order` = \"exact\"",
+            "one of 2, 3",
+            "at model order 4",
+            "whole energy only",
+        ],
+    );
+    assert_contains(
+        &error(&rotation(&whole, "0")),
+        &["`model.rotation_order` = 0", "one of \"exact\", 2, 3"],
+    );
+    assert_contains(
+        &error(&rotation(&whole, "\"whole\"")),
+        &[
+            "`model.rotation_order` = \"whole\"",
+            "one of \"exact\", 2, 3",
+        ],
+    );
     let planar_p = edit(
         KANE,
         "element = \"cubic-axial\"",
