@@ -57,7 +57,7 @@ fn a_spatial_model_needs_the_spatial_feature_and_says_so() {
             assert!(!is_built(Fields::Xyz), "{e}");
             assert!(matches!(e, SetupError::NotBuilt(_)), "{e:?}");
             let message = e.to_string();
-            for part in ["XyzCubicAxialSmallStrainO6", "`spatial` feature"] {
+            for part in ["XyzCubicAxialSmallStrainExactO6", "`spatial` feature"] {
                 assert!(message.contains(part), "{message:?} lacks {part:?}");
             }
         }
