@@ -298,8 +298,9 @@ impl Gathered {
 }
 
 /// `B` at one point, field by field: `rows[f][s][a]` is the coefficient of
-/// field f's a-th unknown in its quantity s (`m[2f + s]`); `d` more ξ
-/// derivatives give the rows' ξ-rates, and `rows_l` their l-rates.
+/// field f's a-th unknown in its quantity s (`m[2f + s]`), at any ξ: the
+/// energy and the energy flow read them at the rule's points and at the
+/// element's ends (the tangent and the residual use the tables).
 struct Rows {
     b: [[[f64; 4]; 2]; 4],
 }
