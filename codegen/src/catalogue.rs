@@ -43,17 +43,28 @@ pub fn measures_of(fields: Fields) -> Vec<Measures> {
     out
 }
 
-/// The model orders of a measure family at a kinematic order: the family's
-/// orders, without the linear model at a kinematic order other than the
-/// family's default (the linear model does not depend on it, and the
-/// default's is emitted once).
-pub fn model_orders_of(m: Measures) -> Vec<ModelOrder> {
+/// The model orders of a measure family at a kinematic order on a field
+/// set: the family's orders, without the linear model at a kinematic order
+/// other than the family's default (the linear model does not depend on it,
+/// and the default's is emitted once), and without the whole small-strain
+/// energy of the spatial fields, whose variants are the measures exact in
+/// rotation ([`crate::write::exact`]): they dominate the rotation series on
+/// every case measured (docs/spatial.md), so the series stop at order 4.
+pub fn model_orders_of(fields: Fields, m: Measures) -> Vec<ModelOrder> {
     m.kinematics
         .model_orders()
         .iter()
         .copied()
         .filter(|&o| o != ModelOrder::Linear || m.is_default())
+        .filter(|&o| !(is_exact_in_rotation(fields, m.kinematics, o)))
         .collect()
+}
+
+/// Whether the variants of `kinematics` at model order `order` on `fields`
+/// are the measures exact in rotation rather than a polynomial series: the
+/// whole small-strain energy of the spatial fields.
+pub fn is_exact_in_rotation(fields: Fields, kinematics: Kinematics, order: ModelOrder) -> bool {
+    fields.is_spatial() && kinematics == Kinematics::SmallStrain && order == ModelOrder::Sixth
 }
 
 /// One variant: an element, the strain measures it is built on, and the
@@ -73,7 +84,7 @@ pub struct VariantSpec {
 pub fn variants_of(element: ElementSpec) -> Vec<VariantSpec> {
     let mut out = Vec::new();
     for measures in measures_of(element.fields) {
-        for order in model_orders_of(measures) {
+        for order in model_orders_of(element.fields, measures) {
             out.push(VariantSpec {
                 element,
                 measures,
@@ -150,10 +161,13 @@ mod tests {
     #[test]
     fn variants_are_named_by_element_family_and_order() {
         let names: Vec<String> = variants().iter().map(variant_name).collect();
-        // Planar and spatial: 4 small-strain and 3 second-order orders; the
-        // spatial small-strain family at p = 2 too, orders 3, 4 and 6.
-        assert_eq!(names.len(), 3 * 2 * (4 + 3) + 2 * 3);
-        assert!(names.contains(&"XyzCubicAxialSmallStrainP2O6".to_string()));
+        // Planar: 4 small-strain and 3 second-order orders; spatial: the
+        // small-strain series at orders 2, 3 and 4 (the whole energy is
+        // exact in rotation, written apart) and at p = 2 orders 3 and 4.
+        assert_eq!(names.len(), 2 * 2 * (4 + 3) + 2 * (3 + 3) + 2 * 2);
+        assert!(names.contains(&"XyzCubicAxialSmallStrainP2O4".to_string()));
+        assert!(!names.contains(&"XyzCubicAxialSmallStrainP2O6".to_string()));
+        assert!(!names.contains(&"XyzCubicAxialSmallStrainO6".to_string()));
         assert!(!names.contains(&"XyzCubicAxialSmallStrainP2O2".to_string()));
         assert_eq!(names[0], "XyPlainSmallStrainO2");
         assert!(names.contains(&"XyCubicAxialSmallStrainO6".to_string()));

@@ -1583,7 +1583,7 @@ mod tests {
                 let k2 = s.strain(SECOND, ModelOrder::Linear).unwrap().stiffness;
                 for kinematics in Kinematics::ALL {
                     let m = Measures::of(kinematics);
-                    for &order in kinematics.model_orders() {
+                    for order in crate::catalogue::model_orders_of(fields, m) {
                         let st = s.strain(m, order).unwrap();
                         assert_eq!(st.stiffness, k2, "{kinematics} {order:?}");
                         assert!(is_symmetric(&st.nonlinear_tangent, n));
@@ -1638,7 +1638,7 @@ mod tests {
                 let j = |k: usize, i: usize| &c.jacobian[k * n + i];
                 for kinematics in Kinematics::ALL {
                     let m = Measures::of(kinematics);
-                    for &order in kinematics.model_orders() {
+                    for order in crate::catalogue::model_orders_of(fields, m) {
                         let what = format!("{fields:?} {interp:?} {kinematics} {order:?}");
                         let direct = s.strain(m, order).unwrap();
                         let coords = s.strain_in_coordinates(m, order).unwrap();
@@ -1707,7 +1707,7 @@ mod tests {
                 let b = c.transport_of_unknowns();
                 for kinematics in Kinematics::ALL {
                     let m = Measures::of(kinematics);
-                    for &order in kinematics.model_orders() {
+                    for order in crate::catalogue::model_orders_of(fields, m) {
                         let what = format!("{fields:?} {interp:?} {kinematics} {order:?}");
                         let direct = s.strain_flow(m, order).unwrap();
                         let coords = s.strain_flow_in_coordinates(m, order).unwrap();
@@ -1958,7 +1958,7 @@ mod tests {
                 let s = spec(fields, interp);
                 for kinematics in Kinematics::ALL {
                     let m = Measures::of(kinematics);
-                    for &order in kinematics.model_orders() {
+                    for order in crate::catalogue::model_orders_of(fields, m) {
                         let st = s.strain(m, order).unwrap();
                         let flow = s.strain_flow(m, order).unwrap();
                         assert!(st.energy.diff(X_A).is_zero());

@@ -331,15 +331,6 @@ pub const GENERATED: &[Variant] = &[
         coupling_groups: 7,
     },
     Variant {
-        name: "XyzPlainSmallStrainO6",
-        fields: Fields::Xyz,
-        element: ElementKind::Plain,
-        kinematics: Kinematics::SmallStrain,
-        rotation_order: 3,
-        order: 6,
-        coupling_groups: 0,
-    },
-    Variant {
         name: "XyzPlainSecondOrderO2",
         fields: Fields::Xyz,
         element: ElementKind::Plain,
@@ -385,15 +376,6 @@ pub const GENERATED: &[Variant] = &[
         coupling_groups: 7,
     },
     Variant {
-        name: "XyzPlainSmallStrainP2O6",
-        fields: Fields::Xyz,
-        element: ElementKind::Plain,
-        kinematics: Kinematics::SmallStrain,
-        rotation_order: 2,
-        order: 6,
-        coupling_groups: 0,
-    },
-    Variant {
         name: "XyzCubicAxialSmallStrainO2",
         fields: Fields::Xyz,
         element: ElementKind::CubicAxial,
@@ -419,15 +401,6 @@ pub const GENERATED: &[Variant] = &[
         rotation_order: 3,
         order: 4,
         coupling_groups: 7,
-    },
-    Variant {
-        name: "XyzCubicAxialSmallStrainO6",
-        fields: Fields::Xyz,
-        element: ElementKind::CubicAxial,
-        kinematics: Kinematics::SmallStrain,
-        rotation_order: 3,
-        order: 6,
-        coupling_groups: 0,
     },
     Variant {
         name: "XyzCubicAxialSecondOrderO2",
@@ -473,15 +446,6 @@ pub const GENERATED: &[Variant] = &[
         rotation_order: 2,
         order: 4,
         coupling_groups: 7,
-    },
-    Variant {
-        name: "XyzCubicAxialSmallStrainP2O6",
-        fields: Fields::Xyz,
-        element: ElementKind::CubicAxial,
-        kinematics: Kinematics::SmallStrain,
-        rotation_order: 2,
-        order: 6,
-        coupling_groups: 0,
     },
     Variant {
         name: "XyzPlainSmallStrainExactO6",
@@ -863,9 +827,6 @@ macro_rules! with_variant_at {
         $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 4) =>
         $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO4;
         ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 3, 6) =>
-        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainO6;
-        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
         $crate::ElementKind::Plain, $crate::Kinematics::SecondOrder, 2, 2) =>
         $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSecondOrderO2;
         ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
@@ -881,9 +842,6 @@ macro_rules! with_variant_at {
         $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2, 4) =>
         $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainP2O4;
         ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
-        $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 2, 6) =>
-        $crate::__spatial_arm!({ type $t = $crate::xyz_plain::XyzPlainSmallStrainP2O6;
-        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
         $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 2) =>
         $crate::__spatial_arm!({ type $t =
         $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO2;
@@ -895,10 +853,6 @@ macro_rules! with_variant_at {
         $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 4) =>
         $crate::__spatial_arm!({ type $t =
         $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO4;
-        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 3, 6) =>
-        $crate::__spatial_arm!({ type $t =
-        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainO6;
         ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
         $crate::ElementKind::CubicAxial, $crate::Kinematics::SecondOrder, 2, 2) =>
         $crate::__spatial_arm!({ type $t =
@@ -919,10 +873,6 @@ macro_rules! with_variant_at {
         $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2, 4) =>
         $crate::__spatial_arm!({ type $t =
         $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainP2O4;
-        ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
-        $crate::ElementKind::CubicAxial, $crate::Kinematics::SmallStrain, 2, 6) =>
-        $crate::__spatial_arm!({ type $t =
-        $crate::xyz_cubic_axial::XyzCubicAxialSmallStrainP2O6;
         ::core::option::Option::Some($body) }), ($crate::Fields::Xyz,
         $crate::ElementKind::Plain, $crate::Kinematics::SmallStrain, 0, 6) =>
         $crate::__spatial_arm!({ type $t =

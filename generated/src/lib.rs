@@ -148,13 +148,9 @@ pub use xyz_cubic_axial::XyzCubicAxialSmallStrainO3;
 #[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainO4;
 #[cfg(feature = "spatial")]
-pub use xyz_cubic_axial::XyzCubicAxialSmallStrainO6;
-#[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainP2O3;
 #[cfg(feature = "spatial")]
 pub use xyz_cubic_axial::XyzCubicAxialSmallStrainP2O4;
-#[cfg(feature = "spatial")]
-pub use xyz_cubic_axial::XyzCubicAxialSmallStrainP2O6;
 #[cfg(feature = "spatial")]
 pub use xyz_exact_rotation::XyzCubicAxialSmallStrainExactO6;
 #[cfg(feature = "spatial")]
@@ -172,13 +168,9 @@ pub use xyz_plain::XyzPlainSmallStrainO3;
 #[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainO4;
 #[cfg(feature = "spatial")]
-pub use xyz_plain::XyzPlainSmallStrainO6;
-#[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainP2O3;
 #[cfg(feature = "spatial")]
 pub use xyz_plain::XyzPlainSmallStrainP2O4;
-#[cfg(feature = "spatial")]
-pub use xyz_plain::XyzPlainSmallStrainP2O6;
 #[cfg(feature = "planar")]
 pub use xz_cubic_axial::XzCubicAxialSecondOrderO2;
 #[cfg(feature = "planar")]

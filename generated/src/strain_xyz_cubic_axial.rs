@@ -1178,50 +1178,6 @@ pub fn strain_nonlinear_residual_small_strain_o4(
     crate::strain_xyz_cubic_axial_small_strain::gradient_o4(e, &a, &mut g);
     add_force_on_unknowns(&j, &g, r);
 }
-/// Strain energy V(q) of the element, small-strain measures, model order 6.
-pub fn strain_energy_small_strain_o6(e: &ElementInputs, q: &[f64]) -> f64 {
-    let (_, a) = coordinates(e, q);
-    crate::strain_xyz_cubic_axial_small_strain::energy_o6(e, &a)
-}
-/// Adds the strain parts of the element's energy flow, small-strain measures, model order 6 (see `strain_energy_flow_o2`).
-pub fn strain_energy_flow_small_strain_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    out: &mut [f64],
-) {
-    let (_, a) = coordinates(e, q);
-    let mut g = [0.0; 13];
-    gradient_o2(e, &a, &mut g);
-    crate::strain_xyz_cubic_axial_small_strain::gradient_o6(e, &a, &mut g);
-    let mut ends = [0.0; 2];
-    crate::strain_xyz_cubic_axial_small_strain::end_density_o6(e, &a, &mut ends);
-    add_energy_flow(e, q, &g, &ends, out);
-}
-/// Adds the strain residual beyond linear, r_nl(q) = Jᵀ g_nl(a), and its tangent Jᵀ H_nl(a) J, small-strain measures, model order 6.
-pub fn strain_nonlinear_small_strain_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-    k: &mut [f64],
-) {
-    let (j, a) = coordinates(e, q);
-    let (mut g, mut h) = ([0.0; 13], [0.0; 169]);
-    crate::strain_xyz_cubic_axial_small_strain::gradient_o6(e, &a, &mut g);
-    crate::strain_xyz_cubic_axial_small_strain::hessian_o6(e, &a, &mut h);
-    add_force_on_unknowns(&j, &g, r);
-    add_stiffness_on_unknowns(&j, &h, k);
-}
-/// Adds the strain residual beyond linear, r_nl(q) = Jᵀ g_nl(a), without its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_residual_small_strain_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-) {
-    let (j, a) = coordinates(e, q);
-    let mut g = [0.0; 13];
-    crate::strain_xyz_cubic_axial_small_strain::gradient_o6(e, &a, &mut g);
-    add_force_on_unknowns(&j, &g, r);
-}
 /// Strain energy V(q) of the element, second-order measures, model order 3.
 pub fn strain_energy_second_order_o3(e: &ElementInputs, q: &[f64]) -> f64 {
     let (_, a) = coordinates(e, q);
@@ -1396,50 +1352,6 @@ pub fn strain_nonlinear_residual_small_strain_p2_o4(
     let (j, a) = coordinates(e, q);
     let mut g = [0.0; 13];
     crate::strain_xyz_cubic_axial_small_strain_p2::gradient_o4(e, &a, &mut g);
-    add_force_on_unknowns(&j, &g, r);
-}
-/// Strain energy V(q) of the element, small-strain measures, model order 6.
-pub fn strain_energy_small_strain_p2_o6(e: &ElementInputs, q: &[f64]) -> f64 {
-    let (_, a) = coordinates(e, q);
-    crate::strain_xyz_cubic_axial_small_strain_p2::energy_o6(e, &a)
-}
-/// Adds the strain parts of the element's energy flow, small-strain measures, model order 6 (see `strain_energy_flow_o2`).
-pub fn strain_energy_flow_small_strain_p2_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    out: &mut [f64],
-) {
-    let (_, a) = coordinates(e, q);
-    let mut g = [0.0; 13];
-    gradient_o2(e, &a, &mut g);
-    crate::strain_xyz_cubic_axial_small_strain_p2::gradient_o6(e, &a, &mut g);
-    let mut ends = [0.0; 2];
-    crate::strain_xyz_cubic_axial_small_strain_p2::end_density_o6(e, &a, &mut ends);
-    add_energy_flow(e, q, &g, &ends, out);
-}
-/// Adds the strain residual beyond linear, r_nl(q) = Jᵀ g_nl(a), and its tangent Jᵀ H_nl(a) J, small-strain measures, model order 6.
-pub fn strain_nonlinear_small_strain_p2_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-    k: &mut [f64],
-) {
-    let (j, a) = coordinates(e, q);
-    let (mut g, mut h) = ([0.0; 13], [0.0; 169]);
-    crate::strain_xyz_cubic_axial_small_strain_p2::gradient_o6(e, &a, &mut g);
-    crate::strain_xyz_cubic_axial_small_strain_p2::hessian_o6(e, &a, &mut h);
-    add_force_on_unknowns(&j, &g, r);
-    add_stiffness_on_unknowns(&j, &h, k);
-}
-/// Adds the strain residual beyond linear, r_nl(q) = Jᵀ g_nl(a), without its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_residual_small_strain_p2_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-) {
-    let (j, a) = coordinates(e, q);
-    let mut g = [0.0; 13];
-    crate::strain_xyz_cubic_axial_small_strain_p2::gradient_o6(e, &a, &mut g);
     add_force_on_unknowns(&j, &g, r);
 }
 /// Strain energy V(q), small-strain measures, model order 3, the coupling groups not in `enabled` switched off.

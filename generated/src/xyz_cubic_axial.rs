@@ -33188,35 +33188,6 @@ pub fn strain_nonlinear_residual_small_strain_o4_coupled(
         r,
     )
 }
-/// Strain energy V(q) of the element, small-strain measures, model order 6.
-pub fn strain_energy_small_strain_o6(e: &ElementInputs, q: &[f64]) -> f64 {
-    crate::strain_xyz_cubic_axial::strain_energy_small_strain_o6(e, q)
-}
-/// Adds the strain parts of the element's energy flow, small-strain measures, model order 6.
-pub fn strain_energy_flow_small_strain_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    out: &mut [f64],
-) {
-    crate::strain_xyz_cubic_axial::strain_energy_flow_small_strain_o6(e, q, out)
-}
-/// Adds the strain residual beyond linear and its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_small_strain_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-    k: &mut [f64],
-) {
-    crate::strain_xyz_cubic_axial::strain_nonlinear_small_strain_o6(e, q, r, k)
-}
-/// Adds the strain residual beyond linear, without its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_residual_small_strain_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-) {
-    crate::strain_xyz_cubic_axial::strain_nonlinear_residual_small_strain_o6(e, q, r)
-}
 /// Strain energy V(q) of the element, second-order measures, model order 3.
 pub fn strain_energy_second_order_o3(e: &ElementInputs, q: &[f64]) -> f64 {
     crate::strain_xyz_cubic_axial::strain_energy_second_order_o3(e, q)
@@ -33549,35 +33520,6 @@ pub fn strain_nonlinear_residual_small_strain_p2_o4_coupled(
         r,
     )
 }
-/// Strain energy V(q) of the element, small-strain measures, model order 6.
-pub fn strain_energy_small_strain_p2_o6(e: &ElementInputs, q: &[f64]) -> f64 {
-    crate::strain_xyz_cubic_axial::strain_energy_small_strain_p2_o6(e, q)
-}
-/// Adds the strain parts of the element's energy flow, small-strain measures, model order 6.
-pub fn strain_energy_flow_small_strain_p2_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    out: &mut [f64],
-) {
-    crate::strain_xyz_cubic_axial::strain_energy_flow_small_strain_p2_o6(e, q, out)
-}
-/// Adds the strain residual beyond linear and its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_small_strain_p2_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-    k: &mut [f64],
-) {
-    crate::strain_xyz_cubic_axial::strain_nonlinear_small_strain_p2_o6(e, q, r, k)
-}
-/// Adds the strain residual beyond linear, without its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_residual_small_strain_p2_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-) {
-    crate::strain_xyz_cubic_axial::strain_nonlinear_residual_small_strain_p2_o6(e, q, r)
-}
 /// The xyz fields, cubic-axial element: per node [u, u_x, v, v_x, w, w_x, phi, phi_x], 16 unknowns, with the strain model `S` (one of this module's measure families at a model order): every variant of this module is this type with one of them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct XyzCubicAxial<S>(PhantomData<S>);
@@ -33886,28 +33828,6 @@ impl StrainModel for SmallStrainO4 {
 }
 /// Variant: xyz fields, cubic-axial element: per node [u, u_x, v, v_x, w, w_x, phi, phi_x], 16 unknowns, small-strain measures (kinematic order p = 3), model order N = 4.
 pub type XyzCubicAxialSmallStrainO4 = XyzCubicAxial<SmallStrainO4>;
-/// Strain model: small-strain measures (kinematic order p = 3), model order N = 6.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct SmallStrainO6;
-impl StrainModel for SmallStrainO6 {
-    const KINEMATICS: Kinematics = Kinematics::SmallStrain;
-    const ORDER: u8 = 6;
-    const KINEMATIC_ORDER: u8 = 3;
-    fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]) {
-        strain_nonlinear_small_strain_o6(e, q, r, k)
-    }
-    fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) {
-        strain_nonlinear_residual_small_strain_o6(e, q, r)
-    }
-    fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 {
-        strain_energy_small_strain_o6(e, q)
-    }
-    fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
-        strain_energy_flow_small_strain_o6(e, q, out)
-    }
-}
-/// Variant: xyz fields, cubic-axial element: per node [u, u_x, v, v_x, w, w_x, phi, phi_x], 16 unknowns, small-strain measures (kinematic order p = 3), model order N = 6.
-pub type XyzCubicAxialSmallStrainO6 = XyzCubicAxial<SmallStrainO6>;
 /// Strain model: second-order measures (kinematic order p = 2), model order N = 2 (the linear model, the same for both measure families).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SecondOrderO2;
@@ -34134,25 +34054,3 @@ impl StrainModel for SmallStrainP2O4 {
 }
 /// Variant: xyz fields, cubic-axial element: per node [u, u_x, v, v_x, w, w_x, phi, phi_x], 16 unknowns, small-strain measures (kinematic order p = 2), model order N = 4.
 pub type XyzCubicAxialSmallStrainP2O4 = XyzCubicAxial<SmallStrainP2O4>;
-/// Strain model: small-strain measures (kinematic order p = 2), model order N = 6.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct SmallStrainP2O6;
-impl StrainModel for SmallStrainP2O6 {
-    const KINEMATICS: Kinematics = Kinematics::SmallStrain;
-    const ORDER: u8 = 6;
-    const KINEMATIC_ORDER: u8 = 2;
-    fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]) {
-        strain_nonlinear_small_strain_p2_o6(e, q, r, k)
-    }
-    fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) {
-        strain_nonlinear_residual_small_strain_p2_o6(e, q, r)
-    }
-    fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 {
-        strain_energy_small_strain_p2_o6(e, q)
-    }
-    fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
-        strain_energy_flow_small_strain_p2_o6(e, q, out)
-    }
-}
-/// Variant: xyz fields, cubic-axial element: per node [u, u_x, v, v_x, w, w_x, phi, phi_x], 16 unknowns, small-strain measures (kinematic order p = 2), model order N = 6.
-pub type XyzCubicAxialSmallStrainP2O6 = XyzCubicAxial<SmallStrainP2O6>;

@@ -21801,35 +21801,6 @@ pub fn strain_nonlinear_residual_small_strain_o4_coupled(
         r,
     )
 }
-/// Strain energy V(q) of the element, small-strain measures, model order 6.
-pub fn strain_energy_small_strain_o6(e: &ElementInputs, q: &[f64]) -> f64 {
-    crate::strain_xyz_plain::strain_energy_small_strain_o6(e, q)
-}
-/// Adds the strain parts of the element's energy flow, small-strain measures, model order 6.
-pub fn strain_energy_flow_small_strain_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    out: &mut [f64],
-) {
-    crate::strain_xyz_plain::strain_energy_flow_small_strain_o6(e, q, out)
-}
-/// Adds the strain residual beyond linear and its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_small_strain_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-    k: &mut [f64],
-) {
-    crate::strain_xyz_plain::strain_nonlinear_small_strain_o6(e, q, r, k)
-}
-/// Adds the strain residual beyond linear, without its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_residual_small_strain_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-) {
-    crate::strain_xyz_plain::strain_nonlinear_residual_small_strain_o6(e, q, r)
-}
 /// Strain energy V(q) of the element, second-order measures, model order 3.
 pub fn strain_energy_second_order_o3(e: &ElementInputs, q: &[f64]) -> f64 {
     crate::strain_xyz_plain::strain_energy_second_order_o3(e, q)
@@ -22154,35 +22125,6 @@ pub fn strain_nonlinear_residual_small_strain_p2_o4_coupled(
         r,
     )
 }
-/// Strain energy V(q) of the element, small-strain measures, model order 6.
-pub fn strain_energy_small_strain_p2_o6(e: &ElementInputs, q: &[f64]) -> f64 {
-    crate::strain_xyz_plain::strain_energy_small_strain_p2_o6(e, q)
-}
-/// Adds the strain parts of the element's energy flow, small-strain measures, model order 6.
-pub fn strain_energy_flow_small_strain_p2_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    out: &mut [f64],
-) {
-    crate::strain_xyz_plain::strain_energy_flow_small_strain_p2_o6(e, q, out)
-}
-/// Adds the strain residual beyond linear and its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_small_strain_p2_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-    k: &mut [f64],
-) {
-    crate::strain_xyz_plain::strain_nonlinear_small_strain_p2_o6(e, q, r, k)
-}
-/// Adds the strain residual beyond linear, without its tangent, small-strain measures, model order 6.
-pub fn strain_nonlinear_residual_small_strain_p2_o6(
-    e: &ElementInputs,
-    q: &[f64],
-    r: &mut [f64],
-) {
-    crate::strain_xyz_plain::strain_nonlinear_residual_small_strain_p2_o6(e, q, r)
-}
 /// The xyz fields, plain element: per node [u, v, v_x, w, w_x, phi], 12 unknowns, with the strain model `S` (one of this module's measure families at a model order): every variant of this module is this type with one of them.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct XyzPlain<S>(PhantomData<S>);
@@ -22477,28 +22419,6 @@ impl StrainModel for SmallStrainO4 {
 }
 /// Variant: xyz fields, plain element: per node [u, v, v_x, w, w_x, phi], 12 unknowns, small-strain measures (kinematic order p = 3), model order N = 4.
 pub type XyzPlainSmallStrainO4 = XyzPlain<SmallStrainO4>;
-/// Strain model: small-strain measures (kinematic order p = 3), model order N = 6.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct SmallStrainO6;
-impl StrainModel for SmallStrainO6 {
-    const KINEMATICS: Kinematics = Kinematics::SmallStrain;
-    const ORDER: u8 = 6;
-    const KINEMATIC_ORDER: u8 = 3;
-    fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]) {
-        strain_nonlinear_small_strain_o6(e, q, r, k)
-    }
-    fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) {
-        strain_nonlinear_residual_small_strain_o6(e, q, r)
-    }
-    fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 {
-        strain_energy_small_strain_o6(e, q)
-    }
-    fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
-        strain_energy_flow_small_strain_o6(e, q, out)
-    }
-}
-/// Variant: xyz fields, plain element: per node [u, v, v_x, w, w_x, phi], 12 unknowns, small-strain measures (kinematic order p = 3), model order N = 6.
-pub type XyzPlainSmallStrainO6 = XyzPlain<SmallStrainO6>;
 /// Strain model: second-order measures (kinematic order p = 2), model order N = 2 (the linear model, the same for both measure families).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SecondOrderO2;
@@ -22725,25 +22645,3 @@ impl StrainModel for SmallStrainP2O4 {
 }
 /// Variant: xyz fields, plain element: per node [u, v, v_x, w, w_x, phi], 12 unknowns, small-strain measures (kinematic order p = 2), model order N = 4.
 pub type XyzPlainSmallStrainP2O4 = XyzPlain<SmallStrainP2O4>;
-/// Strain model: small-strain measures (kinematic order p = 2), model order N = 6.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct SmallStrainP2O6;
-impl StrainModel for SmallStrainP2O6 {
-    const KINEMATICS: Kinematics = Kinematics::SmallStrain;
-    const ORDER: u8 = 6;
-    const KINEMATIC_ORDER: u8 = 2;
-    fn strain_nonlinear(e: &ElementInputs, q: &[f64], r: &mut [f64], k: &mut [f64]) {
-        strain_nonlinear_small_strain_p2_o6(e, q, r, k)
-    }
-    fn strain_nonlinear_residual(e: &ElementInputs, q: &[f64], r: &mut [f64]) {
-        strain_nonlinear_residual_small_strain_p2_o6(e, q, r)
-    }
-    fn strain_energy(e: &ElementInputs, q: &[f64]) -> f64 {
-        strain_energy_small_strain_p2_o6(e, q)
-    }
-    fn strain_energy_flow(e: &ElementInputs, q: &[f64], out: &mut [f64]) {
-        strain_energy_flow_small_strain_p2_o6(e, q, out)
-    }
-}
-/// Variant: xyz fields, plain element: per node [u, v, v_x, w, w_x, phi], 12 unknowns, small-strain measures (kinematic order p = 2), model order N = 6.
-pub type XyzPlainSmallStrainP2O6 = XyzPlain<SmallStrainP2O6>;

@@ -368,18 +368,19 @@ mod tests {
         let polar = 2700.0 * (2e-7 + 1e-7) * 0.5;
         assert!((mass(&out, 5, 5) / (polar / 3.0) - 1.0).abs() < 1e-12);
         assert!((mass(&out, 5, 11) / (polar / 6.0) - 1.0).abs() < 1e-12);
-        // The rotation order p = 2 of the same family is its own variant.
+        // The rotation order p = 2 of the same family (a series, orders 3
+        // and 4) is its own variant.
         let p2 = inspect_with(
             Fields::Xyz,
             ElementKind::Plain,
             Kinematics::SmallStrain,
-            6,
+            4,
             Some(2),
             false,
             &v,
         )
         .unwrap();
-        assert_eq!(p2["variant"], "xyz plain small-strain p = 2 order 6");
+        assert_eq!(p2["variant"], "xyz plain small-strain p = 2 order 4");
         assert_eq!(out["variant"], "xyz plain small-strain order 6");
         // The bending rotary inertia adds to the slopes' mass.
         assert!(mass(&run(true), 2, 2) > mass(&out, 2, 2));

@@ -505,8 +505,9 @@ pub struct ModelSpec {
     /// Interpolation. Default [`ModelSpec::DEFAULT_ELEMENT`], cubic-axial.
     pub element: ElementKind,
     /// The rotation order p of the measures (`model.rotation_order`: 2 or 3
-    /// for the spatial small-strain measures); `None`, the default, is the
-    /// family's [`Kinematics::default_rotation_order`].
+    /// for the spatial small-strain series at orders 3 and 4,
+    /// `EXACT_ROTATION` for the whole energy); `None`, the default, is
+    /// [`Kinematics::default_rotation_order_of`] the fields and order.
     pub rotation_order: Option<u8>,
     /// Whether the sections' bending rotary inertia ρI_y, ρI_z is modelled
     /// (`model.rotary_inertia`, spatial fields only; default false, an

@@ -45,8 +45,8 @@ enum Command {
         /// Output folder (default: target/work-precision).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Only these problems: spin-up, telescopic, free-vibration
-        /// (repeatable; default all).
+        /// Only these problems: spin-up, telescopic, free-vibration,
+        /// spin-up-gravity (repeatable; default all).
         #[arg(long)]
         problem: Vec<String>,
     },

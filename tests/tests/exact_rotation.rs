@@ -16,8 +16,8 @@ use flexbeam::model::{LoadPlace, LoadSpec, ModelSpec};
 use flexbeam::simulate::Record;
 use flexbeam_generated::{
     BeamElement, Dof, ElementInputs, ElementKind, Field, Kinematics, StrainModel,
-    XyzCubicAxialSmallStrainExactO6, XyzCubicAxialSmallStrainO6, XyzPlainSmallStrainExactO6,
-    XyzPlainSmallStrainO6,
+    XyCubicAxialSmallStrainO6, XyPlainSmallStrainO6, XyzCubicAxialSmallStrainExactO6,
+    XyzPlainSmallStrainExactO6, XzCubicAxialSmallStrainO6, XzPlainSmallStrainO6,
 };
 use flexbeam_tests::oracle::exact_spatial::{ExactSpatialElement, SpatialMeasures};
 use flexbeam_tests::reference::helix::{
@@ -146,19 +146,30 @@ fn tangents_equal_differences() {
 }
 
 fn in_a_plane<K: BeamElement, P: BeamElement>(plane: Field) {
-    // The p = 3 series variant: in a plane through the axis the series is
-    // the planar small-strain measures exactly, and so are the measures
-    // exact in rotation; the rule integrates that degree-10 energy exactly.
-    // At amplitude 0.1 (slopes to 0.5): the polynomial whole energy's
-    // round-off at larger states (docs/spatial.md, Validation) would be
-    // compared otherwise; measured 1e-13 here, 8e-12 at 0.3, 5e-15 at 0.05.
+    // The planar variant of the same interpolation at the whole energy: in
+    // a plane through the axis the measures exact in rotation are the
+    // planar small-strain measures exactly, and the rule integrates that
+    // degree-10 energy exactly. At amplitude 0.1 (slopes to 0.5): the
+    // polynomial whole energy's round-off at larger states (docs/spatial.md,
+    // Validation) would be compared otherwise.
     let mut rng = Rng(0x5EED_0003);
-    let keep: Vec<usize> = (0..K::NDOF)
-        .filter(|&i| {
-            let f = K::DOFS[i % K::DOFS.len()].field;
-            f == Field::U || f == plane
+    // The planar element's unknowns among the spatial one's, node by node.
+    let (dk, dp) = (K::DOFS.len(), P::DOFS.len());
+    let keep: Vec<usize> = (0..P::NDOF)
+        .map(|ip| {
+            let d = P::DOFS[ip % dp];
+            let jk = K::DOFS
+                .iter()
+                .position(|o| o.field == d.field && o.derivative == d.derivative)
+                .expect("the planar unknown is a spatial one");
+            (ip / dp) * dk + jk
         })
         .collect();
+    assert!(
+        P::DOFS
+            .iter()
+            .all(|d| d.field == Field::U || d.field == plane)
+    );
     let mut worst = [0.0f64; 3];
     for _ in 0..20 {
         let e = random_inputs(&mut rng);
@@ -168,31 +179,33 @@ fn in_a_plane<K: BeamElement, P: BeamElement>(plane: Field) {
                 q[i] = 0.0;
             }
         }
+        let qp: Vec<f64> = keep.iter().map(|&i| q[i]).collect();
         let (v, r, k) = strain_of::<K>(&e, &q);
-        let (vp, rp, kp) = strain_of::<P>(&e, &q);
+        let (vp, rp, kp) = strain_of::<P>(&e, &qp);
         let n = K::NDOF;
-        let block = |m: &[f64]| -> Vec<f64> {
-            keep.iter()
-                .flat_map(|&i| keep.iter().map(move |&j| m[i * n + j]))
-                .collect()
-        };
+        let r: Vec<f64> = keep.iter().map(|&i| r[i]).collect();
+        let k: Vec<f64> = keep
+            .iter()
+            .flat_map(|&i| keep.iter().map(|&j| (i, j)).collect::<Vec<_>>())
+            .map(|(i, j)| k[i * n + j])
+            .collect();
         worst[0] = worst[0].max((v - vp).abs() / vp.abs());
         worst[1] = worst[1].max(relative(&r, &rp));
-        worst[2] = worst[2].max(relative(&block(&k), &block(&kp)));
+        worst[2] = worst[2].max(relative(&k, &kp));
     }
     eprintln!("in the plane of {plane:?}: {worst:?}");
     assert!(worst.iter().all(|&w| w < 1e-12), "{worst:?}");
 }
 
 /// With the out-of-plane field and the twist at zero, energy, residual and
-/// the in-plane tangent are the planar small-strain ones (to round-off),
-/// in both planes and for both interpolations.
+/// the in-plane tangent are the planar small-strain ones of the x-y and x-z
+/// elements (to round-off), in both planes and for both interpolations.
 #[test]
 fn in_a_plane_the_measures_are_the_planar_ones() {
-    in_a_plane::<XyzCubicAxialSmallStrainExactO6, XyzCubicAxialSmallStrainO6>(Field::V);
-    in_a_plane::<XyzCubicAxialSmallStrainExactO6, XyzCubicAxialSmallStrainO6>(Field::W);
-    in_a_plane::<XyzPlainSmallStrainExactO6, XyzPlainSmallStrainO6>(Field::V);
-    in_a_plane::<XyzPlainSmallStrainExactO6, XyzPlainSmallStrainO6>(Field::W);
+    in_a_plane::<XyzCubicAxialSmallStrainExactO6, XyCubicAxialSmallStrainO6>(Field::V);
+    in_a_plane::<XyzCubicAxialSmallStrainExactO6, XzCubicAxialSmallStrainO6>(Field::W);
+    in_a_plane::<XyzPlainSmallStrainExactO6, XyPlainSmallStrainO6>(Field::V);
+    in_a_plane::<XyzPlainSmallStrainExactO6, XzPlainSmallStrainO6>(Field::W);
 }
 
 // ---------------------------------------------------------------------------

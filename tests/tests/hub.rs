@@ -8,7 +8,7 @@
 //! integrator's accuracy, shown falling with the step.
 
 use flexbeam::modal::{ModeKind, modes, state_space};
-use flexbeam::model::{HubControl, HubSpec, ModelSpec};
+use flexbeam::model::{HubControl, HubSpec, IntegratorKind, ModelSpec};
 use flexbeam::motion::{MotionProfile, Profile};
 use flexbeam::simulate::{Outcome, Record, RunOptions, simulate};
 use flexbeam::solve::{Step, Stepper};
@@ -299,7 +299,30 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
     order: u8,
     dt: f64,
 ) -> [f64; 2] {
+    spatial_free_run_with::<K>(
+        kinematics,
+        order,
+        dt,
+        IntegratorKind::GeneralizedAlpha,
+        true,
+        1.0,
+    )
+}
+
+/// [`spatial_free_run`] with `integrator`, on the hub or on a fixed joint
+/// (`hub` false: the angular momentum is not conserved then, its change
+/// NaN), the tip's rates scaled by `scale`.
+#[cfg(feature = "spatial")]
+fn spatial_free_run_with<K: flexbeam_generated::BeamElement>(
+    kinematics: flexbeam_generated::Kinematics,
+    order: u8,
+    dt: f64,
+    integrator: IntegratorKind,
+    hub: bool,
+    scale: f64,
+) -> [f64; 2] {
     let mut spec = flexbeam_tests::support::unit_spatial_beam(kinematics, order, 4);
+    spec.solver.integrator = integrator;
     spec.rotary_inertia = true;
     let s = &mut spec.segments[0].section;
     s.rho_iy = 1e-3;
@@ -319,12 +342,16 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
         torque: None,
         control: None,
     });
+    if !hub {
+        spec.hub = None;
+    }
     let mut stepper = Stepper::of::<K>(&spec).expect("model");
     let n = stepper.system().unknowns();
-    let hub = stepper.system().hub_index().expect("a hub");
     let q = vec![0.0; n];
     let mut q_dot = vec![0.0; n];
-    q_dot[hub] = 2.0;
+    if let Some(hub) = stepper.system().hub_index() {
+        q_dot[hub] = 2.0;
+    }
     use flexbeam_generated::Field;
     for (field, derivative, rate) in [
         (Field::V, 0, 0.3),
@@ -338,7 +365,7 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
             .mesh()
             .tip_unknown(field, derivative)
             .expect("a tip unknown");
-        q_dot[i] = rate;
+        q_dot[i] = scale * rate;
     }
     stepper.set_state(&q, &q_dot).expect("initial state");
     let measure = |stepper: &mut Stepper| {
@@ -348,6 +375,7 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
     };
     let (m0, e0) = measure(&mut stepper);
     let mut drift = [0.0f64; 2];
+    let mut rotation = 0.0f64;
     loop {
         match stepper.step().expect("the free run") {
             Step::AtStopTime => break,
@@ -355,12 +383,19 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
             Step::Accepted { .. } => {
                 let (m, e) = measure(&mut stepper);
                 drift[0] = drift[0].max((e - e0).abs() / e0);
-                drift[1] = drift[1].max((m - m0).abs() / m0.abs());
+                drift[1] = if hub {
+                    drift[1].max((m - m0).abs() / m0.abs())
+                } else {
+                    f64::NAN
+                };
+                let q = stepper.state().q.clone();
+                let tip = stepper.system().tip_rotation(&q);
+                rotation = tip.iter().fold(rotation, |r, x| r.max(x.abs()));
             }
         }
     }
     eprintln!(
-        "{kinematics} order {order}, dt = {dt}: energy {:.2e}, angular momentum {:.2e}",
+        "{kinematics} order {order}, dt = {dt}: energy {:.2e}, angular momentum {:.2e}, largest tip rotation {rotation:.2} rad",
         drift[0], drift[1]
     );
     drift
@@ -372,9 +407,11 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
 #[cfg(feature = "spatial")]
 #[test]
 fn a_free_spatial_beam_on_a_hub_conserves_energy_and_angular_momentum() {
-    use flexbeam_generated::{Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainO6};
+    use flexbeam_generated::{
+        Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainExactO6,
+    };
     let families: [fn(f64) -> [f64; 2]; 2] = [
-        |dt| spatial_free_run::<XyzCubicAxialSmallStrainO6>(Kinematics::SmallStrain, 6, dt),
+        |dt| spatial_free_run::<XyzCubicAxialSmallStrainExactO6>(Kinematics::SmallStrain, 6, dt),
         |dt| spatial_free_run::<XyzCubicAxialSecondOrderO4>(Kinematics::SecondOrder, 4, dt),
     ];
     for family in families {
@@ -389,6 +426,51 @@ fn a_free_spatial_beam_on_a_hub_conserves_energy_and_angular_momentum() {
                 "{coarse:?} → {fine:?}"
             );
         }
+    }
+}
+
+/// The same free run with the energy-conserving midpoint scheme and the
+/// default spatial measures, exact in rotation, whose strain energy is not
+/// a polynomial (a Gauss sum of a density with square roots and the
+/// twist's sines), so that the three-point average of the strain forces
+/// along a step is not exact: the scheme corrects it into a discrete
+/// gradient (Gonzalez 1996, J. Nonlinear Sci. 6; docs of
+/// `solve::energy_conserving`). On a fixed joint, with the tip's rates
+/// eight times those above (tip rotations to 1.4 rad in and out of the
+/// plane and in twist), kinetic plus strain energy is conserved to the
+/// Newton tolerance at every step size (measured 1.0e-12 to 3.8e-12 at
+/// 0.02 to 0.001 s; the uncorrected average drifts by 5.3e-10 at 0.02 s
+/// and fails to converge at 0.01 s). On the free hub the hub's inertia
+/// terms at the midpoint leave a drift of the scheme's second order
+/// (measured energy 2.9e-7, 1.3e-9 and angular momentum about the axis
+/// 3.9e-8, 4.6e-10 at 0.01 s, 0.001 s; generalized-α at ρ∞ = 1: 1.2e-5,
+/// 2.0e-7 at 0.001 s).
+#[cfg(feature = "spatial")]
+#[test]
+fn a_free_spatial_beam_keeps_its_energy_with_the_energy_conserving_scheme() {
+    use flexbeam_generated::{Kinematics, XyzCubicAxialSmallStrainExactO6};
+    let run = |dt: f64, hub: bool, scale: f64| {
+        spatial_free_run_with::<XyzCubicAxialSmallStrainExactO6>(
+            Kinematics::SmallStrain,
+            6,
+            dt,
+            IntegratorKind::EnergyConserving,
+            hub,
+            scale,
+        )
+    };
+    for dt in [2e-2, 1e-2, 5e-3, 1e-3] {
+        let [energy, _] = run(dt, false, 8.0);
+        assert!(energy < 1e-10, "dt {dt}: {energy:e}");
+    }
+    let coarse = run(1e-2, true, 1.0);
+    let fine = run(1e-3, true, 1.0);
+    for k in 0..2 {
+        // Second order: 100 for a tenth of the step (measured 213, 85).
+        assert!(
+            fine[k] < coarse[k] / 30.0 && fine[k] < 1e-8,
+            "{coarse:?} → {fine:?}"
+        );
     }
 }
 

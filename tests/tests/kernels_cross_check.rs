@@ -57,11 +57,11 @@ fn quadrature(v: &Variant, e: &ElementInputs, q: &[f64], qd: &[f64], qdd: &[f64]
 /// The catalogue the tests of this file and tests/tests/lane_kernels.rs
 /// go through.
 #[test]
-fn the_catalogue_has_50_variants_28_of_them_planar() {
+fn the_catalogue_has_46_variants_28_of_them_planar() {
     assert_eq!(
         GENERATED.len(),
-        50,
-        "3 field sets × 2 elements × (4 small-strain + 3 second-order orders), the spatial small-strain orders 3, 4, 6 at p = 2, and the spatial whole energy exact in rotation (2 elements)"
+        46,
+        "2 planar field sets × 2 elements × (4 small-strain + 3 second-order orders); spatial, 2 elements × (the small-strain series at orders 2, 3, 4 + 3 second-order orders, the series at p = 2 orders 3 and 4, and the whole energy exact in rotation)"
     );
     let mut planar = 0;
     each_planar_variant(|_, _| planar += 1);

@@ -16,7 +16,7 @@ use flexbeam_tests::support::unit_beam;
 #[cfg(feature = "spatial")]
 use {
     flexbeam::system::{Assembly, BeamSystem},
-    flexbeam_generated::{BeamElement, PointInputs, PointKernel, XyzCubicAxialSmallStrainO6},
+    flexbeam_generated::{BeamElement, PointInputs, PointKernel, XyzCubicAxialSmallStrainExactO6},
     flexbeam_tests::support::Rng,
 };
 
@@ -53,7 +53,7 @@ fn root(f: impl Fn(f64) -> f64, from: f64) -> f64 {
 #[cfg(feature = "spatial")]
 #[test]
 fn the_payload_mass_is_its_principal_moments_on_the_tip_rotations() {
-    type K = <XyzCubicAxialSmallStrainO6 as BeamElement>::Payload;
+    type K = <XyzCubicAxialSmallStrainExactO6 as BeamElement>::Payload;
     let p = PointInputs {
         rotary_inertia: [0.3, 0.5, 0.7],
         ..PointInputs::default()
@@ -154,7 +154,7 @@ fn the_payload_kinetic_energy_is_the_mass_form() {
     let mut m = unit_beam(Fields::Xyz, 6, 4);
     m.segments[0].section.rho_ip = 0.01;
     m.tip_rotary_inertia = [0.2, 0.3, 0.5];
-    let mut system = BeamSystem::of::<XyzCubicAxialSmallStrainO6>(&m).expect("system");
+    let mut system = BeamSystem::of::<XyzCubicAxialSmallStrainExactO6>(&m).expect("system");
     let mut parts = system.new_parts();
     system.assemble(0.0, &mut parts, Assembly::Everything);
     let n = system.unknowns();
@@ -168,6 +168,6 @@ fn the_payload_kinetic_energy_is_the_mass_form() {
     // Without the payload the energy is lower by its ½ J ω_s² at the tip.
     let mut bare = m.clone();
     bare.tip_rotary_inertia = [0.0; 3];
-    let mut bare = BeamSystem::of::<XyzCubicAxialSmallStrainO6>(&bare).expect("system");
+    let mut bare = BeamSystem::of::<XyzCubicAxialSmallStrainExactO6>(&bare).expect("system");
     assert!(bare.kinetic_energy(&vec![0.0; n], &q_dot) < kinetic);
 }

@@ -137,8 +137,8 @@ fn spatial_variants() -> Vec<&'static Variant> {
         .collect();
     assert_eq!(
         v.len(),
-        20,
-        "2 elements × (4 small-strain + 3 second-order orders + 3 small-strain orders at p = 2)"
+        16,
+        "2 elements × (3 small-strain series orders + 3 second-order orders + 2 small-strain orders at p = 2)"
     );
     v
 }

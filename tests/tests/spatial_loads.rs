@@ -11,8 +11,8 @@ use flexbeam::model::{LoadPlace, LoadSpec, ModelSpec};
 use flexbeam::simulate::Record;
 use flexbeam::system::BeamSystem;
 use flexbeam_generated::{
-    BeamElement, Fields, Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainO4,
-    XyzCubicAxialSmallStrainO6, XyzCubicAxialSmallStrainP2O6,
+    BeamElement, Fields, Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainExactO6,
+    XyzCubicAxialSmallStrainO4, XyzCubicAxialSmallStrainP2O4,
 };
 use flexbeam_tests::oracle::exact_spatial::ExactXyzCubicAxial;
 use flexbeam_tests::reference::helix::{
@@ -161,7 +161,7 @@ fn a_moment_about_an_inclined_axis_bends_the_planar_shape_turned() {
         let (s, c) = beta.sin_cos();
         let mut spec = unit_spatial_beam(SS, 6, 8);
         spec.tip_load.moment = [0.0, -moment * s, moment * c];
-        let e = equilibrium::<XyzCubicAxialSmallStrainO6>(&spec, "spatial");
+        let e = equilibrium::<XyzCubicAxialSmallStrainExactO6>(&spec, "spatial");
         let v = reference.tip[1];
         let expect = [reference.tip[0], v * c, v * s];
         let error = (0..3).fold(e.tip_phi.abs(), |m: f64, k| {
@@ -271,16 +271,16 @@ fn helix_comparison(case: &HelixCase) {
             helix_row::<ExactXyzCubicAxial>(case, SS, 6, 32, &exact),
         ),
         (
-            "small-strain O6, p = 3",
-            helix_row::<XyzCubicAxialSmallStrainO6>(case, SS, 6, 16, &exact),
+            "small-strain O6, exact in rotation (the default)",
+            helix_row::<XyzCubicAxialSmallStrainExactO6>(case, SS, 6, 16, &exact),
         ),
         (
-            "small-strain O6, p = 2",
-            helix_row::<XyzCubicAxialSmallStrainP2O6>(case, SS, 6, 16, &exact),
-        ),
-        (
-            "small-strain O4",
+            "small-strain O4, series p = 3",
             helix_row::<XyzCubicAxialSmallStrainO4>(case, SS, 4, 16, &exact),
+        ),
+        (
+            "small-strain O4, series p = 2",
+            helix_row::<XyzCubicAxialSmallStrainP2O4>(case, SS, 4, 16, &exact),
         ),
         (
             "second-order O4",
@@ -329,9 +329,11 @@ fn helix_comparison(case: &HelixCase) {
 /// The helix cases: a dead and a follower moment inclined to the axis at
 /// two sizes (tip frame rotations of about 0.4 and 0.8 rad).
 fn helix_cases(scale: f64) -> [HelixCase; 2] {
-    // Measured: the default's error 3.3e-4 / 2.7e-4 at 0.4 rad, 5.3e-3 /
-    // 5.4e-3 at 0.8 rad (tip over L, frame in rad, the larger of the two).
-    let default_bound = if scale <= 0.25 { 5e-4 } else { 8e-3 };
+    // The default measures are exact in rotation: what is left is their
+    // small-strain stretch, ~EI κ²/EA (here EA L²/EI = 1e6; measured 2.1e-9
+    // L at 0.4 rad, 3.0e-8 L at 0.8 rad; tests/tests/exact_rotation.rs
+    // goes to 6.3 rad at 1e7).
+    let default_bound = if scale <= 0.25 { 4e-9 } else { 5e-8 };
     [
         HelixCase {
             name: "dead moment",
@@ -352,10 +354,11 @@ fn helix_cases(scale: f64) -> [HelixCase; 2] {
 
 /// A dead or follower tip moment inclined to the axis winds the beam into
 /// a helix about the moment (all three tip displacements and the twist):
-/// the exact kinematics meet it to the discretization error (falling as
-/// h⁴), the small-strain measures with a model error that falls with the
-/// rotation order p and grows fast with the rotation (the truncated twist
-/// coupling out of the plane, docs/spatial.md).
+/// the exact kinematics and the default small-strain measures (exact in
+/// rotation) meet it to the discretization error (falling as h⁴); the
+/// series of orders 3 and 4 (printed) with a model error that falls with
+/// the rotation order p and grows fast with the rotation (the truncated
+/// twist coupling out of the plane, docs/spatial.md).
 #[test]
 fn a_tip_moment_winds_the_beam_into_the_helix() {
     for scale in [0.25, 0.5] {
@@ -366,7 +369,7 @@ fn a_tip_moment_winds_the_beam_into_the_helix() {
 }
 
 /// The same at a tip frame rotation of 1.6 rad, where the small-strain
-/// measures at p = 3 are far from the helix or find no equilibrium
+/// series at p = 3 are far from the helix or find no equilibrium
 /// (`cargo test --release -p flexbeam-tests --test spatial_loads -- --ignored --nocapture`).
 #[test]
 #[ignore = "a study: prints the model errors at a large rotation"]
@@ -374,7 +377,7 @@ fn helix_at_a_large_rotation() {
     for mut case in helix_cases(1.0) {
         // Measured: the exact kinematics 1.3e-7 at 16 elements here.
         case.exact_bound = 1e-6;
-        case.default_bound = f64::INFINITY;
+        case.default_bound = 1e-6;
         helix_comparison(&case);
     }
 }

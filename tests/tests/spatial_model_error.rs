@@ -6,7 +6,8 @@
 //! difference is the error of the strain measures alone (the exact variant
 //! is the generated element type with the exact strain model: its inertia,
 //! loads and mesh are the generated ones). Beside it, the discretization
-//! error of the default (small-strain, order 6): 16 against 32 elements.
+//! error of the default (small-strain, order 6, exact in rotation): 16
+//! against 32 elements.
 //!
 //! Two cases with large three-dimensional motion:
 //! - static: a cantilever under a dead tip force with components in y and
@@ -20,7 +21,7 @@ use flexbeam::model::{ModelSpec, RotationSpec};
 use flexbeam::simulate::{Outcome, Record, Simulation};
 use flexbeam_generated::{
     BeamElement, Kinematics, XyzCubicAxialSecondOrderO4, XyzCubicAxialSmallStrainExactO6,
-    XyzCubicAxialSmallStrainO4, XyzCubicAxialSmallStrainO6, XyzCubicAxialSmallStrainP2O6,
+    XyzCubicAxialSmallStrainO4, XyzCubicAxialSmallStrainP2O4,
 };
 use flexbeam_tests::oracle::exact_spatial::ExactXyzCubicAxial;
 use flexbeam_tests::support::{run_records, unit_spatial_beam};
@@ -67,7 +68,7 @@ fn table_row(case: &str, columns: &[[f64; 4]; 4]) {
 
 fn header() {
     eprintln!(
-        "| case | small-strain O6 | small-strain O4 | second-order O4 | discretization O6 (16 vs 32) |"
+        "| case | small-strain O6, exact in rotation (default) | small-strain O4, series p = 3 | second-order O4 | discretization of the default (16 vs 32) |"
     );
     eprintln!("|---|---|---|---|---|");
 }
@@ -112,8 +113,9 @@ struct StaticCase {
     name: &'static str,
     force: [f64; 3],
     eiz: f64,
-    /// Upper bounds of the four comparisons (model error O6, O4,
-    /// second-order O4; discretization O6), over L or rad.
+    /// Upper bounds of the four comparisons (model error of the default,
+    /// O6 exact in rotation, of the series O4 and of second-order O4;
+    /// discretization of the default), over L or rad.
     bounds: [f64; 4],
     /// Lower bound of the exact model's largest tip rotation component.
     rotation: f64,
@@ -136,24 +138,22 @@ fn static_comparison(case: &StaticCase) {
     );
     assert!(er_model.iter().all(|d| *d < 1e-6), "{er_model:?}");
     assert!(er_disc.iter().all(|d| *d < case.bounds[3]), "{er_disc:?}");
-    let (o6, _) = static_tip::<XyzCubicAxialSmallStrainO6>(case, ss, 6, ELEMENTS);
     let (o4, _) = static_tip::<XyzCubicAxialSmallStrainO4>(case, ss, 4, ELEMENTS);
     let (so4, _) =
         static_tip::<XyzCubicAxialSecondOrderO4>(case, Kinematics::SecondOrder, 4, ELEMENTS);
-    let (o6_fine, _) = static_tip::<XyzCubicAxialSmallStrainO6>(case, ss, 6, REFINED);
-    // The rotation order p = 2 of the same family, beside the default p = 3.
-    let (p2, _) = static_tip::<XyzCubicAxialSmallStrainP2O6>(case, ss, 6, ELEMENTS);
+    // The rotation order p = 2 of the series, beside p = 3.
+    let (p2, _) = static_tip::<XyzCubicAxialSmallStrainP2O4>(case, ss, 4, ELEMENTS);
     let p2_error = difference(&p2, &exact);
     eprintln!(
-        "static {}: small-strain p = 2 O6: |Δ{QUANTITIES:?}| = {}",
+        "static {}: small-strain O4, series p = 2: |Δ{QUANTITIES:?}| = {}",
         case.name,
         sci(&p2_error)
     );
     let columns = [
-        difference(&o6, &exact),
+        er_model,
         difference(&o4, &exact),
         difference(&so4, &exact),
-        difference(&o6, &o6_fine),
+        er_disc,
     ];
     eprintln!(
         "static {}: F = {:?}, EI_z = {}: exact tip {QUANTITIES:?} = {}, largest tip rotation {rotation:.3} rad",
@@ -163,10 +163,10 @@ fn static_comparison(case: &StaticCase) {
         sci(&exact)
     );
     for (name, c) in [
-        "small-strain O6",
-        "small-strain O4",
+        "small-strain O6, exact in rotation",
+        "small-strain O4, series p = 3",
         "second-order O4",
-        "O6 16 vs 32",
+        "default 16 vs 32",
     ]
     .iter()
     .zip(&columns)
@@ -176,18 +176,13 @@ fn static_comparison(case: &StaticCase) {
     header();
     table_row(case.name, &columns);
     assert!(rotation > case.rotation, "{rotation}");
-    // The rotation order: bent in a plane through the axis (equal
-    // stiffnesses: n_x = 0) both orders are the same measures; along a
-    // space curve p = 2 lies further from the exact beam than p = 3
-    // (measured: twist 5.2e-2 against 2.0e-2).
-    let worst = |c: &[f64; 4]| c.iter().fold(0.0_f64, |m, x| m.max(*x));
+    // The rotation order of the series: bent in a plane through the axis
+    // (equal stiffnesses: n_x = 0) both orders are the same measures.
     if case.eiz == 1.0 {
         assert!(
-            difference(&p2, &o6).iter().all(|d| *d < 1e-9),
-            "{p2:?} vs {o6:?}"
+            difference(&p2, &o4).iter().all(|d| *d < 1e-9),
+            "{p2:?} vs {o4:?}"
         );
-    } else {
-        assert!(worst(&p2_error) > 2.0 * worst(&columns[0]), "{p2_error:?}");
     }
     for (c, bound) in columns.iter().zip(case.bounds) {
         for x in c {
@@ -204,9 +199,10 @@ fn static_comparison(case: &StaticCase) {
 /// bending stiffnesses a dead force bends the beam in the fixed plane
 /// through the axis and the force (an elastica in an inclined plane, no
 /// twist: n_x = 0 everywhere), where the small-strain curvature is exact
-/// up to the stretch (docs/spatial.md). So the O6 model error is the
-/// stretch effect, ~EI/(EA L²) times the rotation squared (measured
-/// 1.3e-7), O4's is its truncation of the energy at degree 4 (2.0e-2),
+/// up to the stretch (docs/spatial.md). So the default's model error (O6,
+/// exact in rotation) is the stretch effect, ~EI/(EA L²) times the
+/// rotation squared (measured 1.3e-7), the O4 series' is its truncation of
+/// the energy at degree 4 (2.0e-2),
 /// the second-order measures' their missing u'² terms and their twist
 /// measure `φ' + v''w'`, which twists the beam by 7e-2 rad where the exact
 /// beam does not twist at all. The discretization error (2.2e-5 at 16
@@ -229,16 +225,18 @@ fn static_tip_force_in_an_inclined_plane() {
 /// away from the force, and as the tip rotates the force's components in
 /// the section axes change along the beam, so the axis becomes a space
 /// curve (n_x ≠ 0) and twists: the truly three-dimensional case, where the
-/// O6 measures' truncation at graded order 3 of the twist reference shows.
+/// series' truncation of the twist reference showed (the retired O6 series
+/// at p = 3: 1.97e-2 rad of twist error; the default, exact in rotation:
+/// 9.4e-8 rad).
 #[test]
 fn static_tip_force_with_unequal_bending_stiffnesses() {
     static_comparison(&StaticCase {
         name: "static, EI_z = 4 EI_y, F = (0, 2, 1.5)",
         force: [0.0, 2.0, 1.5],
         eiz: 4.0,
-        // Measured 1.97e-2 (the twist; 6.1e-3 in w), 2.53e-2, 6.85e-2,
-        // 1.67e-5; largest tip rotation 0.687 rad, tip twist −0.206 rad.
-        bounds: [3e-2, 4e-2, 1e-1, 2.5e-5],
+        // Measured 1.8e-7, 2.53e-2, 6.85e-2, 1.7e-5; largest tip rotation
+        // 0.687 rad, tip twist −0.206 rad.
+        bounds: [3e-7, 4e-2, 1e-1, 2.5e-5],
         rotation: 0.6,
     });
 }
@@ -343,19 +341,13 @@ fn yaw_and_pitch_maneuver_under_gravity() {
         sci(&er_model),
         sci(&er_disc)
     );
-    let o6 = maneuver_records::<XyzCubicAxialSmallStrainO6>(Kinematics::SmallStrain, 6, ELEMENTS);
     let o4 = maneuver_records::<XyzCubicAxialSmallStrainO4>(Kinematics::SmallStrain, 4, ELEMENTS);
     let so4 = maneuver_records::<XyzCubicAxialSecondOrderO4>(Kinematics::SecondOrder, 4, ELEMENTS);
-    let o6_fine =
-        maneuver_records::<XyzCubicAxialSmallStrainO6>(Kinematics::SmallStrain, 6, REFINED);
-    let p2 = maneuver_records::<XyzCubicAxialSmallStrainP2O6>(Kinematics::SmallStrain, 6, ELEMENTS);
-    let p2_error = history_errors(&p2, &exact);
-    eprintln!("maneuver: small-strain p = 2 O6: {}", sci(&p2_error));
     let columns = [
-        history_errors(&o6, &exact),
+        er_model,
         history_errors(&o4, &exact),
         history_errors(&so4, &exact),
-        history_errors(&o6, &o6_fine),
+        er_disc,
     ];
     let peaks: [f64; 4] =
         std::array::from_fn(|k| exact.iter().map(|r| tip_of(r)[k].abs()).fold(0.0, f64::max));
@@ -365,10 +357,10 @@ fn yaw_and_pitch_maneuver_under_gravity() {
         sci(&peaks)
     );
     for (name, c) in [
-        "small-strain O6",
-        "small-strain O4",
+        "small-strain O6, exact in rotation",
+        "small-strain O4, series p = 3",
         "second-order O4",
-        "O6 16 vs 32",
+        "default 16 vs 32",
     ]
     .iter()
     .zip(&columns)
@@ -385,32 +377,25 @@ fn yaw_and_pitch_maneuver_under_gravity() {
         row.join(" | ")
     );
     // Measured: peak tip rotation 1.445 rad; u, v, w relative errors
-    // (largest) 4.67e-2 (O6), 1.16 (O4), 1.77 (second-order O4), 2.45e-3
-    // (discretization); twist errors 0.103, 0.078, 0.297, 4.8e-4 rad.
+    // (largest) 1.16 (O4), 1.77 (second-order O4), 2.45e-3 (discretization
+    // of the retired O6 series, 2.5e-3 of the default's); twist errors
+    // 0.078, 0.297 rad.
     assert!(rotation > 1.2, "{rotation}");
     let largest = |c: &[f64; 4]| c[0].max(c[1]).max(c[2]);
     // The default, exact in rotation. Measured: 1.9e-5 of the peak of the
     // exact kinematics (v; u 1.2e-5, w 1.4e-5) and 1.0e-6 rad of twist, the
     // same with 8 Gauss points (the small-strain measures against the
     // engineering strain of the exact kinematics, not the quadrature):
-    // 2,500 times below the series at p = 3, beside a discretization error
-    // of 2.5e-3.
+    // 2,500 times below the retired O6 series at p = 3 (4.67e-2, twist
+    // 0.103 rad), beside a discretization error of 2.5e-3.
     assert!(
         largest(&er_model) < 3e-5 && er_model[3] < 2e-6,
         "{er_model:?}"
     );
     assert!(largest(&er_disc) < 4e-3, "{er_disc:?}");
-    assert!(largest(&columns[0]) < 7e-2, "{:?}", columns[0]);
-    // p = 2 of the same family: ten times further (measured 0.46).
-    assert!(
-        largest(&p2_error) > 5.0 * largest(&columns[0]),
-        "{p2_error:?}"
-    );
-    assert!(columns[0][3] < 0.15, "{:?}", columns[0]);
     // The degree-4 energies lose the motion at these rotations: their tip
     // histories differ from the exact one by more than half its peak.
     assert!(largest(&columns[1]) > 0.5, "{:?}", columns[1]);
     assert!(largest(&columns[2]) > 0.5, "{:?}", columns[2]);
-    assert!(largest(&columns[3]) < 4e-3, "{:?}", columns[3]);
     assert!(columns[3][3] < 7e-4, "{:?}", columns[3]);
 }

@@ -153,12 +153,7 @@ pub(crate) fn lib_file(specs: &[ElementSpec]) -> Result<(String, String), Genera
                 type $t = $crate::#m::#ty;
                 ::core::option::Option::Some($body)
             }));
-            // The spatial small-strain whole energy's default is the
-            // variant exact in rotation (below); its series stays at p.
-            let replaced = s.fields.is_spatial()
-                && v.measures.kinematics == crate::kinematics::Kinematics::SmallStrain
-                && v.order == crate::kinematics::ModelOrder::Sixth;
-            if v.measures.is_default() && !replaced {
+            if v.measures.is_default() {
                 arms.push(quote! {
                     ($crate::#fields, $crate::#kind, $crate::#kinematics, #o) => #block,
                 });

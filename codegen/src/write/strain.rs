@@ -78,7 +78,7 @@ impl ElementStrain {
             }
             let mut orders = Vec::new();
             let mut couplings = Vec::new();
-            for order in model_orders_of(measures) {
+            for order in model_orders_of(spec.fields, measures) {
                 if order == ModelOrder::Linear {
                     continue;
                 }
@@ -979,7 +979,7 @@ pub(crate) fn strain_wrappers(s: &ElementSpec) -> Vec<TokenStream> {
     for measures in measures_of(s.fields) {
         let kinematics = measures.kinematics;
         let name = kinematics.name();
-        for order in model_orders_of(measures) {
+        for order in model_orders_of(s.fields, measures) {
             if order == ModelOrder::Linear {
                 continue;
             }

@@ -961,8 +961,9 @@ fn spatial_fields_need_the_twist_constants() {
         "reduce_planar = false\nrotation_order = 4",
     );
     assert_contains(&error(&p4), &["`model.rotation_order` = 4", "one of 2, 3"]);
-    // At the whole energy the default is exact in rotation (`"exact"` says
-    // so); 3 and 2 keep the series; "exact" is not a truncation order.
+    // At the whole energy the measures are exact in rotation (`"exact"`
+    // says so; the series stop at order 4); "exact" is not a truncation
+    // order.
     let whole = text.replacen("order = 4 ", "order = 6 ", 1);
     let m6 = model(&whole).unwrap();
     assert_eq!(m6.measures_order(), flexbeam_generated::EXACT_ROTATION);
@@ -982,8 +983,17 @@ fn spatial_fields_need_the_twist_constants() {
         named.variant().unwrap().name,
         "XyzCubicAxialSmallStrainExactO6"
     );
-    let series = model(&rotation(&whole, "3")).unwrap();
-    assert_eq!(series.variant().unwrap().name, "XyzCubicAxialSmallStrainO6");
+    // The series stop at order 4: the whole energy is exact in rotation.
+    assert_contains(
+        &error(&rotation(&whole, "3")),
+        &[
+            "`model.rotation_order` = 3",
+            "one of \"exact\" for",
+            "at model order 6",
+        ],
+    );
+    let series = model(&rotation(&text, "3")).unwrap();
+    assert_eq!(series.variant().unwrap().name, "XyzCubicAxialSmallStrainO4");
     assert_contains(
         &error(&rotation(&text, "\"exact\"")),
         &[
@@ -995,14 +1005,11 @@ fn spatial_fields_need_the_twist_constants() {
     );
     assert_contains(
         &error(&rotation(&whole, "0")),
-        &["`model.rotation_order` = 0", "one of \"exact\", 2, 3"],
+        &["`model.rotation_order` = 0", "one of \"exact\" for"],
     );
     assert_contains(
         &error(&rotation(&whole, "\"whole\"")),
-        &[
-            "`model.rotation_order` = \"whole\"",
-            "one of \"exact\", 2, 3",
-        ],
+        &["`model.rotation_order` = \"whole\"", "one of \"exact\" for"],
     );
     let planar_p = edit(
         KANE,

@@ -704,7 +704,7 @@ impl Scene {
                 key,
                 format!(
                     "one of {} for the {} measures of the {} fields at model order {order} \
-                     (\"exact\": the measures exact in rotation, whole energy only; 2, 3: the series in the rotation)",
+                     (\"exact\": the measures exact in rotation, whole energy only; 2, 3: the series in the rotation, model orders 3 and 4)",
                     at_order.iter().map(|&p| name(p)).collect::<Vec<_>>().join(", "),
                     kinematics,
                     fields

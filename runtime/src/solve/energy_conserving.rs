@@ -18,7 +18,12 @@
 //! average exactly; so does it the Newton tangent
 //! `∂/∂q₁ ∫₀¹ r_nl(q₀ + sΔ) ds = ∫₀¹ s K_T(q₀ + sΔ) ds`. The average is the
 //! gradient of the strain energy V in the discrete sense,
-//! `Δᵀ ∫₀¹ r_nl ds = V(q₁) − V(q₀)`, and `Δᵀ M a_m = ½v₁ᵀMv₁ − ½v₀ᵀMv₀`, so
+//! `Δᵀ ∫₀¹ r_nl ds = V(q₁) − V(q₀)`. The energy of the spatial measures
+//! exact in rotation is not a polynomial: there the three-point average is
+//! corrected along `K_lin Δ` by what it misses of `V(q₁) − V(q₀)`, which
+//! makes it a discrete gradient again (Gonzalez's condition; the
+//! correction is the average's quadrature error, of the scheme's order).
+//! With `Δᵀ M a_m = ½v₁ᵀMv₁ − ½v₀ᵀMv₀`, so
 //! for an undamped, unforced beam on a fixed, non-rotating joint the step
 //! conserves kinetic plus strain energy to the Newton tolerance and
 //! round-off, at any step size: no energy growth as the trapezoidal rule's
@@ -85,6 +90,11 @@ struct Work {
     nonlinear: Vec<f64>,
     /// A matrix-vector product.
     product: Vec<f64>,
+    /// The three-point average of the strain residual beyond linear, and
+    /// the step `Δ = q₁ − q₀`, of a strain energy that is not a
+    /// polynomial (the discrete gradient's correction).
+    strain_average: Vec<f64>,
+    delta: Vec<f64>,
     /// Zero accelerations, for the end-of-step residual.
     zero: Vec<f64>,
 }
@@ -98,6 +108,8 @@ impl Work {
             q_s: vec![0.0; n],
             nonlinear: vec![0.0; n],
             product: vec![0.0; n],
+            strain_average: vec![0.0; n],
+            delta: vec![0.0; n],
             zero: vec![0.0; n],
         }
     }
@@ -131,6 +143,9 @@ struct StepIterate<'a> {
     /// Linear with constant matrices: the factors of one step serve all.
     constant: bool,
     factored_for: &'a mut Option<f64>,
+    /// The strain energy at q₀ when it is not a polynomial (the discrete
+    /// gradient's correction needs it), else NaN.
+    start_energy: f64,
 }
 
 impl NewtonProblem for StepIterate<'_> {
@@ -150,16 +165,21 @@ impl NewtonProblem for StepIterate<'_> {
             r.iter_mut().zip(&work.product).for_each(|(r, p)| *r += p);
         }
         if self.system.nonlinear_strain() {
-            for (s, w) in GAUSS_3 {
-                work.along(self.state, self.next, s);
-                work.nonlinear.fill(0.0);
-                self.system
-                    .add_nonlinear(&work.q_s, &mut work.nonlinear, None);
-                r.iter_mut()
-                    .zip(&work.nonlinear)
-                    .for_each(|(r, x)| *r += w * x);
+            if self.system.polynomial_strain() {
+                for (s, w) in GAUSS_3 {
+                    work.along(self.state, self.next, s);
+                    work.nonlinear.fill(0.0);
+                    self.system
+                        .add_nonlinear(&work.q_s, &mut work.nonlinear, None);
+                    r.iter_mut()
+                        .zip(&work.nonlinear)
+                        .for_each(|(r, x)| *r += w * x);
+                }
+            } else {
+                self.add_discrete_gradient(r);
             }
         }
+        let work = &mut *self.work;
         self.system
             .add_hub(&work.q_m, &work.v_m, &work.a_m, r, None);
     }
@@ -239,6 +259,57 @@ impl NewtonProblem for StepIterate<'_> {
     }
 }
 
+impl StepIterate<'_> {
+    /// Adds a discrete gradient of a strain energy V that is not a
+    /// polynomial (Gonzalez 1996): the three-point average `ā` of the
+    /// strain residual along the step, corrected along `K_lin Δ` by the
+    /// part of `V(q₁) − V(q₀)` the average misses,
+    /// `ā + (V(q₁) − V(q₀) − Δᵀ(K_lin q_m + ā)) K_lin Δ / (Δᵀ K_lin Δ)`,
+    /// so that `Δᵀ(K_lin q_m + ·) = V(q₁) − V(q₀)` holds exactly; the
+    /// state-dependent loads are averaged as for a polynomial energy. The
+    /// defect is the quadrature error of the average, so the correction
+    /// vanishes to the scheme's order and the Newton tangent (the average's)
+    /// leaves it out. `K_lin` is the metric: in energy units, nothing on
+    /// the hub angle, positive for any deformation of the clamped beam.
+    fn add_discrete_gradient(&mut self, r: &mut [f64]) {
+        let work = &mut *self.work;
+        work.strain_average.fill(0.0);
+        for (s, w) in GAUSS_3 {
+            work.along(self.state, self.next, s);
+            work.nonlinear.fill(0.0);
+            self.system.add_state_loads(&work.q_s, &mut work.nonlinear);
+            r.iter_mut()
+                .zip(&work.nonlinear)
+                .for_each(|(r, x)| *r += w * x);
+            work.nonlinear.fill(0.0);
+            self.system
+                .add_strain_nonlinear(&work.q_s, &mut work.nonlinear);
+            work.strain_average
+                .iter_mut()
+                .zip(&work.nonlinear)
+                .for_each(|(a, x)| *a += w * x);
+        }
+        let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+        for i in 0..work.delta.len() {
+            work.delta[i] = self.next.q[i] - self.state.q[i];
+        }
+        let stiffness = &self.parts.stiffness;
+        stiffness.mul_vec(&work.q_m, &mut work.product);
+        let along = dot(&work.delta, &work.product) + dot(&work.delta, &work.strain_average);
+        let defect = self.system.strain_energy(&self.next.q) - self.start_energy - along;
+        stiffness.mul_vec(&work.delta, &mut work.product);
+        let metric = dot(&work.delta, &work.product);
+        let c = if metric > 0.0 && defect.is_finite() {
+            defect / metric
+        } else {
+            0.0
+        };
+        for i in 0..r.len() {
+            r[i] += work.strain_average[i] + c * work.product[i];
+        }
+    }
+}
+
 impl Restart for StepIterate<'_> {
     fn restart(&mut self) {
         predict(self.state, self.h, self.next);
@@ -292,6 +363,11 @@ impl EnergyConserving {
         predict(state, h, next);
         let linear = !system.nonlinear();
         let constant = linear && system.matrices_constant();
+        let start_energy = if system.nonlinear_strain() && !system.polynomial_strain() {
+            system.strain_energy(&state.q)
+        } else {
+            f64::NAN
+        };
         let mut iterate = StepIterate {
             system,
             parts,
@@ -301,6 +377,7 @@ impl EnergyConserving {
             h,
             constant,
             factored_for: &mut self.factored_for,
+            start_energy,
         };
         if linear || self.policy == JacobianPolicy::EveryIteration {
             self.newton.solve(&mut iterate, linear, counters)?;

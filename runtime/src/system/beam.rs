@@ -60,6 +60,12 @@ beam_interface! {
     /// residual has a part beyond linear and its tangent varies with the
     /// state.
     fn nonlinear_strain(&self) -> bool;
+    /// Whether the strain energy is a polynomial of degree at most 6 in
+    /// the unknowns (every variant but the spatial measures exact in
+    /// rotation, whose energy is a Gauss sum of a density that is not a
+    /// polynomial): what the energy-conserving scheme's three-point average
+    /// integrates exactly.
+    fn polynomial_strain(&self) -> bool;
     /// The lateral field whose bending the root moment and the state-space
     /// output measure: the one lateral field of a planar variant, v for
     /// the spatial fields.
@@ -150,6 +156,14 @@ beam_interface! {
     /// Adds the strain residual beyond linear `r_nl(q)` into `r` and, if
     /// given, `factor·∂r_nl/∂q` into the matrix. Nothing for a linear model.
     fn add_nonlinear(&mut self, q: &[f64], r: &mut [f64], tangent: Option<(&mut BandedMatrix, f64)>);
+    /// Adds the state-dependent loads' part of [`Beam::add_nonlinear`]
+    /// alone (a follower or moment load of a nonlinear model), residual
+    /// only.
+    fn add_state_loads(&mut self, q: &[f64], r: &mut [f64]);
+    /// Adds the strain part of [`Beam::add_nonlinear`] alone, `r_nl(q)`
+    /// of the elements' strain energy without the loads, residual only:
+    /// the gradient of [`Beam::strain_energy`] beyond `K_lin q`.
+    fn add_strain_nonlinear(&mut self, q: &[f64], r: &mut [f64]);
     /// The residual `r = M q̈ + C q̇ + K q + r_nl(q) − f` with the parts at
     /// their time (the element inputs must be at the same time).
     fn residual(&mut self, parts: &LinearParts, q: &[f64], q_dot: &[f64], q_ddot: &[f64], r: &mut [f64]);

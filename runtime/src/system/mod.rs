@@ -247,6 +247,10 @@ impl<K: BeamElement> VariantSystem<K> {
         K::NONLINEAR
     }
 
+    pub fn polynomial_strain(&self) -> bool {
+        K::Strain::KINEMATIC_ORDER != flexbeam_generated::EXACT_ROTATION
+    }
+
     pub fn bending_field(&self) -> Field {
         K::LATERAL[0]
     }
@@ -560,6 +564,28 @@ impl<K: BeamElement> VariantSystem<K> {
             return;
         }
         self.loads.add_nonlinear(&self.mesh, q, r, &mut tangent);
+        self.add_strain_part(q, r, tangent);
+    }
+
+    pub fn add_state_loads(&mut self, q: &[f64], r: &mut [f64]) {
+        if K::NONLINEAR {
+            self.loads.add_nonlinear(&self.mesh, q, r, &mut None);
+        }
+    }
+
+    pub fn add_strain_nonlinear(&mut self, q: &[f64], r: &mut [f64]) {
+        if K::NONLINEAR {
+            self.add_strain_part(q, r, None);
+        }
+    }
+
+    /// The strain part of [`Self::add_nonlinear`].
+    fn add_strain_part(
+        &mut self,
+        q: &[f64],
+        r: &mut [f64],
+        mut tangent: Option<(&mut BandedMatrix, f64)>,
+    ) {
         let lanes_tangent = tangent.as_mut().map(|(m, f)| (&mut **m, *f));
         let grouped = self
             .strain

@@ -36,8 +36,9 @@ use std::path::Path;
 use std::time::Instant;
 
 /// The problems of the study, by name: `spin-up` (this module's own),
-/// `telescopic` and `free-vibration` ([`mod@problems`]).
-pub const PROBLEMS: [&str; 3] = ["spin-up", "telescopic", "free-vibration"];
+/// `telescopic`, `free-vibration` and `spin-up-gravity`
+/// ([`mod@problems`]).
+pub const PROBLEMS: [&str; 4] = ["spin-up", "telescopic", "free-vibration", "spin-up-gravity"];
 
 /// Runs the problems named in `which` (all when empty) and writes their
 /// files to `out` (the spin-up's at its top, the others' in a folder each).

@@ -12,6 +12,15 @@
 //!   checked against adaptive Radau IIA at tolerance 1e-12 on the same
 //!   mesh (another method: their difference bounds the reference's time
 //!   error).
+//! - **spin-up under gravity**: `scenes/kane-spin-up-gravity.toml` as
+//!   shipped (the Kane beam, spatial, spun up about z while gravity pulls
+//!   along −z: it drops about 2.1 m and swings out of the plane in 10 s;
+//!   the default spatial measures, exact in rotation), 8, 16 or 32
+//!   cubic-axial elements; error: the largest |tip_w − tip_w_ref| over
+//!   max |tip_w_ref| at the records (every 0.01 s), the root axial force's
+//!   as a second column; reference: 64 elements (32 with `--quick`),
+//!   generalized-α at a fixed step of 2.5e-4 s (5e-4 s), checked against
+//!   adaptive Radau IIA at tolerance 1e-12 on the same mesh.
 //! - **free vibration**: the Kane beam (L = 10 m, EI = 1.4e4 N m²,
 //!   ρA = 1.2 kg/m, clamped, no motion) as a linear model (order 2, where
 //!   the exact response of a released mode is known), released at rest
@@ -55,6 +64,8 @@ pub(super) enum Problem {
     Telescopic,
     /// The free vibration of the third mode.
     FreeVibration,
+    /// The spatial spin-up under gravity.
+    SpinUpGravity,
 }
 
 /// β₃L of the clamped-free Euler-Bernoulli beam, the third root of
@@ -71,13 +82,18 @@ const PERIODS: f64 = 100.0;
 const FREE_EVERY: f64 = 2.5e-3;
 
 impl Problem {
-    pub(super) const ALL: [Problem; 2] = [Problem::Telescopic, Problem::FreeVibration];
+    pub(super) const ALL: [Problem; 3] = [
+        Problem::Telescopic,
+        Problem::FreeVibration,
+        Problem::SpinUpGravity,
+    ];
 
     /// Name on the command line and of the output folder.
     pub(super) fn name(self) -> &'static str {
         match self {
             Problem::Telescopic => "telescopic",
             Problem::FreeVibration => "free-vibration",
+            Problem::SpinUpGravity => "spin-up-gravity",
         }
     }
 
@@ -85,6 +101,7 @@ impl Problem {
         match self {
             Problem::Telescopic => "telescopic arm deploying 6.0 → 11.8 m at 2 rad/s",
             Problem::FreeVibration => "Kane beam released from mode 3, 100 periods (linear)",
+            Problem::SpinUpGravity => "Kane spin-up under gravity along the spin axis (spatial)",
         }
     }
 
@@ -94,6 +111,7 @@ impl Problem {
             Problem::FreeVibration => {
                 "|phase error| after 100 periods, integrator's + mesh's [rad]"
             }
+            Problem::SpinUpGravity => "max |tip_w − tip_w_ref| / max |tip_w_ref|",
         }
     }
 
@@ -101,7 +119,7 @@ impl Problem {
     /// or phase errors in rad (the 16-element mesh alone is 0.025 rad off).
     fn targets(self) -> &'static [f64] {
         match self {
-            Problem::Telescopic => &pareto::TARGETS,
+            Problem::Telescopic | Problem::SpinUpGravity => &pareto::TARGETS,
             Problem::FreeVibration => &[1.0, 0.5, 0.1, 0.03],
         }
     }
@@ -111,6 +129,7 @@ impl Problem {
         match self {
             Problem::Telescopic => [2, 4, 8],
             Problem::FreeVibration => [4, 8, 16],
+            Problem::SpinUpGravity => [8, 16, 32],
         }
     }
 
@@ -122,14 +141,19 @@ impl Problem {
             (Problem::FreeVibration, Integrator::AlphaFixed) => {
                 vec![2e-3, 1e-3, 5e-4, 2.5e-4, 1.25e-4]
             }
+            (Problem::SpinUpGravity, Integrator::AlphaFixed) => vec![8e-3, 4e-3, 2e-3, 1e-3, 5e-4],
             (_, Integrator::AlphaAdaptive) => vec![1e-6, 1e-8, 1e-10, 1e-12],
             (_, Integrator::Rk45) => vec![1e-6, 1e-8],
-            (Problem::Telescopic, Integrator::RadauFixed) => vec![0.1, 0.05, 0.025, 0.0125],
+            (Problem::Telescopic | Problem::SpinUpGravity, Integrator::RadauFixed) => {
+                vec![0.1, 0.05, 0.025, 0.0125]
+            }
             (Problem::FreeVibration, Integrator::RadauFixed) => {
                 vec![0.01, 0.005, 0.0025, 0.00125]
             }
             (_, Integrator::RadauAdaptive) => vec![1e-6, 1e-8, 1e-10, 1e-12],
-            (Problem::Telescopic, Integrator::RodasFixed) => vec![0.1, 0.05, 0.025, 0.0125],
+            (Problem::Telescopic | Problem::SpinUpGravity, Integrator::RodasFixed) => {
+                vec![0.1, 0.05, 0.025, 0.0125]
+            }
             (Problem::FreeVibration, Integrator::RodasFixed) => {
                 vec![0.01, 0.005, 0.0025, 0.00125]
             }
@@ -199,6 +223,10 @@ impl Problem {
                 ]);
                 root.join("scenes").join("kane-spin-up.toml")
             }
+            Problem::SpinUpGravity => {
+                overrides.push(("segment.0.elements", case.elements.to_string()));
+                root.join("scenes").join("kane-spin-up-gravity.toml")
+            }
         };
         overrides.extend(case.solver_overrides());
         let overrides: Vec<(&str, &str)> =
@@ -229,7 +257,7 @@ fn free_period() -> f64 {
 }
 
 /// What a run of a further problem delivered: `(t, tip_v, root axial
-/// force)` at every record.
+/// force)` at every record (`tip_w` for the spin-up under gravity).
 struct Run {
     records: Vec<[f64; 3]>,
     wall_time: f64,
@@ -241,8 +269,13 @@ fn run(problem: Problem, model: &ModelSpec, budget: Option<f64>) -> Result<Run, 
     let start = std::time::Instant::now();
     let mut records = Vec::new();
     let result = {
+        let lateral = if problem == Problem::SpinUpGravity {
+            2
+        } else {
+            1
+        };
         let mut observe = |r: &Record| {
-            records.push([r.t, r.tip[1], r.root_axial_force]);
+            records.push([r.t, r.tip[lateral], r.root_axial_force]);
             match budget {
                 Some(b) if start.elapsed().as_secs_f64() > b => ControlFlow::Break(()),
                 _ => ControlFlow::Continue(()),
@@ -252,7 +285,7 @@ fn run(problem: Problem, model: &ModelSpec, budget: Option<f64>) -> Result<Run, 
         // then writes what ran.
         let options = RunOptions::default().interrupted(&crate::signals::interrupted);
         let options = match problem {
-            Problem::Telescopic => options,
+            Problem::Telescopic | Problem::SpinUpGravity => options,
             Problem::FreeVibration => options.start(Start::Mode {
                 mode: MODE,
                 tip_amplitude: AMPLITUDE,
@@ -369,8 +402,18 @@ fn largest_difference(a: &[[f64; 3]], b: &[[f64; 3]], column: usize) -> Result<f
 
 fn reference(problem: Problem, root: &Path, quick: bool) -> Result<Reference, String> {
     match problem {
-        Problem::Telescopic => {
-            let (elements, dt) = if quick { (8, 5e-4) } else { (16, 2.5e-4) };
+        Problem::Telescopic | Problem::SpinUpGravity => {
+            let (elements, dt) = match (problem, quick) {
+                (Problem::Telescopic, true) => (8, 5e-4),
+                (Problem::Telescopic, false) => (16, 2.5e-4),
+                (_, true) => (32, 5e-4),
+                (_, false) => (64, 2.5e-4),
+            };
+            let (per, lateral) = if problem == Problem::Telescopic {
+                (" per tube", "tip_v")
+            } else {
+                ("", "tip_w")
+            };
             let main_case = Case {
                 integrator: Integrator::AlphaFixed,
                 element: ElementKind::CubicAxial,
@@ -405,9 +448,9 @@ fn reference(problem: Problem, root: &Path, quick: bool) -> Result<Reference, St
             let difference = largest_difference(&main.records, &check.records, 1)?;
             Ok(Reference::Records {
                 description: format!(
-                    "reference: {elements} cubic-axial elements per tube, generalized-α dt = {dt:e} s \
-                     ({:.1} s); radau5 tol = 1e-12 on the same mesh differs by {:.2e} relative in tip_v; \
-                     max|tip_v_ref| = {max_tip_v:.6} m",
+                    "reference: {elements} cubic-axial elements{per}, generalized-α dt = {dt:e} s \
+                     ({:.1} s); radau5 tol = 1e-12 on the same mesh differs by {:.2e} relative in {lateral}; \
+                     max|{lateral}_ref| = {max_tip_v:.6} m",
                     main.wall_time,
                     difference / max_tip_v
                 ),
@@ -560,7 +603,7 @@ pub(super) fn study(
 
 fn second_name(problem: Problem) -> &'static str {
     match problem {
-        Problem::Telescopic => "root_axial_relative_error",
+        Problem::Telescopic | Problem::SpinUpGravity => "root_axial_relative_error",
         Problem::FreeVibration => "integrator_phase_error_rad",
     }
 }
@@ -646,7 +689,7 @@ fn print_table(problem: Problem, rows: &[Row], front: &[bool], reference: &Refer
         "factor",
         "error",
         match problem {
-            Problem::Telescopic => "axial err",
+            Problem::Telescopic | Problem::SpinUpGravity => "axial err",
             Problem::FreeVibration => "integrator",
         },
         "ampl."

@@ -714,7 +714,7 @@ mod tests {
     use crate::oracle::exact::ExactElement;
     use crate::oracle::quadrature_spatial::strain_measures;
     use crate::support::{Rng, max_abs, max_diff, random_inputs};
-    use flexbeam_generated::{BeamElement, Fields, XyzCubicAxialSmallStrainO6};
+    use flexbeam_generated::{BeamElement, Fields, XyzCubicAxialSmallStrainExactO6};
 
     const ELEMENTS: [ElementKind; 2] = [ElementKind::CubicAxial, ElementKind::Plain];
 
@@ -1072,11 +1072,11 @@ mod tests {
     /// runtime variant's tangent `∂r/∂q` is the derivative of its residual
     /// (central differences), its strain energy the exact element's, and
     /// its inertia the generated element's (the same type): mass and
-    /// kinetic energy equal `XyzCubicAxialSmallStrainO6`'s bit for bit.
+    /// kinetic energy equal `XyzCubicAxialSmallStrainExactO6`'s bit for bit.
     #[test]
     fn runtime_variant_keeps_the_element_contract() {
         type K = ExactXyzCubicAxial;
-        type G = XyzCubicAxialSmallStrainO6;
+        type G = XyzCubicAxialSmallStrainExactO6;
         let mut rng = Rng(0xE5A7_0000_0000_0007);
         let n = K::NDOF;
         assert_eq!(K::ORDER, EXACT_ORDER);
@@ -1122,7 +1122,7 @@ mod tests {
     /// transport rates of the exact element against the generator's.
     #[test]
     fn energy_flow_matches_the_small_strain_one_at_small_states() {
-        type G = XyzCubicAxialSmallStrainO6;
+        type G = XyzCubicAxialSmallStrainExactO6;
         let mut rng = Rng(0xE5A7_0000_0000_0008);
         let el = ExactCubicAxialStrain::element();
         let mut worst: f64 = 0.0;
