@@ -19,8 +19,8 @@
 //!   cubic-axial elements; error: the largest |tip_w − tip_w_ref| over
 //!   max |tip_w_ref| at the records (every 0.01 s), the root axial force's
 //!   as a second column; reference: 64 elements (32 with `--quick`),
-//!   generalized-α at a fixed step of 2.5e-4 s (5e-4 s), checked against
-//!   adaptive Radau IIA at tolerance 1e-12 on the same mesh.
+//!   adaptive Radau IIA at tolerance 1e-12, checked against adaptive RODAS4
+//!   at 1e-10 on the same mesh (generalized-α at 2.5e-4 s is 1e-4 off).
 //! - **free vibration**: the Kane beam (L = 10 m, EI = 1.4e4 N m²,
 //!   ρA = 1.2 kg/m, clamped, no motion) as a linear model (order 2, where
 //!   the exact response of a released mode is known), released at rest
@@ -403,27 +403,44 @@ fn largest_difference(a: &[[f64; 3]], b: &[[f64; 3]], column: usize) -> Result<f
 fn reference(problem: Problem, root: &Path, quick: bool) -> Result<Reference, String> {
     match problem {
         Problem::Telescopic | Problem::SpinUpGravity => {
-            let (elements, dt) = match (problem, quick) {
-                (Problem::Telescopic, true) => (8, 5e-4),
-                (Problem::Telescopic, false) => (16, 2.5e-4),
-                (_, true) => (32, 5e-4),
-                (_, false) => (64, 2.5e-4),
+            // The telescopic reference: generalized-α at a small fixed step,
+            // checked by adaptive Radau IIA. The spin-up under gravity: the
+            // second-order scheme at 2.5e-4 s is 1e-4 off there, so adaptive
+            // Radau IIA at 1e-12 is the reference, checked by adaptive
+            // RODAS4 at 1e-10 (another method).
+            let (elements, main_case, check_case) = if problem == Problem::Telescopic {
+                let (elements, dt) = if quick { (8, 5e-4) } else { (16, 2.5e-4) };
+                let main = Case {
+                    integrator: Integrator::AlphaFixed,
+                    element: ElementKind::CubicAxial,
+                    elements,
+                    parameter: dt,
+                };
+                let check = Case {
+                    integrator: Integrator::RadauAdaptive,
+                    parameter: 1e-12,
+                    ..main
+                };
+                (elements, main, check)
+            } else {
+                let elements = if quick { 32 } else { 64 };
+                let main = Case {
+                    integrator: Integrator::RadauAdaptive,
+                    element: ElementKind::CubicAxial,
+                    elements,
+                    parameter: 1e-12,
+                };
+                let check = Case {
+                    integrator: Integrator::RodasAdaptive,
+                    parameter: 1e-10,
+                    ..main
+                };
+                (elements, main, check)
             };
             let (per, lateral) = if problem == Problem::Telescopic {
                 (" per tube", "tip_v")
             } else {
                 ("", "tip_w")
-            };
-            let main_case = Case {
-                integrator: Integrator::AlphaFixed,
-                element: ElementKind::CubicAxial,
-                elements,
-                parameter: dt,
-            };
-            let check_case = Case {
-                integrator: Integrator::RadauAdaptive,
-                parameter: 1e-12,
-                ..main_case
             };
             let (main_model, check_model) = (
                 problem.model(root, &main_case)?,
@@ -448,10 +465,11 @@ fn reference(problem: Problem, root: &Path, quick: bool) -> Result<Reference, St
             let difference = largest_difference(&main.records, &check.records, 1)?;
             Ok(Reference::Records {
                 description: format!(
-                    "reference: {elements} cubic-axial elements{per}, generalized-α dt = {dt:e} s \
-                     ({:.1} s); radau5 tol = 1e-12 on the same mesh differs by {:.2e} relative in {lateral}; \
-                     max|{lateral}_ref| = {max_tip_v:.6} m",
+                    "reference: {elements} cubic-axial elements{per}, {} ({:.1} s); {} on the same mesh \
+                     differs by {:.2e} relative in {lateral}; max|{lateral}_ref| = {max_tip_v:.6} m",
+                    main_case.describe(),
                     main.wall_time,
+                    check_case.describe(),
                     difference / max_tip_v
                 ),
                 records: main.records,
