@@ -30,22 +30,22 @@
 //!
 //! `runtime/examples/` has a whole run and a controller in the loop.
 
+pub use flexbeam_system::{mesh, model, motion, reference, system};
+
 pub mod equilibrium;
 pub mod inspect;
-pub mod mesh;
 pub mod modal;
-pub mod model;
-pub mod motion;
 pub mod output;
 pub mod range_watch;
-pub mod reference;
 pub mod report;
 pub mod scene;
 pub mod simulate;
 pub mod solve;
-pub mod system;
 
 pub use model::{InitialState, IntegratorKind, ModelSpec, SolverSpec};
 pub use output::OutputError;
 pub use report::{RunError, RunReport, run_scene};
 pub use scene::{Scene, SceneError, load as load_scene};
+
+#[cfg(test)]
+mod system_checks;

@@ -8,7 +8,7 @@
 //! integrator's accuracy, shown falling with the step.
 
 use flexbeam::modal::{ModeKind, modes, state_space};
-use flexbeam::model::{HubControl, HubSpec, IntegratorKind, ModelSpec};
+use flexbeam::model::{HubControl, HubSpec, ModelSpec};
 use flexbeam::motion::{MotionProfile, Profile};
 use flexbeam::simulate::{Outcome, Record, RunOptions, simulate};
 use flexbeam::solve::{Step, Stepper};
@@ -303,7 +303,7 @@ fn spatial_free_run<K: flexbeam_generated::BeamElement>(
         kinematics,
         order,
         dt,
-        IntegratorKind::GeneralizedAlpha,
+        flexbeam::model::IntegratorKind::GeneralizedAlpha,
         true,
         1.0,
     )
@@ -317,7 +317,7 @@ fn spatial_free_run_with<K: flexbeam_generated::BeamElement>(
     kinematics: flexbeam_generated::Kinematics,
     order: u8,
     dt: f64,
-    integrator: IntegratorKind,
+    integrator: flexbeam::model::IntegratorKind,
     hub: bool,
     scale: f64,
 ) -> [f64; 2] {
@@ -454,7 +454,7 @@ fn a_free_spatial_beam_keeps_its_energy_with_the_energy_conserving_scheme() {
             Kinematics::SmallStrain,
             6,
             dt,
-            IntegratorKind::EnergyConserving,
+            flexbeam::model::IntegratorKind::EnergyConserving,
             hub,
             scale,
         )

@@ -22,7 +22,7 @@
 //! module knows the equations' shape (`M q̈ + C q̇ + K q + r_nl(q) = f`), not
 //! the mechanics: residuals and tangents come from [`crate::system`].
 
-pub mod banded;
+pub use flexbeam_system::solve::banded;
 pub mod complex_banded;
 pub mod dormand_prince;
 pub mod energy_conserving;

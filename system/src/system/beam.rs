@@ -128,20 +128,20 @@ beam_interface! {
     /// Sets the torque applied to the hub from outside, N m, added to the
     /// scene's torque profile and feedback law from the current time on
     /// (0 at the start); false without a hub. The state's accelerations
-    /// are then no longer consistent: [`crate::solve::Stepper::set_hub_torque`]
+    /// are then no longer consistent: `flexbeam::solve::Stepper::set_hub_torque`
     /// makes them so.
     fn set_hub_input(&mut self, torque: f64) -> bool;
     /// Sets the scale of the scene's `[[load]]` table `table` (0 the
     /// first) from outside, in place of its `scale` profile, from the
     /// current time on (`None`: the profile again); false without such a
-    /// table. See [`crate::solve::Stepper::set_load_scale`].
+    /// table. See `flexbeam::solve::Stepper::set_load_scale`.
     fn set_load_scale(&mut self, table: usize, scale: Option<f64>) -> bool;
     /// Sets the next target of a joint the program drives
     /// ([`crate::model::DrivenJoint`]): from `now` on, the angle about its
     /// axis joins the motion at `now` to `target` (angle, rate,
     /// acceleration) at `time` ([`JointMotion::set_target`]); false, and
     /// nothing changed, when the joint is not driven. See
-    /// [`crate::solve::Stepper::set_joint_motion`], which checks the
+    /// `flexbeam::solve::Stepper::set_joint_motion`, which checks the
     /// numbers and makes the accelerations consistent.
     fn set_joint_target(&mut self, now: f64, time: f64, target: Sample) -> bool;
     /// Moves the element inputs to time `t`.

@@ -75,7 +75,7 @@ impl<K: BeamElement> Strain<K> {
     }
 
     /// The path chosen.
-    #[cfg(test)]
+    #[cfg(any(test, feature = "checks"))]
     pub(super) fn path(&self) -> StrainPath {
         self.path
     }

@@ -693,10 +693,15 @@ impl<K: BeamElement> VariantSystem<K> {
     }
 }
 
-#[cfg(test)]
-mod tests {
+/// The element loops' checks on a scene's model, run by the runtime's
+/// tests on the shipped scenes (which are read there).
+#[cfg(feature = "checks")]
+#[doc(hidden)]
+pub mod checks {
     use super::*;
     use flexbeam_generated::with_variant_at;
+
+    pub use super::hub::checks::value_only_joint_moment_is_the_full_paths_value;
 
     /// A deterministic state with every unknown nonzero.
     fn state(n: usize, seed: f64) -> Vec<f64> {
@@ -783,21 +788,15 @@ mod tests {
         }
     }
 
-    #[test]
-    fn nonlinear_parts_by_lanes_equal_one_element_per_call() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
-        for element in ["plain", "cubic-axial"] {
-            // Five elements: one whole group of four and one left over.
-            let overrides = [("segment.0.elements", "5"), ("model.element", element)];
-            let spec = crate::scene::load(&root.join("kane-spin-up.toml"), &overrides).unwrap();
-            with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => nonlinear_by_lanes_equals_one_element_per_call::<K>(&spec))
-                .unwrap();
-        }
+    /// [`nonlinear_by_lanes_equals_one_element_per_call`] for `spec`'s
+    /// variant.
+    pub fn nonlinear_parts_by_lanes_equal_one_element_per_call(spec: &ModelSpec) {
+        with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => nonlinear_by_lanes_equals_one_element_per_call::<K>(spec))
+            .expect("the variant is built");
     }
 
     /// A bent, moving state: every unknown of order `amplitude`, the rates
     /// of order `rate`, different in each unknown.
-    #[cfg(feature = "spatial")]
     fn bent(n: usize, amplitude: f64, rate: f64) -> (Vec<f64>, Vec<f64>) {
         let q = (0..n)
             .map(|i| amplitude * (0.7 + 0.41 * i as f64).sin())
@@ -808,7 +807,6 @@ mod tests {
         (q, q_dot)
     }
 
-    #[cfg(feature = "spatial")]
     fn mass_form_matches_the_general_kernel<K: BeamElement>(spec: &ModelSpec, t: f64) {
         let mut system = VariantSystem::<K>::new(spec).unwrap();
         system.set_time(t);
@@ -836,40 +834,22 @@ mod tests {
     /// transport terms without sliding (FORMULATION.md section 4). The
     /// planar spin-up with a tip mass and payload, and the spatial pitched
     /// blade with its sections' rotary inertia, both mid spin-up.
-    // Among the scenes a spatial one (spinning-blade).
-    #[cfg(feature = "spatial")]
-    #[test]
-    fn kinetic_energy_from_the_masses_is_the_general_kernels_on_a_turning_joint() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
-        for (scene, t) in [("kane-spin-up", 8.0), ("spinning-blade", 2.5)] {
-            for element in ["plain", "cubic-axial"] {
-                let overrides = [("tip.mass", "2.0"), ("model.element", element)];
-                let mut spec =
-                    crate::scene::load(&root.join(format!("{scene}.toml")), &overrides).unwrap();
-                if element == "cubic-axial" {
-                    spec.tip_rotary_inertia = [1e-3, 2e-3, 3e-3];
-                }
-                with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => mass_form_matches_the_general_kernel::<K>(&spec, t))
-                    .unwrap();
-            }
-        }
+    pub fn kinetic_energy_from_the_masses_is_the_general_kernels_on_a_turning_joint(
+        spec: &ModelSpec,
+        t: f64,
+    ) {
+        with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => mass_form_matches_the_general_kernel::<K>(spec, t))
+            .expect("the variant is built");
     }
 
     /// The kinetic energy is the energy balance's (the generated kernels of
     /// the elements and the tip mass), and `½ q̇ᵀ M q̇` for a beam that
     /// neither slides nor changes length (docs/telescopic.md).
-    #[test]
-    fn kinetic_energy_is_the_balance_one_and_the_mass_form_at_fixed_length() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
-        for (scene, sliding) in [("telescopic-arm-deploy", true), ("telescopic-arm", false)] {
-            for element in ["plain", "cubic-axial"] {
-                let overrides = [("tip.mass", "2.0"), ("model.element", element)];
-                let spec =
-                    crate::scene::load(&root.join(format!("{scene}.toml")), &overrides).unwrap();
-                assert!(spec.tip_mass > 0.0);
-                with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => check::<K>(&spec, sliding))
-                    .unwrap();
-            }
-        }
+    pub fn kinetic_energy_is_the_balance_one_and_the_mass_form_at_fixed_length(
+        spec: &ModelSpec,
+        sliding: bool,
+    ) {
+        with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => check::<K>(spec, sliding))
+            .expect("the variant is built");
     }
 }

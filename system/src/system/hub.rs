@@ -735,9 +735,11 @@ impl HubScratch {
     }
 }
 
-// Among the scenes of the test a spatial one (spinning-blade).
-#[cfg(all(test, feature = "spatial"))]
-mod tests {
+/// The hub's checks on a scene's model, run by the runtime's tests on the
+/// shipped scenes (which are read there).
+#[cfg(feature = "checks")]
+#[doc(hidden)]
+pub mod checks {
     use super::*;
     use crate::model::ModelSpec;
     use flexbeam_generated::with_variant_at;
@@ -803,23 +805,9 @@ mod tests {
     /// The joint torque of the records, from the value-only kernels (which
     /// write the value alone), is the full kernels' value: per element, tip
     /// mass and payload, each evaluated right after a full evaluation left
-    /// its derivatives in the scratch, and summed. The planar spin-up, the
-    /// robot arm on its hub and the spatial pitched blade, each with a tip
-    /// mass and a payload.
-    #[test]
-    fn value_only_joint_moment_is_the_full_paths_value() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes");
-        for (scene, t) in [
-            ("kane-spin-up", 8.0),
-            ("robot-arm", 0.3),
-            ("spinning-blade", 2.5),
-        ] {
-            let overrides = [("tip.mass", "0.5"), ("model.element", "cubic-axial")];
-            let mut spec =
-                crate::scene::load(&root.join(format!("{scene}.toml")), &overrides).unwrap();
-            spec.tip_rotary_inertia = [1e-3, 2e-3, 3e-3];
-            with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => value_matches_the_full_path::<K>(&spec, t))
-                .unwrap();
-        }
+    /// its derivatives in the scratch, and summed, for `spec` at time `t`.
+    pub fn value_only_joint_moment_is_the_full_paths_value(spec: &ModelSpec, t: f64) {
+        with_variant_at!(spec.fields, spec.element, spec.kinematics, spec.measures_order(), spec.order, K => value_matches_the_full_path::<K>(spec, t))
+            .expect("the variant is built");
     }
 }

@@ -1164,7 +1164,14 @@ mod tests {
     use super::*;
     // A helper free of runtime types: the tests crate's copy of flexbeam is
     // another crate than this one, so only such helpers can be shared here.
-    use flexbeam_tests::support::temp_dir;
+
+    /// A fresh temporary directory of this process.
+    fn temp_dir(name: &str) -> std::path::PathBuf {
+        let dir = std::env::temp_dir().join(format!("flexbeam-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).expect("the temporary directory is writable");
+        dir
+    }
 
     fn build(profile: Profile) -> MotionProfile {
         profile.build(Path::new(".")).expect("valid profile")

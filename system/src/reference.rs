@@ -332,7 +332,7 @@ impl JointMotion {
     /// it has at `now` and reaches `target` (angle, rate, acceleration) at
     /// `time`, then goes on at the target's acceleration. `time` must be
     /// after `now` and every number finite (the stepper checks; see
-    /// [`crate::solve::Stepper::set_joint_motion`]). False, and nothing
+    /// `flexbeam::solve::Stepper::set_joint_motion`). False, and nothing
     /// changed, when the joint is not driven.
     ///
     /// The motion before `now` is not kept.

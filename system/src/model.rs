@@ -28,8 +28,9 @@ pub struct UnknownName {
     pub allowed: &'static [&'static str],
 }
 
-/// `"a"`, `"a" or "b"`, `"a", "b" or "c"`.
-pub(crate) fn quoted_choices(names: &[&str]) -> String {
+/// `"a"`, `"a" or "b"`, `"a", "b" or "c"`: a list of allowed names as the
+/// error texts print it.
+pub fn quoted_choices(names: &[&str]) -> String {
     let quoted: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
     match quoted.split_last() {
         None => String::new(),
@@ -162,7 +163,7 @@ pub struct ReferenceMotionSpec {
     /// Gravity in inertial components, m/s². Default: none, `[0, 0, 0]`.
     pub gravity: [f64; 3],
     /// The joint turned about one of its axes by the program between steps
-    /// ([`crate::solve::Stepper::set_joint_motion`]) instead of by
+    /// (`flexbeam::solve::Stepper::set_joint_motion`) instead of by
     /// profiles; not given together with `omega` or `rotation`. Built in
     /// code only: a scene has no key for it. Default: none.
     pub driven: Option<DrivenJoint>,
@@ -170,7 +171,7 @@ pub struct ReferenceMotionSpec {
 
 /// A joint whose rotation about one of its axes the program gives, a
 /// target at a time, between steps
-/// ([`crate::solve::Stepper::set_joint_motion`]): the angle θ about the
+/// (`flexbeam::solve::Stepper::set_joint_motion`): the angle θ about the
 /// axis is the quintic that joins the angle, rate and acceleration of the
 /// motion at the time the target is set to those of the target at its
 /// time, and after the target's time θ goes on at the target's
@@ -180,15 +181,15 @@ pub struct ReferenceMotionSpec {
 /// Gravity and the tip's inertial position turn with θ.
 ///
 /// ```
-/// use flexbeam::model::{DrivenJoint, ReferenceMotionSpec};
-/// use flexbeam::motion::Sample;
+/// use flexbeam_system::model::{DrivenJoint, ReferenceMotionSpec};
+/// use flexbeam_system::motion::Sample;
 ///
 /// // Turned about z by the program, from rest at θ = 0.
 /// let motion = ReferenceMotionSpec {
 ///     driven: Some(DrivenJoint { axis: 2, start: Sample::default() }),
 ///     ..ReferenceMotionSpec::default()
 /// };
-/// # assert!(flexbeam::reference::JointMotion::new(&motion).is_ok());
+/// # assert!(flexbeam_system::reference::JointMotion::new(&motion).is_ok());
 /// ```
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DrivenJoint {
